@@ -1,0 +1,3 @@
+fn main() {
+    println!("grasplan {}", env!("CARGO_PKG_VERSION"));
+}

@@ -1,0 +1,16 @@
+//! # grasplan
+//!
+//! Task-oriented optimal grasp planning, after "On some weaknesses existing in optimal grasp
+//! planning" (the paper). The crate is layered; a module only uses the modules above it in
+//! this list (see `ARCHITECTURE.md`):
+//!
+//! 1. [`geometry`]: convex shapes through support functions, objects as unions of (rounded)
+//!    convex parts, and the signed L2 distance ρ of Section 3.1.
+//! 2. [`lp`]: a small dense simplex for the σ_min linear programme; it knows only matrices.
+//! 3. [`hand`]: hands as data (kinematic chains, fingertips, coupling) and palm placements.
+//! 4. [`contact`]: contact models, tangent bases and wrench generators (grasp matrix, eq. 21).
+//! 5. [`task`]: external wrench tasks: trajectories in time and wrench polytopes.
+//! 6. [`feasible`]: Algorithm 1, every grasp the hand can reach.
+//! 7. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
+
+pub mod geometry;
