@@ -1,0 +1,151 @@
+//! File formats: hand files (and, on top of them, scene files). Each format is a set of serde
+//! types with a versioned `schema` and `deny_unknown_fields`, converted into the model types
+//! once, at load time, with every length and angle converted to the caller's units.
+
+pub mod hand;
+
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// A problem with an input file: which file, where in it, which field, and what is wrong.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{}{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default(), field.as_ref().map(|f| format!(": field `{f}`")).unwrap_or_default())]
+pub struct FileError {
+    /// The file.
+    pub path: PathBuf,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// The field (a dotted path such as `finger[1].joint[0].limits`), when known.
+    pub field: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl FileError {
+    /// An error about a field of `path`.
+    pub fn field(path: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
+        FileError {
+            path: path.to_path_buf(),
+            line: None,
+            field: Some(field.into()),
+            message: message.into(),
+        }
+    }
+
+    /// An error about the whole file.
+    pub fn file(path: &Path, message: impl Into<String>) -> Self {
+        FileError {
+            path: path.to_path_buf(),
+            line: None,
+            field: None,
+            message: message.into(),
+        }
+    }
+
+    /// A TOML syntax or schema error, with its line.
+    pub fn toml(path: &Path, text: &str, err: &toml::de::Error) -> Self {
+        let line = err
+            .span()
+            .map(|span| text[..span.start.min(text.len())].matches('\n').count() + 1);
+        FileError {
+            path: path.to_path_buf(),
+            line,
+            field: None,
+            message: err.message().trim().to_string(),
+        }
+    }
+
+    /// Attaches the line of `key = ` (first occurrence) in `text` if none is known.
+    pub fn with_line_of_key(mut self, text: &str, key: &str) -> Self {
+        if self.line.is_none() {
+            self.line = find_key_line(text, key);
+        }
+        self
+    }
+}
+
+/// The 1-based line of the first `key =` or `[key` in a TOML text.
+pub fn find_key_line(text: &str, key: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| {
+            let t = l.trim_start();
+            (t.starts_with(key) && t[key.len()..].trim_start().starts_with('='))
+                || t.starts_with(&format!("[{key}"))
+                || t.starts_with(&format!("[[{key}"))
+        })
+        .map(|i| i + 1)
+}
+
+/// Reads a file to a string, with a clear error.
+pub fn read(path: &Path) -> Result<String, FileError> {
+    std::fs::read_to_string(path).map_err(|e| FileError::file(path, format!("cannot read: {e}")))
+}
+
+/// A length unit of an input file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+pub enum LengthUnit {
+    /// Millimetres.
+    #[serde(rename = "mm")]
+    Millimetre,
+    /// Metres.
+    #[serde(rename = "m")]
+    Metre,
+}
+
+impl LengthUnit {
+    /// Metres per unit.
+    pub fn metres(self) -> f64 {
+        match self {
+            LengthUnit::Millimetre => 1e-3,
+            LengthUnit::Metre => 1.0,
+        }
+    }
+
+    /// The factor that converts a length in `self` to `target`.
+    pub fn to(self, target: LengthUnit) -> f64 {
+        if self == target {
+            1.0
+        } else {
+            self.metres() / target.metres()
+        }
+    }
+
+    /// "mm" or "m".
+    pub fn symbol(self) -> &'static str {
+        match self {
+            LengthUnit::Millimetre => "mm",
+            LengthUnit::Metre => "m",
+        }
+    }
+}
+
+/// An angle unit of an input file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+pub enum AngleUnit {
+    /// Degrees.
+    #[serde(rename = "deg")]
+    Degree,
+    /// Radians.
+    #[serde(rename = "rad")]
+    Radian,
+}
+
+impl AngleUnit {
+    /// Radians per unit.
+    pub fn radians(self) -> f64 {
+        match self {
+            AngleUnit::Degree => std::f64::consts::PI / 180.0,
+            AngleUnit::Radian => 1.0,
+        }
+    }
+}
+
+/// The `[units]` table of a file.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Units {
+    /// Unit of every length in the file.
+    pub length: LengthUnit,
+    /// Unit of every angle in the file.
+    pub angle: AngleUnit,
+}

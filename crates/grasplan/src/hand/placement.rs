@@ -1,0 +1,492 @@
+//! Palm placements: the set of hand poses relative to the object that Algorithm 1 searches
+//! (Step 1 and Step 5), given as surface patches with a parameter grid and the roll θ.
+//!
+//! For a palm contact point r_p on the object with inward unit normal n_p and tangents
+//! (o_p, t_p) (a right-handed frame, o_p × t_p = n_p), the hand pose is (Section 5)
+//!
+//! ```text
+//! R_OH = [o_p  t_p  n_p] R(θ),      p_OH = r_p − R_OH · palm_point
+//! ```
+//!
+//! With the palm point [0, 0, h] this is the paper's p_OH = r_p − h n_p. `object_from_hand`
+//! is the isometry (R_OH, p_OH).
+
+use crate::geometry::{Isometry3, Point3, UnitVector3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
+use thiserror::Error;
+
+/// Why a placement set could not be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PlacementError {
+    /// A grid that yields no value.
+    #[error("{patch}: grid `{grid}` is empty ({reason})")]
+    EmptyGrid {
+        /// Which patch.
+        patch: String,
+        /// Which parameter grid.
+        grid: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// A grid with a non-finite or non-positive step, or non-finite bounds, or too many values.
+    #[error("{patch}: grid `{grid}`: {reason}")]
+    BadGrid {
+        /// Which patch.
+        patch: String,
+        /// Which parameter grid.
+        grid: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// Bad patch geometry (a radius ≤ 0, axes that are not orthonormal, non-finite values).
+    #[error("{patch}: {reason}")]
+    BadPatch {
+        /// Which patch.
+        patch: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// The largest number of values one grid may produce.
+pub const MAX_GRID_VALUES: usize = 1_000_000;
+
+/// A one-dimensional parameter grid: `start + k·step` for k = 0, 1, ... while the value is
+/// below `stop` (or equal to it, within 1e-9 of a step, when `include_stop`); or explicit values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Grid {
+    /// An arithmetic grid.
+    Range {
+        /// First value.
+        start: f64,
+        /// Bound.
+        stop: f64,
+        /// Step, > 0.
+        step: f64,
+        /// Whether `stop` itself is a grid value (closed range, e.g. φ ∈ [0, π/2]) or not
+        /// (half-open, e.g. ψ ∈ [0, 2π)).
+        include_stop: bool,
+    },
+    /// Explicit values, in order.
+    Values(Vec<f64>),
+}
+
+impl Grid {
+    /// The grid's values, computed as `start + k·step` (no accumulated rounding).
+    pub fn values(&self, patch: &str, grid: &'static str) -> Result<Vec<f64>, PlacementError> {
+        match self {
+            Grid::Values(v) => {
+                if v.is_empty() {
+                    return Err(PlacementError::EmptyGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: "no values given".into(),
+                    });
+                }
+                if v.iter().any(|x| !x.is_finite()) {
+                    return Err(PlacementError::BadGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: "non-finite value".into(),
+                    });
+                }
+                Ok(v.clone())
+            }
+            &Grid::Range {
+                start,
+                stop,
+                step,
+                include_stop,
+            } => {
+                if !(start.is_finite() && stop.is_finite()) {
+                    return Err(PlacementError::BadGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: "bounds must be finite".into(),
+                    });
+                }
+                if !(step.is_finite() && step > 0.0) {
+                    return Err(PlacementError::BadGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: format!("step must be finite and positive, got {step}"),
+                    });
+                }
+                let span = (stop - start) / step;
+                let eps = 1e-9;
+                let count = if include_stop {
+                    (span + eps).floor() + 1.0
+                } else {
+                    (span - eps).ceil()
+                };
+                if count < 1.0 {
+                    return Err(PlacementError::EmptyGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: format!(
+                            "start {start}, stop {stop}, step {step} give no value{}",
+                            if include_stop { "" } else { " below stop" }
+                        ),
+                    });
+                }
+                if count > MAX_GRID_VALUES as f64 {
+                    return Err(PlacementError::BadGrid {
+                        patch: patch.into(),
+                        grid,
+                        reason: format!("{count} values exceed the limit of {MAX_GRID_VALUES}"),
+                    });
+                }
+                Ok((0..count as usize)
+                    .map(|k| start + k as f64 * step)
+                    .collect())
+            }
+        }
+    }
+}
+
+/// A surface patch of palm contact points, with its parameterisation.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Patch {
+    /// A sphere patch (Example 1): r_p = c + R z(φ, ψ), z = [cos φ cos ψ, cos φ sin ψ, sin φ],
+    /// n_p = −z, o_p = ∂z/∂φ = [−sin φ cos ψ, −sin φ sin ψ, cos φ], t_p = [−sin ψ, cos ψ, 0].
+    Sphere {
+        /// Centre of the sphere (object frame).
+        center: Point3,
+        /// Radius [length], > 0.
+        radius: f64,
+        /// Latitude grid φ [rad].
+        phi: Grid,
+        /// Longitude grid ψ [rad].
+        psi: Grid,
+    },
+    /// A planar disc patch (Example 2): r_p = c + φ (cos ψ u + sin ψ v), with a fixed palm
+    /// frame (o_p, t_p, n_p).
+    Disc {
+        /// Centre of the disc (object frame).
+        center: Point3,
+        /// In-plane unit axis for ψ = 0.
+        u: Vector3,
+        /// In-plane unit axis for ψ = π/2.
+        v: Vector3,
+        /// Palm tangent o_p.
+        o: Vector3,
+        /// Palm tangent t_p.
+        t: Vector3,
+        /// Inward normal n_p (into the object); (o, t, n) right-handed orthonormal.
+        n: Vector3,
+        /// Radius grid φ [length].
+        phi: Grid,
+        /// Angle grid ψ [rad].
+        psi: Grid,
+    },
+}
+
+/// A named set of placements: a patch and the roll grid θ [rad].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacementSet {
+    /// A name for reports and errors.
+    pub name: String,
+    /// The patch.
+    pub patch: Patch,
+    /// Roll about n_p [rad].
+    pub theta: Grid,
+}
+
+/// One palm placement: the palm contact and the hand pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    /// Index of the placement set it comes from.
+    pub set: usize,
+    /// The parameters by name, e.g. `[("phi", 0.0), ("psi", π), ("theta", 0.0)]`.
+    pub params: [(&'static str, f64); 3],
+    /// Palm contact point r_p (object frame).
+    pub palm_point: Point3,
+    /// Inward unit normal n_p at r_p.
+    pub palm_normal: UnitVector3,
+    /// Palm tangents (o_p, t_p) as printed by the paper (the palm's cone basis).
+    pub palm_tangents: (Vector3, Vector3),
+    /// `object_from_hand` = (R_OH, p_OH).
+    pub object_from_hand: Isometry3,
+}
+
+/// Frame at a patch point: (r_p, o_p, t_p, n_p).
+fn patch_frame(patch: &Patch, phi: f64, psi: f64) -> (Point3, Vector3, Vector3, Vector3) {
+    match patch {
+        Patch::Sphere { center, radius, .. } => {
+            let (sf, cf) = phi.sin_cos();
+            let (ss, cs) = psi.sin_cos();
+            let z = Vector3::new(cf * cs, cf * ss, sf);
+            let o = Vector3::new(-sf * cs, -sf * ss, cf);
+            let t = Vector3::new(-ss, cs, 0.0);
+            (center + *radius * z, o, t, -z)
+        }
+        Patch::Disc {
+            center,
+            u,
+            v,
+            o,
+            t,
+            n,
+            ..
+        } => {
+            let (ss, cs) = psi.sin_cos();
+            (center + phi * (cs * u + ss * v), *o, *t, *n)
+        }
+    }
+}
+
+fn check_frame(name: &str, vecs: &[(&str, &Vector3)]) -> Result<(), PlacementError> {
+    for (label, v) in vecs {
+        if !v.iter().all(|c| c.is_finite()) || (v.norm() - 1.0).abs() > 1e-9 {
+            return Err(PlacementError::BadPatch {
+                patch: name.into(),
+                reason: format!("`{label}` must be a unit vector"),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl PlacementSet {
+    /// Every placement of this set, in the order φ (outer), ψ, θ (inner).
+    pub fn placements(
+        &self,
+        set_index: usize,
+        palm_point: &Point3,
+    ) -> Result<Vec<Placement>, PlacementError> {
+        let name = self.name.as_str();
+        let (phi, psi, names) = match &self.patch {
+            Patch::Sphere {
+                center,
+                radius,
+                phi,
+                psi,
+            } => {
+                if !(radius.is_finite() && *radius > 0.0) || !center.iter().all(|c| c.is_finite()) {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: format!("sphere radius must be finite and positive, got {radius}"),
+                    });
+                }
+                (phi, psi, ["phi", "psi", "theta"])
+            }
+            Patch::Disc {
+                center,
+                u,
+                v,
+                o,
+                t,
+                n,
+                phi,
+                psi,
+            } => {
+                if !center.iter().all(|c| c.is_finite()) {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "centre must be finite".into(),
+                    });
+                }
+                check_frame(name, &[("u", u), ("v", v), ("o", o), ("t", t), ("n", n)])?;
+                if u.dot(v).abs() > 1e-9 || u.dot(n).abs() > 1e-9 || v.dot(n).abs() > 1e-9 {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "u and v must be orthogonal to each other and to n".into(),
+                    });
+                }
+                if o.dot(t).abs() > 1e-9 || (o.cross(t) - n).norm() > 1e-9 {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "(o, t, n) must be a right-handed orthonormal frame".into(),
+                    });
+                }
+                (phi, psi, ["phi", "psi", "theta"])
+            }
+        };
+        let phi = phi.values(name, "phi")?;
+        let psi = psi.values(name, "psi")?;
+        let theta = self.theta.values(name, "theta")?;
+        let total = phi.len() * psi.len() * theta.len();
+        if total > MAX_GRID_VALUES {
+            return Err(PlacementError::BadGrid {
+                patch: name.into(),
+                grid: "phi × psi × theta",
+                reason: format!("{total} placements exceed the limit of {MAX_GRID_VALUES}"),
+            });
+        }
+        let mut out = Vec::with_capacity(total);
+        for &f in &phi {
+            for &p in &psi {
+                let (r_p, o, t, n) = patch_frame(&self.patch, f, p);
+                let frame = Matrix3::from_columns(&[o, t, n]);
+                for &th in &theta {
+                    let roll = Rotation3::from_axis_angle(&Vector3::z_axis(), th);
+                    let r_oh = Rotation3::from_matrix_unchecked(frame) * roll;
+                    let rot = UnitQuaternion::from_rotation_matrix(&r_oh);
+                    let p_oh = r_p - (rot * palm_point.coords);
+                    out.push(Placement {
+                        set: set_index,
+                        params: [(names[0], f), (names[1], p), (names[2], th)],
+                        palm_point: r_p,
+                        palm_normal: UnitVector3::new_normalize(n),
+                        palm_tangents: (o, t),
+                        object_from_hand: Isometry3::from_parts(Translation3::from(p_oh), rot),
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// For every placement, the index of the first earlier placement with the same hand pose
+/// (position within `position_tolerance`, rotation matrix entries within 1e-9), or `None`.
+/// Such placements arise at the pole of a sphere patch and at the centre of a disc.
+pub fn identical_poses(placements: &[Placement], position_tolerance: f64) -> Vec<Option<usize>> {
+    use std::collections::HashMap;
+    let key = |pl: &Placement| -> [i64; 12] {
+        let m = pl.object_from_hand.rotation.to_rotation_matrix();
+        let p = pl.object_from_hand.translation.vector;
+        let mut k = [0i64; 12];
+        for (i, c) in p.iter().enumerate() {
+            k[i] = (c / position_tolerance).round() as i64;
+        }
+        for (i, c) in m.matrix().iter().enumerate() {
+            k[3 + i] = (c / 1e-9).round() as i64;
+        }
+        k
+    };
+    let mut first: HashMap<[i64; 12], usize> = HashMap::with_capacity(placements.len());
+    placements
+        .iter()
+        .enumerate()
+        .map(|(i, pl)| {
+            let k = key(pl);
+            match first.get(&k) {
+                Some(&j) => Some(j),
+                None => {
+                    first.insert(k, i);
+                    None
+                }
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn bulb_set() -> PlacementSet {
+        PlacementSet {
+            name: "sphere".into(),
+            patch: Patch::Sphere {
+                center: Point3::origin(),
+                radius: 20.0,
+                phi: Grid::Range {
+                    start: 0.0,
+                    stop: PI / 2.0,
+                    step: PI / 8.0,
+                    include_stop: true,
+                },
+                psi: Grid::Range {
+                    start: 0.0,
+                    stop: 2.0 * PI,
+                    step: PI / 4.0,
+                    include_stop: false,
+                },
+            },
+            theta: Grid::Range {
+                start: 0.0,
+                stop: 2.0 * PI / 3.0,
+                step: PI / 12.0,
+                include_stop: false,
+            },
+        }
+    }
+
+    #[test]
+    fn bulb_grid_has_5_by_8_by_8_placements() {
+        let pls = bulb_set()
+            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .unwrap();
+        assert_eq!(pls.len(), 320);
+    }
+
+    #[test]
+    fn sphere_patch_frame_is_right_handed_and_matches_example_1() {
+        let pls = bulb_set()
+            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .unwrap();
+        for pl in &pls {
+            let (o, t) = pl.palm_tangents;
+            assert!((o.cross(&t) - pl.palm_normal.into_inner()).norm() < 1e-12);
+            // p_OH = r_p − h n_p
+            let expect = pl.palm_point - 30.0 * pl.palm_normal.into_inner();
+            assert!((pl.object_from_hand.translation.vector - expect.coords).norm() < 1e-12);
+            // R_OH e_z = n_p
+            let ez = pl.object_from_hand.rotation * Vector3::z();
+            assert!((ez - pl.palm_normal.into_inner()).norm() < 1e-12);
+        }
+        // φ = 0, ψ = π: r_p = [−20, 0, 0], n_p = [1, 0, 0].
+        let pl = pls
+            .iter()
+            .find(|p| {
+                p.params[0].1 == 0.0 && (p.params[1].1 - PI).abs() < 1e-12 && p.params[2].1 == 0.0
+            })
+            .unwrap();
+        assert!((pl.palm_point - Point3::new(-20.0, 0.0, 0.0)).norm() < 1e-12);
+        assert!((pl.palm_normal.into_inner() - Vector3::x()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn pole_placements_collapse_to_distinct_roll_angles() {
+        let pls = bulb_set()
+            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .unwrap();
+        let dup = identical_poses(&pls, 1e-9);
+        // At φ = π/2 the pose depends on ψ − θ only: 64 placements, 24 distinct poses
+        // (ψ − θ = (3a − b)π/12 covers every residue mod 24). Elsewhere all poses differ.
+        let pole: Vec<_> = (0..pls.len())
+            .filter(|&i| (pls[i].params[0].1 - PI / 2.0).abs() < 1e-12)
+            .collect();
+        assert_eq!(pole.len(), 64);
+        assert_eq!(pole.iter().filter(|&&i| dup[i].is_none()).count(), 24);
+        assert_eq!(dup.iter().filter(|d| d.is_some()).count(), 64 - 24);
+    }
+
+    #[test]
+    fn empty_and_bad_grids_are_errors() {
+        let g = Grid::Range {
+            start: 1.0,
+            stop: 1.0,
+            step: 0.1,
+            include_stop: false,
+        };
+        assert!(matches!(
+            g.values("p", "psi"),
+            Err(PlacementError::EmptyGrid { .. })
+        ));
+        let g = Grid::Range {
+            start: 0.0,
+            stop: 1.0,
+            step: 0.0,
+            include_stop: true,
+        };
+        assert!(matches!(
+            g.values("p", "psi"),
+            Err(PlacementError::BadGrid { .. })
+        ));
+        assert!(matches!(
+            Grid::Values(vec![]).values("p", "phi"),
+            Err(PlacementError::EmptyGrid { .. })
+        ));
+        let g = Grid::Range {
+            start: 0.0,
+            stop: 8.0,
+            step: 2.0,
+            include_stop: true,
+        };
+        assert_eq!(g.values("p", "phi").unwrap(), vec![0.0, 2.0, 4.0, 6.0, 8.0]);
+    }
+}
