@@ -262,7 +262,7 @@ impl PlacementSet {
                 phi,
                 psi,
             } => {
-                if !(radius.is_finite() && *radius > 0.0) || !center.iter().all(|c| c.is_finite()) {
+                if !(radius.is_finite() && *radius > 0.0 && center.iter().all(|c| c.is_finite())) {
                     return Err(PlacementError::BadPatch {
                         patch: name.into(),
                         reason: format!("sphere radius must be finite and positive, got {radius}"),
