@@ -19,13 +19,28 @@
 //! planner S1 is a fingertip and S2 the object, so −ẑ is the object's inward normal at the
 //! contact.
 
-pub mod error;
-pub mod support;
 pub mod contact;
+pub mod error;
+pub mod minkowski;
+pub mod object;
+pub mod paper_objects;
+pub mod query;
+pub mod rounded;
+pub mod shapes;
+pub mod support;
+pub mod transformed;
 
 pub use contact::{Contact, PointProjection};
 pub use error::GeometryError;
+pub use minkowski::MinkowskiSum;
+pub use object::{Object, ObjectContact, Part};
+pub use rounded::Rounded;
+pub use shapes::{
+    Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,
+    PolytopeFace,
+};
 pub use support::{ConvexShape, SupportMap};
+pub use transformed::Transformed;
 
 /// Points, vectors and rigid transforms used throughout the crate (one scalar type: `f64`).
 pub type Point3 = nalgebra::Point3<f64>;

@@ -42,6 +42,12 @@ pub trait ConvexShape: SupportMap + Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// `Some(radius)` if the shape is a ball centred at its local origin, so that dispatchers
+    /// can take the ball–ball closed form. `None` by default.
+    fn as_ball(&self) -> Option<f64> {
+        None
+    }
+
     /// A short name for reports and errors, e.g. "ball" or "frustum".
     fn kind(&self) -> &'static str;
 

@@ -1,0 +1,160 @@
+//! Objects: finite unions of (optionally rounded) convex parts, eq. (7) and (11).
+
+use std::sync::Arc;
+
+use super::query::ball::{ball_vs_support_map, contact_from_projection};
+use super::shapes::check_non_negative;
+use super::transformed::check_pose;
+use super::{Contact, ConvexShape, GeometryError, Isometry3, Point3, PointProjection, Vector3};
+
+/// One convex part of an object: `shape` placed at `pose` in the object frame and rounded by
+/// `rounding` (the spherical extension S^r of eq. 9).
+#[derive(Debug, Clone)]
+pub struct Part {
+    /// A name for reports, e.g. "sphere" or "cone".
+    pub name: String,
+    /// The convex core, in its own frame.
+    pub shape: Arc<dyn ConvexShape>,
+    /// `object_from_part`: the part's frame in the object frame.
+    pub pose: Isometry3,
+    /// The spherical extension radius r ≥ 0 (caller's length unit) added around the core.
+    pub rounding: f64,
+}
+
+impl Part {
+    /// A part; errors if the pose is not finite or the rounding is negative or not finite.
+    pub fn new(
+        name: impl Into<String>,
+        shape: Arc<dyn ConvexShape>,
+        pose: Isometry3,
+        rounding: f64,
+    ) -> Result<Self, GeometryError> {
+        check_pose("part", &pose)?;
+        check_non_negative("part", "rounding", rounding)?;
+        Ok(Self {
+            name: name.into(),
+            shape,
+            pose,
+            rounding,
+        })
+    }
+
+    /// The support function of the rounded part in the object frame:
+    /// p(z) = p_core(Rᵀz) + zᵀt + r‖z‖.
+    #[inline]
+    pub fn support_function(&self, dir: &Vector3) -> f64 {
+        self.shape.support_function(&self.pose, dir) + self.rounding * dir.norm()
+    }
+
+    /// The exact signed distance of a point (object frame) to the rounded part, if the core
+    /// has an exact point distance.
+    #[inline]
+    pub fn point_signed_distance(&self, point: &Point3) -> Option<PointProjection> {
+        let local = self.pose.inverse_transform_point(point);
+        let p = self.shape.local_point_signed_distance(&local)?;
+        let normal = self.pose.rotation * p.normal;
+        Some(PointProjection {
+            dist: p.dist - self.rounding,
+            point: self.pose * p.point + normal.into_inner() * self.rounding,
+            normal,
+        })
+    }
+}
+
+/// The signed distance of a ball to an object, with the part that attains it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectContact {
+    /// Index into [`Object::parts`] of the nearest (or most penetrated) part.
+    pub part: usize,
+    /// ρ(ball, part) with S1 = the ball and S2 = the part, in the object frame: `point2` on the
+    /// rounded part's surface, `point1 = center − radius·normal` on the ball, `normal` the
+    /// part's outward normal at `point2`.
+    pub contact: Contact,
+}
+
+/// A union of convex parts (eq. 11), in its own frame (the object frame).
+#[derive(Debug, Clone)]
+pub struct Object {
+    parts: Vec<Part>,
+}
+
+impl Object {
+    /// An object from its parts; errors with [`GeometryError::EmptyObject`] if there are none.
+    pub fn new(parts: Vec<Part>) -> Result<Self, GeometryError> {
+        if parts.is_empty() {
+            return Err(GeometryError::EmptyObject);
+        }
+        Ok(Self { parts })
+    }
+
+    /// The parts.
+    pub fn parts(&self) -> &[Part] {
+        &self.parts
+    }
+
+    /// The support function of the union in the object frame: the max over the parts
+    /// (Theorem 4, part 3), each with its rounding r‖z‖ added (eq. 9).
+    pub fn support_function(&self, dir: &Vector3) -> f64 {
+        self.parts
+            .iter()
+            .map(|p| p.support_function(dir))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The radius of a ball centred at the object origin that contains the object.
+    pub fn bounding_radius(&self) -> f64 {
+        self.parts
+            .iter()
+            .map(|p| p.pose.translation.vector.norm() + p.shape.bounding_radius() + p.rounding)
+            .fold(0.0, f64::max)
+    }
+
+    /// ρ(ball, O) by eq. (12) with S1 = the ball, S2 = the object: min over parts of
+    /// (exact signed distance of the centre to the part's core) − part.rounding − radius.
+    ///
+    /// `center` is in the object frame, `radius` ≥ 0 in the object's length unit. Parts whose
+    /// core has no exact point distance are answered by
+    /// [`ball_vs_support_map`](super::query::ball::ball_vs_support_map). Ties go to the
+    /// lower part index. No allocation.
+    pub fn ball_contact(&self, center: &Point3, radius: f64) -> ObjectContact {
+        let mut best = ObjectContact {
+            part: 0,
+            contact: self.part_ball_contact(0, center, radius),
+        };
+        for i in 1..self.parts.len() {
+            let c = self.part_ball_contact(i, center, radius);
+            if c.dist < best.contact.dist {
+                best = ObjectContact {
+                    part: i,
+                    contact: c,
+                };
+            }
+        }
+        best
+    }
+
+    /// ρ(ball, part `index`), see [`Self::ball_contact`]. Panics if `index` is out of range.
+    #[inline]
+    pub fn part_ball_contact(&self, index: usize, center: &Point3, radius: f64) -> Contact {
+        let part = &self.parts[index];
+        let local = part.pose.inverse_transform_point(center);
+        let proj = match part.shape.local_point_signed_distance(&local) {
+            Some(p) => p,
+            None => {
+                // The general path, expressed as the projection of the centre on the core.
+                let c = ball_vs_support_map(&*part.shape, &Isometry3::identity(), &local, 0.0);
+                PointProjection {
+                    dist: c.dist,
+                    point: c.point2,
+                    normal: c.normal,
+                }
+            }
+        };
+        let world = PointProjection {
+            dist: proj.dist,
+            point: part.pose * proj.point,
+            normal: part.pose.rotation * proj.normal,
+        };
+        contact_from_projection(&world, center, radius, part.rounding)
+    }
+}
