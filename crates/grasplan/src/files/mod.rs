@@ -3,6 +3,8 @@
 //! once, at load time, with every length and angle converted to the caller's units.
 
 pub mod hand;
+pub mod object;
+pub mod placement;
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -1,0 +1,592 @@
+//! Algorithm 1: every grasp the hand can actually reach.
+//!
+//! For each palm placement (a hand pose relative to the object), every finger is closed
+//! through its whole closing range and **all** roots of ρ(F_i(s), O) = 0 are found
+//! (Proposition 3), each root is kept only if the fingertip touches with its open hemisphere
+//! (ẑ_iᵀ R_OH d_iH < 0, Section 5, condition 2), and every combination of one root per finger
+//! that satisfies the coupling (eq. 3, with a tolerance) is a feasible grasp (Proposition 4).
+//!
+//! # Finding all roots
+//!
+//! ρ is 1-Lipschitz in the position of every fingertip point, and every such point moves with
+//! speed at most [`Finger::speed_bound`] = Λ per unit of the closing variable s, so
+//! |ρ(s) − ρ(s')| ≤ Λ |s − s'|. An interval [a, b] with ρ(a), ρ(b) of one sign and
+//! |ρ(a)| + |ρ(b)| > Λ (b − a) therefore holds no root; other intervals are bisected. This
+//! certifies that no simple root is missed; a sign change is then refined by Brent's method
+//! to [`FeasibleSettings::root_tolerance`]. Intervals narrower than
+//! [`FeasibleSettings::min_bracket_width`] on which |ρ| stays below
+//! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
+//! roots too.
+
+use crate::geometry::object::Object;
+use crate::geometry::{Point3, UnitVector3, Vector3};
+use crate::hand::placement::{identical_poses, Placement};
+use crate::hand::{Coupling, Finger, Fingertip, HandModel};
+use rayon::prelude::*;
+use thiserror::Error;
+
+/// Settings of Algorithm 1. Lengths in the scene's unit, angles in radians.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeasibleSettings {
+    /// The coupling condition g(β) = 0 holds when max_{i,j} |s_i − s_j| ≤ this [rad for the
+    /// paper's hand]. The paper states none; the feasible count depends strongly on it.
+    pub coupling_tolerance: f64,
+    /// Brent's method stops when the bracket is narrower than this [rad]. Default 1e-12.
+    pub root_tolerance: f64,
+    /// Bisection of a root-free-unproven interval stops at this width [rad]. Default 1e-9.
+    pub min_bracket_width: f64,
+    /// A grazing contact: |ρ| below this on an interval of `min_bracket_width`, relative to
+    /// the fingertip's bounding radius. Default 1e-9.
+    pub touch_tolerance: f64,
+    /// A palm point farther than this from the object surface, relative to the object's
+    /// bounding radius, is an error (the patch does not lie on the object). Default 1e-6.
+    pub palm_on_surface_tolerance: f64,
+    /// Number of equal initial subintervals of each finger's closing range. Default 16.
+    pub initial_intervals: usize,
+}
+
+impl Default for FeasibleSettings {
+    fn default() -> Self {
+        FeasibleSettings {
+            coupling_tolerance: 1e-6,
+            root_tolerance: 1e-12,
+            min_bracket_width: 1e-9,
+            touch_tolerance: 1e-9,
+            palm_on_surface_tolerance: 1e-6,
+            initial_intervals: 16,
+        }
+    }
+}
+
+impl FeasibleSettings {
+    /// Checks that every setting is finite and positive.
+    pub fn validate(&self) -> Result<(), FeasibleError> {
+        for (name, v) in [
+            ("coupling_tolerance", self.coupling_tolerance),
+            ("root_tolerance", self.root_tolerance),
+            ("min_bracket_width", self.min_bracket_width),
+            ("touch_tolerance", self.touch_tolerance),
+            ("palm_on_surface_tolerance", self.palm_on_surface_tolerance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(FeasibleError::BadSetting {
+                    name,
+                    reason: format!("must be finite and non-negative, got {v}"),
+                });
+            }
+        }
+        if self.initial_intervals == 0 {
+            return Err(FeasibleError::BadSetting {
+                name: "initial_intervals",
+                reason: "must be at least 1".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Why the search could not run. "No feasible grasp" is not an error: it is an empty result.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FeasibleError {
+    /// A setting out of range.
+    #[error("setting `{name}` {reason}")]
+    BadSetting {
+        /// The setting.
+        name: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// No placement to search.
+    #[error("no placements to search")]
+    NoPlacements,
+    /// A palm contact point that is not on the object's surface.
+    #[error(
+        "placement set `{set}` at {params}: the palm point {point:?} is {distance:.6} away from \
+         the object surface; the patch does not lie on the object"
+    )]
+    PalmOffObject {
+        /// The placement set's name.
+        set: String,
+        /// The placement's parameters, formatted.
+        params: String,
+        /// The palm point.
+        point: [f64; 3],
+        /// Its signed distance to the object.
+        distance: f64,
+    },
+    /// A finger that touches the object at no placement at all.
+    #[error(
+        "finger `{finger}` never reaches the object at any placement (closest approach \
+         {closest:.6}); check the hand's link lengths, joint limits and units"
+    )]
+    FingerNeverReaches {
+        /// The finger's name.
+        finger: String,
+        /// The smallest ρ seen over the search.
+        closest: f64,
+    },
+    /// A fingertip kind the search cannot query yet.
+    #[error("finger `{finger}`: {reason}")]
+    UnsupportedFingertip {
+        /// The finger's name.
+        finger: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// One fingertip contact of a feasible grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingerContact {
+    /// Index of the finger in the hand.
+    pub finger: usize,
+    /// The finger's closing variable at contact [rad for the paper's hand].
+    pub s: f64,
+    /// The joint values at contact, base first.
+    pub joints: Vec<f64>,
+    /// The contact point r_i on the object's surface (object frame).
+    pub position: Point3,
+    /// The unit normal at r_i pointing into the object (−ẑ_i).
+    pub inward_normal: UnitVector3,
+    /// Index of the object part the contact lies on.
+    pub part: usize,
+    /// ρ at the root (a measure of the root's accuracy) [length].
+    pub residual: f64,
+}
+
+/// The palm contact r_4 = r_p of a grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PalmContact {
+    /// r_p (object frame).
+    pub position: Point3,
+    /// n_p, into the object.
+    pub inward_normal: UnitVector3,
+    /// The palm's printed tangents (o_p, t_p).
+    pub tangents: (Vector3, Vector3),
+}
+
+/// A feasible grasp (Definition 1): where each finger and the palm touch the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeasibleGrasp {
+    /// Index of the placement in [`SearchResult::placements`].
+    pub placement: usize,
+    /// One contact per finger, in finger order.
+    pub fingers: Vec<FingerContact>,
+    /// The palm contact.
+    pub palm: PalmContact,
+}
+
+/// Counts that explain a search result.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct SearchStats {
+    /// Placements searched.
+    pub placements: usize,
+    /// Placements whose hand pose differs from every earlier one.
+    pub distinct_poses: usize,
+    /// Feasible grasps on all placements (the paper's count keeps duplicates).
+    pub grasps: usize,
+    /// Feasible grasps on distinct poses only (identical placements merged).
+    pub grasps_on_distinct_poses: usize,
+    /// Placements where every finger touched with its open hemisphere (before coupling).
+    pub placements_all_fingers_touch: usize,
+    /// Evaluations of ρ over the whole search.
+    pub distance_evaluations: u64,
+}
+
+/// The result of Algorithm 1.
+#[derive(Debug, Clone)]
+pub struct SearchResult {
+    /// Every placement searched, in order.
+    pub placements: Vec<Placement>,
+    /// For every placement, the first earlier placement with the same hand pose.
+    pub duplicate_of: Vec<Option<usize>>,
+    /// The feasible grasps, ordered by placement, then by the roots' order per finger.
+    pub grasps: Vec<FeasibleGrasp>,
+    /// Counts.
+    pub stats: SearchStats,
+}
+
+/// A root of ρ along one finger's closing range that passed the hemisphere test.
+#[derive(Debug, Clone)]
+struct Root {
+    s: f64,
+    contact: FingerContact,
+}
+
+struct FingerOutcome {
+    roots: Vec<Root>,
+    min_rho: f64,
+    evaluations: u64,
+}
+
+/// ρ(F_i(s), O) for a ball fingertip: the object contact of the ball at closing value s.
+fn ball_rho(
+    object: &Object,
+    finger: &Finger,
+    placement: &Placement,
+    center: &Point3,
+    radius: f64,
+    s: f64,
+) -> crate::geometry::object::ObjectContact {
+    let world_center = placement.object_from_hand * (finger.link_pose(s) * center);
+    object.ball_contact(&world_center, radius)
+}
+
+fn brent(
+    f: &mut impl FnMut(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    mut fa: f64,
+    mut fb: f64,
+    tol: f64,
+) -> f64 {
+    // Brent's method (Brent 1973, "zero"), bracket [a, b] with fa·fb < 0.
+    let mut c = a;
+    let mut fc = fa;
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..200 {
+        if fb.signum() == fc.signum() {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+        let xm = 0.5 * (c - b);
+        if xm.abs() <= tol1 || fb == 0.0 {
+            return b;
+        }
+        if e.abs() >= tol1 && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * xm * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            }
+            p = p.abs();
+            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
+        fb = f(b);
+    }
+    b
+}
+
+/// All roots of ρ along one finger's closing range, filtered by the hemisphere condition.
+fn finger_roots(
+    object: &Object,
+    finger: &Finger,
+    finger_index: usize,
+    placement: &Placement,
+    settings: &FeasibleSettings,
+) -> Result<FingerOutcome, FeasibleError> {
+    let (center, radius) = match finger.tip() {
+        Fingertip::Ball { center, radius } => (*center, *radius),
+        Fingertip::Shape { .. } => {
+            return Err(FeasibleError::UnsupportedFingertip {
+                finger: finger.name().to_string(),
+                reason: "only ball fingertips are searched so far".into(),
+            })
+        }
+    };
+    let mut evaluations = 0u64;
+    let mut min_rho = f64::INFINITY;
+    let mut rho = |s: f64| {
+        evaluations += 1;
+        let d = ball_rho(object, finger, placement, &center, radius, s)
+            .contact
+            .dist;
+        if d < min_rho {
+            min_rho = d;
+        }
+        d
+    };
+    let lipschitz = finger.speed_bound();
+    let (lo, hi) = finger.s_range();
+    let touch = settings.touch_tolerance * finger.tip().bounding_radius();
+    let mut roots_s: Vec<f64> = Vec::new();
+
+    if hi - lo <= settings.min_bracket_width {
+        let f = rho(lo);
+        if f.abs() <= touch {
+            roots_s.push(lo);
+        }
+    } else {
+        let n = settings.initial_intervals;
+        let grid: Vec<f64> = (0..=n)
+            .map(|k| {
+                if k == n {
+                    hi
+                } else {
+                    lo + (hi - lo) * k as f64 / n as f64
+                }
+            })
+            .collect();
+        let values: Vec<f64> = grid.iter().map(|&s| rho(s)).collect();
+        // Depth-first over intervals, left to right, so roots come out sorted.
+        let mut stack: Vec<(f64, f64, f64, f64)> = (0..n)
+            .rev()
+            .map(|k| (grid[k], grid[k + 1], values[k], values[k + 1]))
+            .collect();
+        if values[0] == 0.0 {
+            roots_s.push(lo);
+        }
+        while let Some((a, b, fa, fb)) = stack.pop() {
+            if fb == 0.0 {
+                roots_s.push(b);
+                continue;
+            }
+            if fa == 0.0 {
+                continue; // recorded as the right end of the previous interval
+            }
+            if (fa < 0.0) != (fb < 0.0) {
+                let r = brent(&mut rho, a, b, fa, fb, settings.root_tolerance);
+                roots_s.push(r);
+                continue;
+            }
+            if fa.abs() + fb.abs() > lipschitz * (b - a) {
+                continue; // certified root-free
+            }
+            if b - a <= settings.min_bracket_width {
+                if fa.abs().max(fb.abs()) <= touch {
+                    roots_s.push(0.5 * (a + b)); // grazing contact
+                }
+                continue;
+            }
+            let m = 0.5 * (a + b);
+            let fm = rho(m);
+            stack.push((m, b, fm, fb));
+            stack.push((a, m, fa, fm));
+        }
+    }
+    // Merge grazing roots found in adjacent tiny intervals.
+    roots_s.dedup_by(|b, a| (*b - *a).abs() <= 2.0 * settings.min_bracket_width);
+
+    let mut roots = Vec::with_capacity(roots_s.len());
+    for s in roots_s {
+        let oc = ball_rho(object, finger, placement, &center, radius, s);
+        let z_hat = oc.contact.normal;
+        let d_world = placement.object_from_hand.rotation * finger.tip_direction(s);
+        if z_hat.dot(&d_world) < 0.0 {
+            roots.push(Root {
+                s,
+                contact: FingerContact {
+                    finger: finger_index,
+                    s,
+                    joints: finger.joint_values(s).collect(),
+                    position: oc.contact.point2,
+                    inward_normal: -z_hat,
+                    part: oc.part,
+                    residual: oc.contact.dist,
+                },
+            });
+        }
+    }
+    Ok(FingerOutcome {
+        roots,
+        min_rho,
+        evaluations,
+    })
+}
+
+struct PlacementOutcome {
+    grasps: Vec<FeasibleGrasp>,
+    min_rho: Vec<f64>,
+    touched: Vec<bool>,
+    all_touch: bool,
+    evaluations: u64,
+}
+
+fn search_placement(
+    object: &Object,
+    hand: &HandModel,
+    placement: &Placement,
+    index: usize,
+    settings: &FeasibleSettings,
+) -> Result<PlacementOutcome, FeasibleError> {
+    let mut per_finger = Vec::with_capacity(hand.fingers().len());
+    let mut min_rho = Vec::with_capacity(hand.fingers().len());
+    let mut touched = Vec::with_capacity(hand.fingers().len());
+    let mut evaluations = 0;
+    for (i, finger) in hand.fingers().iter().enumerate() {
+        let out = finger_roots(object, finger, i, placement, settings)?;
+        evaluations += out.evaluations;
+        min_rho.push(out.min_rho);
+        touched.push(!out.roots.is_empty());
+        per_finger.push(out.roots);
+    }
+    let all_touch = per_finger.iter().all(|r| !r.is_empty());
+    let mut grasps = Vec::new();
+    if all_touch {
+        // Every combination of one root per finger, lexicographic in root order.
+        let mut idx = vec![0usize; per_finger.len()];
+        loop {
+            let ss: Vec<f64> = idx.iter().zip(&per_finger).map(|(&k, r)| r[k].s).collect();
+            let ok = match hand.coupling() {
+                Coupling::Independent => true,
+                Coupling::SharedActuator => {
+                    let max = ss.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                    let min = ss.iter().cloned().fold(f64::INFINITY, f64::min);
+                    max - min <= settings.coupling_tolerance
+                }
+            };
+            if ok {
+                grasps.push(FeasibleGrasp {
+                    placement: index,
+                    fingers: idx
+                        .iter()
+                        .zip(&per_finger)
+                        .map(|(&k, r)| r[k].contact.clone())
+                        .collect(),
+                    palm: PalmContact {
+                        position: placement.palm_point,
+                        inward_normal: placement.palm_normal,
+                        tangents: placement.palm_tangents,
+                    },
+                });
+            }
+            // next combination
+            let mut f = idx.len();
+            loop {
+                if f == 0 {
+                    break;
+                }
+                f -= 1;
+                idx[f] += 1;
+                if idx[f] < per_finger[f].len() {
+                    break;
+                }
+                idx[f] = 0;
+                if f == 0 {
+                    f = usize::MAX;
+                    break;
+                }
+            }
+            if f == usize::MAX {
+                break;
+            }
+        }
+    }
+    Ok(PlacementOutcome {
+        grasps,
+        min_rho,
+        touched,
+        all_touch,
+        evaluations,
+    })
+}
+
+/// Runs Algorithm 1 over `placements` (in parallel on the current rayon pool; the result is
+/// identical, bit for bit and in order, for any number of threads). `progress` is called
+/// with the number of placements done so far (from any thread).
+pub fn search(
+    object: &Object,
+    hand: &HandModel,
+    placements: Vec<Placement>,
+    set_names: &[String],
+    settings: &FeasibleSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<SearchResult, FeasibleError> {
+    settings.validate()?;
+    if placements.is_empty() {
+        return Err(FeasibleError::NoPlacements);
+    }
+    // The palm must touch the object: r_p on its surface.
+    let scale = object.bounding_radius().max(f64::MIN_POSITIVE);
+    for pl in &placements {
+        let d = object.ball_contact(&pl.palm_point, 0.0).contact.dist;
+        // NaN counts as off the surface.
+        if d.is_nan() || d.abs() > settings.palm_on_surface_tolerance * scale {
+            return Err(FeasibleError::PalmOffObject {
+                set: set_names.get(pl.set).cloned().unwrap_or_default(),
+                params: format_params(pl),
+                point: [pl.palm_point.x, pl.palm_point.y, pl.palm_point.z],
+                distance: d,
+            });
+        }
+    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let outcomes: Vec<PlacementOutcome> = placements
+        .par_iter()
+        .enumerate()
+        .map(|(i, pl)| {
+            let out = search_placement(object, hand, pl, i, settings);
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(n);
+            out
+        })
+        .collect::<Result<_, _>>()?;
+
+    let nf = hand.fingers().len();
+    let mut min_rho = vec![f64::INFINITY; nf];
+    let mut touched = vec![false; nf];
+    let duplicate_of = identical_poses(&placements, 1e-9 * scale);
+    let mut stats = SearchStats {
+        placements: placements.len(),
+        distinct_poses: duplicate_of.iter().filter(|d| d.is_none()).count(),
+        ..Default::default()
+    };
+    let mut grasps = Vec::new();
+    for (i, out) in outcomes.into_iter().enumerate() {
+        for f in 0..nf {
+            min_rho[f] = min_rho[f].min(out.min_rho[f]);
+            touched[f] |= out.touched[f];
+        }
+        stats.distance_evaluations += out.evaluations;
+        stats.placements_all_fingers_touch += usize::from(out.all_touch);
+        if duplicate_of[i].is_none() {
+            stats.grasps_on_distinct_poses += out.grasps.len();
+        }
+        grasps.extend(out.grasps);
+    }
+    stats.grasps = grasps.len();
+    if let Some(f) = (0..nf).find(|&f| !touched[f] && min_rho[f] > 0.0) {
+        return Err(FeasibleError::FingerNeverReaches {
+            finger: hand.fingers()[f].name().to_string(),
+            closest: min_rho[f],
+        });
+    }
+    Ok(SearchResult {
+        placements,
+        duplicate_of,
+        grasps,
+        stats,
+    })
+}
+
+/// `phi = 0, psi = 3.141593, theta = 0` for error messages.
+pub fn format_params(pl: &Placement) -> String {
+    pl.params
+        .iter()
+        .map(|(n, v)| format!("{n} = {v:.6}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,220 @@
+//! Algorithm 1 on the paper's case studies (Section 5): the bulb and the bottle with the
+//! paper's three-finger hand.
+
+use grasplan::feasible::{search, FeasibleGrasp, FeasibleSettings, SearchResult};
+use grasplan::geometry::paper_objects::{bottle, bulb};
+use grasplan::geometry::{Point3, Vector3};
+use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::hand::HandModel;
+use std::f64::consts::PI;
+
+fn theta_grid() -> Grid {
+    Grid::Range {
+        start: 0.0,
+        stop: 2.0 * PI / 3.0,
+        step: PI / 12.0,
+        include_stop: false,
+    }
+}
+
+fn bulb_placements() -> PlacementSet {
+    PlacementSet {
+        name: "sphere S".into(),
+        patch: Patch::Sphere {
+            center: Point3::origin(),
+            radius: 20.0,
+            phi: Grid::Range {
+                start: 0.0,
+                stop: PI / 2.0,
+                step: PI / 8.0,
+                include_stop: true,
+            },
+            psi: Grid::Range {
+                start: 0.0,
+                stop: 2.0 * PI,
+                step: PI / 4.0,
+                include_stop: false,
+            },
+        },
+        theta: theta_grid(),
+    }
+}
+
+fn bottle_placements() -> PlacementSet {
+    PlacementSet {
+        name: "upper face of E".into(),
+        patch: Patch::Disc {
+            center: Point3::new(0.0, 0.0, 10.0),
+            u: Vector3::x(),
+            v: Vector3::y(),
+            o: Vector3::y(),
+            t: Vector3::x(),
+            n: -Vector3::z(),
+            phi: Grid::Range {
+                start: 0.0,
+                stop: 8.0,
+                step: 2.0,
+                include_stop: true,
+            },
+            psi: Grid::Range {
+                start: 0.0,
+                stop: 2.0 * PI,
+                step: PI / 8.0,
+                include_stop: false,
+            },
+        },
+        theta: theta_grid(),
+    }
+}
+
+fn run(object: &grasplan::geometry::object::Object, set: &PlacementSet, tol: f64) -> SearchResult {
+    let hand = HandModel::paper_hand();
+    let placements = set.placements(0, &hand.palm().point).unwrap();
+    let settings = FeasibleSettings {
+        coupling_tolerance: tol,
+        ..Default::default()
+    };
+    search(
+        object,
+        &hand,
+        placements,
+        &[set.name.clone()],
+        &settings,
+        &|_| {},
+    )
+    .unwrap()
+}
+
+fn grasp_at<'a>(
+    result: &'a SearchResult,
+    phi: f64,
+    psi: f64,
+    theta: f64,
+) -> Vec<&'a FeasibleGrasp> {
+    result
+        .grasps
+        .iter()
+        .filter(|g| {
+            let p = &result.placements[g.placement].params;
+            (p[0].1 - phi).abs() < 1e-9
+                && (p[1].1 - psi).abs() < 1e-9
+                && (p[2].1 - theta).abs() < 1e-9
+        })
+        .collect()
+}
+
+#[test]
+fn bulb_search_covers_320_placements() {
+    let result = run(&bulb(), &bulb_placements(), 1e-6);
+    assert_eq!(result.stats.placements, 320);
+    assert_eq!(result.placements.len(), 320);
+}
+
+/// Example 1: Ĝᵃ at φ = 0, ψ = π, θ = 0 has β̂ = 0.0724π for all three fingers and the printed
+/// contacts. Our exact root is β = 0.0723838π (0.0724π to the printed digits); the contacts
+/// agree with the printed ones to 1e-3 mm except r1_z: ours 18.8214, printed 18.820, and the
+/// printed point lies 1.5e-3 mm inside the sphere |r| = 20 it is on (see REPRODUCTION.md).
+#[test]
+fn bulb_example_1_grasp_a_matches_the_printed_contacts() {
+    let result = run(&bulb(), &bulb_placements(), 1e-6);
+    let gs = grasp_at(&result, 0.0, PI, 0.0);
+    assert_eq!(gs.len(), 1, "one grasp at φ = 0, ψ = π, θ = 0");
+    let g = gs[0];
+    for f in &g.fingers {
+        assert!((f.s / PI - 0.0724).abs() < 5e-5, "β = {}π", f.s / PI);
+        assert_eq!(f.part, 0, "on the sphere S");
+    }
+    let printed = [
+        [6.764, 0.0, 18.820],
+        [6.764, -16.299, -9.410],
+        [6.764, 16.299, -9.410],
+    ];
+    for (f, p) in g.fingers.iter().zip(printed) {
+        for k in 0..3 {
+            let tol = if f.finger == 0 && k == 2 {
+                1.5e-3
+            } else {
+                1e-3
+            };
+            assert!(
+                (f.position[k] - p[k]).abs() <= tol,
+                "finger {} coord {k}: {} vs {}",
+                f.finger,
+                f.position[k],
+                p[k]
+            );
+        }
+        // On the sphere and the inward normal points to its centre.
+        assert!((f.position.coords.norm() - 20.0).abs() < 1e-9);
+        assert!((f.inward_normal.into_inner() + f.position.coords / 20.0).norm() < 1e-9);
+    }
+    assert!((Vector3::new(6.764, 0.0, 18.820).norm() - 20.0).abs() > 1.3e-3);
+    assert!((g.palm.position - Point3::new(-20.0, 0.0, 0.0)).norm() < 1e-12);
+}
+
+/// Example 1, Ĝᵇ at φ = 0, ψ = 0, θ = 0: the mirror image of Ĝᵃ.
+#[test]
+fn bulb_example_1_grasp_b_mirrors_grasp_a() {
+    let result = run(&bulb(), &bulb_placements(), 1e-6);
+    let a = grasp_at(&result, 0.0, PI, 0.0)[0];
+    let gs = grasp_at(&result, 0.0, 0.0, 0.0);
+    assert_eq!(gs.len(), 1);
+    let b = gs[0];
+    // Printed r1 = [−6.764 0 18.820], r2 = [−6.764 16.299 −9.410], r3 = [−6.764 −16.299 −9.410].
+    for (fa, fb) in a.fingers.iter().zip(&b.fingers) {
+        let mirrored = Point3::new(-fa.position.x, -fa.position.y, fa.position.z);
+        assert!((fb.position - mirrored).norm() < 1e-9);
+        assert!((fa.s - fb.s).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn feasible_roots_are_converged_and_on_the_surface() {
+    for (object, set) in [(bulb(), bulb_placements()), (bottle(), bottle_placements())] {
+        // A loose coupling tolerance, so that the bottle has grasps too (see REPRODUCTION.md).
+        let result = run(&object, &set, 0.1);
+        assert!(!result.grasps.is_empty());
+        for g in &result.grasps {
+            for f in &g.fingers {
+                assert!(f.residual.abs() < 1e-9, "ρ at root = {}", f.residual);
+                assert!((f.inward_normal.norm() - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn coupling_tolerance_is_monotone_in_the_feasible_count() {
+    let mut last = 0;
+    for tol in [1e-9, 1e-6, 1e-3, 1e-2, 5e-2] {
+        let n = run(&bulb(), &bulb_placements(), tol).stats.grasps;
+        assert!(n >= last, "tolerance {tol}: {n} < {last}");
+        last = n;
+    }
+}
+
+#[test]
+fn search_is_identical_with_one_thread_or_many() {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap();
+    for (object, set) in [(bulb(), bulb_placements()), (bottle(), bottle_placements())] {
+        let a = one.install(|| run(&object, &set, 1e-3));
+        let b = many.install(|| run(&object, &set, 1e-3));
+        assert_eq!(a.grasps, b.grasps);
+        assert_eq!(a.stats, b.stats);
+    }
+}
+
+#[test]
+fn bottle_disc_centre_placements_are_recognised_as_identical() {
+    let result = run(&bottle(), &bottle_placements(), 1e-3);
+    assert_eq!(result.stats.placements, 5 * 16 * 8);
+    // φ = 0: all 16 ψ give the same pose for each θ → 128 placements, 8 distinct.
+    assert_eq!(result.stats.distinct_poses, 640 - 128 + 8);
+}
