@@ -85,7 +85,7 @@ fn main() {
                 object,
                 &hand,
                 placements.clone(),
-                &[set.name.clone()],
+                std::slice::from_ref(&set.name),
                 &settings,
                 &|_| {},
             )

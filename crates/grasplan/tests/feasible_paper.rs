@@ -78,19 +78,14 @@ fn run(object: &grasplan::geometry::object::Object, set: &PlacementSet, tol: f64
         object,
         &hand,
         placements,
-        &[set.name.clone()],
+        std::slice::from_ref(&set.name),
         &settings,
         &|_| {},
     )
     .unwrap()
 }
 
-fn grasp_at<'a>(
-    result: &'a SearchResult,
-    phi: f64,
-    psi: f64,
-    theta: f64,
-) -> Vec<&'a FeasibleGrasp> {
+fn grasp_at(result: &SearchResult, phi: f64, psi: f64, theta: f64) -> Vec<&FeasibleGrasp> {
     result
         .grasps
         .iter()
@@ -130,18 +125,18 @@ fn bulb_example_1_grasp_a_matches_the_printed_contacts() {
         [6.764, 16.299, -9.410],
     ];
     for (f, p) in g.fingers.iter().zip(printed) {
-        for k in 0..3 {
+        for (k, &printed_k) in p.iter().enumerate() {
             let tol = if f.finger == 0 && k == 2 {
                 1.5e-3
             } else {
                 1e-3
             };
             assert!(
-                (f.position[k] - p[k]).abs() <= tol,
+                (f.position[k] - printed_k).abs() <= tol,
                 "finger {} coord {k}: {} vs {}",
                 f.finger,
                 f.position[k],
-                p[k]
+                printed_k
             );
         }
         // On the sphere and the inward normal points to its centre.
