@@ -13,4 +13,7 @@
 //! 6. [`feasible`]: Algorithm 1, every grasp the hand can reach.
 //! 7. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
 
+pub mod contact;
 pub mod geometry;
+pub mod quality;
+pub mod task;

@@ -1,0 +1,180 @@
+//! One grasp's σ_min solver, prepared once and reused along a task.
+
+use super::{reference, Quality, QualityError, QualitySettings};
+use crate::contact::{
+    contact_frames, wrench_generators, ContactFrame, ContactModel, GraspContact, Wrench,
+    WrenchGenerators,
+};
+use crate::task::Task;
+
+/// σ_min of one wrench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SigmaMin {
+    /// The wrench can be equilibrated; σ_min (dimensionless).
+    Equilibrated {
+        /// σ_min = min max_i f_in / f_i^U.
+        sigma: f64,
+    },
+    /// No contact forces inside the cones equilibrate the wrench.
+    CannotEquilibrate,
+}
+
+impl SigmaMin {
+    /// σ_min when the wrench can be equilibrated.
+    pub fn sigma(&self) -> Option<f64> {
+        match self {
+            SigmaMin::Equilibrated { sigma } => Some(*sigma),
+            SigmaMin::CannotEquilibrate => None,
+        }
+    }
+}
+
+enum Backend {
+    Linear(LinearSolver),
+    Cone {
+        contacts: Vec<GraspContact>,
+        frames: Vec<ContactFrame>,
+    },
+}
+
+/// The σ_min LP of one grasp with its warm-start state (placeholder until the simplex).
+struct LinearSolver {
+    gen: WrenchGenerators,
+}
+
+impl LinearSolver {
+    fn new(gen: WrenchGenerators) -> Result<Self, QualityError> {
+        Ok(LinearSolver { gen })
+    }
+    fn cold(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
+        reference::sigma_min_lp(&self.gen, b)
+    }
+    fn warm(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
+        reference::sigma_min_lp(&self.gen, b)
+    }
+}
+
+/// Result of a quality evaluation that may stop early once σ_min reaches a bound.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Bounded {
+    /// The full quality (every σ_min below the bound).
+    Done(Quality),
+    /// σ_min at `index` is ≥ the bound, so Q ≥ bound.
+    AtLeastBound,
+}
+
+/// A grasp prepared for σ_min solves: frames, generators and solver state built once.
+///
+/// Per-candidate state: cheap to build, not shared between threads.
+pub struct GraspEvaluator {
+    backend: Backend,
+    record_sigmas: bool,
+    warm: bool,
+}
+
+impl GraspEvaluator {
+    /// Builds the frames and generators of `contacts` under `settings`.
+    pub fn new(
+        contacts: &[GraspContact],
+        settings: &QualitySettings,
+    ) -> Result<Self, QualityError> {
+        settings.model.validate()?;
+        let backend = match settings.model {
+            ContactModel::ExactCone => Backend::Cone {
+                frames: contact_frames(contacts, settings.tangent_basis)?,
+                contacts: contacts.to_vec(),
+            },
+            model => Backend::Linear(LinearSolver::new(wrench_generators(
+                contacts,
+                &model,
+                settings.tangent_basis,
+            )?)?),
+        };
+        Ok(GraspEvaluator {
+            backend,
+            record_sigmas: settings.record_sigmas,
+            warm: false,
+        })
+    }
+
+    /// σ_min for the external wrench `w_ext` from a cold start.
+    pub fn sigma_cold(&mut self, w_ext: &Wrench) -> Result<SigmaMin, QualityError> {
+        let b = -w_ext;
+        let out = match &mut self.backend {
+            Backend::Linear(s) => s.cold(&b),
+            Backend::Cone { contacts, frames } => {
+                reference::sigma_min_exact_cone(contacts, frames, &b)
+            }
+        }?;
+        self.warm = matches!(out, SigmaMin::Equilibrated { .. });
+        Ok(out)
+    }
+
+    /// σ_min for `w_ext`, warm-started from the previous solve's basis when there is one.
+    pub fn sigma_warm(&mut self, w_ext: &Wrench) -> Result<SigmaMin, QualityError> {
+        if !self.warm {
+            return self.sigma_cold(w_ext);
+        }
+        let b = -w_ext;
+        let out = match &mut self.backend {
+            Backend::Linear(s) => s.warm(&b),
+            Backend::Cone { contacts, frames } => {
+                reference::sigma_min_exact_cone(contacts, frames, &b)
+            }
+        }?;
+        self.warm = matches!(out, SigmaMin::Equilibrated { .. });
+        Ok(out)
+    }
+
+    /// Q(G) along `task`: cold start at k = 0, warm starts after (Algorithm 2).
+    pub fn quality(&mut self, task: &Task) -> Result<Quality, QualityError> {
+        match self.quality_bounded(task, f64::INFINITY)? {
+            Bounded::Done(q) => Ok(q),
+            Bounded::AtLeastBound => unreachable!("no finite σ reaches an infinite bound"),
+        }
+    }
+
+    /// Like [`GraspEvaluator::quality`], but stops as soon as some σ_min,k ≥ `bound`.
+    pub(crate) fn quality_bounded(
+        &mut self,
+        task: &Task,
+        bound: f64,
+    ) -> Result<Bounded, QualityError> {
+        let samples = task.samples();
+        if samples.is_empty() {
+            return Err(QualityError::EmptyTask);
+        }
+        let mut sigmas = self
+            .record_sigmas
+            .then(|| Vec::with_capacity(samples.len()));
+        let mut q = f64::NEG_INFINITY;
+        let mut critical = 0;
+        self.warm = false;
+        for (k, s) in samples.iter().enumerate() {
+            match self.sigma_warm(&s.wrench)? {
+                SigmaMin::CannotEquilibrate => {
+                    return Ok(Bounded::Done(Quality::CannotHold {
+                        first_failing_index: k,
+                    }))
+                }
+                SigmaMin::Equilibrated { sigma } => {
+                    if sigma >= bound {
+                        return Ok(Bounded::AtLeastBound);
+                    }
+                    if sigma > q {
+                        q = sigma;
+                        critical = k;
+                    }
+                    if let Some(v) = sigmas.as_mut() {
+                        v.push(sigma);
+                    }
+                }
+            }
+        }
+        Ok(Bounded::Done(Quality::Holds {
+            q,
+            critical_index: critical,
+            sigmas,
+        }))
+    }
+}

@@ -1,0 +1,229 @@
+//! Shared fixtures: the paper's printed grasps and tasks (Section 5), random grasps.
+#![allow(dead_code)] // each test binary uses a different subset of the fixtures
+
+use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
+use grasplan::geometry::{Point3, Vector3};
+use grasplan::quality::QualitySettings;
+use grasplan::task::Task;
+use rand::Rng;
+
+/// μ = 0.2 and f^U = 10 N for every contact (Section 5).
+pub const MU: f64 = 0.2;
+pub const F_MAX: f64 = 10.0;
+
+/// The paper's model: l = 10, `TangentBasis::Paper` at the fingertips (palm explicit).
+pub fn paper_settings() -> QualitySettings {
+    QualitySettings {
+        model: ContactModel::LinearizedFriction { edges: 10 },
+        tangent_basis: TangentBasis::Paper,
+        ..QualitySettings::default()
+    }
+}
+
+pub fn contact(r: [f64; 3], inward: Vector3) -> GraspContact {
+    GraspContact::new(Point3::from(r), inward.normalize(), MU, F_MAX).unwrap()
+}
+
+pub fn palm(r: [f64; 3], n: [f64; 3], o: [f64; 3], t: [f64; 3]) -> GraspContact {
+    GraspContact::new(Point3::from(r), Vector3::from(n), MU, F_MAX)
+        .unwrap()
+        .with_tangents(Vector3::from(o), Vector3::from(t))
+        .unwrap()
+}
+
+/// A fingertip on the bulb's sphere (centre at the origin): inward normal −r/|r|.
+fn on_sphere(r: [f64; 3]) -> GraspContact {
+    contact(r, -Vector3::from(r))
+}
+
+/// Ĝᵃ of Example 1 (φ = 0, ψ = π, θ = 0), mm.
+pub fn bulb_grasp_a() -> Vec<GraspContact> {
+    vec![
+        on_sphere([6.764, 0.0, 18.820]),
+        on_sphere([6.764, -16.299, -9.410]),
+        on_sphere([6.764, 16.299, -9.410]),
+        palm(
+            [-20.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, -1.0, 0.0],
+        ),
+    ]
+}
+
+/// Ĝᵇ of Example 1 (φ = 0, ψ = 0, θ = 0), mm.
+pub fn bulb_grasp_b() -> Vec<GraspContact> {
+    vec![
+        on_sphere([-6.764, 0.0, 18.820]),
+        on_sphere([-6.764, 16.299, -9.410]),
+        on_sphere([-6.764, -16.299, -9.410]),
+        palm(
+            [20.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+        ),
+    ]
+}
+
+/// The bulb task formulas (N, N·mm, t in s), `sign` = +1 for wᵃ and −1 for wᵇ.
+pub fn bulb_formulas(sign: f64) -> [String; 6] {
+    [
+        if sign > 0.0 {
+            "0.5*cos(2.4*pi*t) + 10".to_string()
+        } else {
+            "0.5*cos(2.4*pi*t) - 10".to_string()
+        },
+        "(2 + 0.5*sin(2.4*pi*t))*sin(0.4*pi*t)".to_string(),
+        "(2 + 0.5*sin(2.4*pi*t))*cos(0.4*pi*t)".to_string(),
+        "cos(sin(1.2*pi*t))*sin(cos(0.4*pi*t))".to_string(),
+        "sin(sin(1.2*pi*t))".to_string(),
+        "cos(sin(1.2*pi*t))*cos(cos(0.4*pi*t))".to_string(),
+    ]
+}
+
+/// wᵃ (sign +1) or wᵇ (sign −1): period 5 s, K = 500.
+pub fn bulb_task(sign: f64) -> Task {
+    let f = bulb_formulas(sign);
+    let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
+    Task::from_formulas(if sign > 0.0 { "w_a" } else { "w_b" }, refs, 5.0, 500).unwrap()
+}
+
+/// The bottle's wrench boxes Wᵃ (`a` = true) and Wᵇ (N, N·mm).
+pub fn bottle_task(a: bool) -> Task {
+    let fx = if a { [-2.0, 1.0] } else { [-1.0, 2.0] };
+    Task::from_box(
+        if a { "W_a" } else { "W_b" },
+        [fx[0], -1.0, -3.0, -1.0, -1.0, -1.0],
+        [fx[1], 1.0, 1.0, 1.0, 1.0, 1.0],
+    )
+    .unwrap()
+}
+
+/// The bottle's hexahedron vertices v1..v8 (mm).
+pub const HEXAHEDRON: [[f64; 3]; 8] = [
+    [12.0, 16.0, -12.0],
+    [-12.0, 16.0, -12.0],
+    [-12.0, -16.0, -12.0],
+    [12.0, -16.0, -12.0],
+    [8.0, 12.0, -50.0],
+    [-8.0, 12.0, -50.0],
+    [-8.0, -12.0, -50.0],
+    [8.0, -12.0, -50.0],
+];
+
+/// The hexahedron's faces as (outward unit normal, offset d): n·x ≤ d inside.
+pub fn hexahedron_faces() -> Vec<(Vector3, f64)> {
+    let v: Vec<Vector3> = HEXAHEDRON.iter().map(|p| Vector3::from(*p)).collect();
+    let quads = [
+        [0, 1, 2, 3],
+        [4, 5, 6, 7],
+        [0, 3, 7, 4],
+        [1, 2, 6, 5],
+        [0, 1, 5, 4],
+        [3, 2, 6, 7],
+    ];
+    let centre = v.iter().fold(Vector3::zeros(), |a, p| a + p) / 8.0;
+    quads
+        .iter()
+        .map(|q| {
+            let mut n = (v[q[1]] - v[q[0]]).cross(&(v[q[3]] - v[q[0]])).normalize();
+            if n.dot(&(v[q[0]] - centre)) < 0.0 {
+                n = -n;
+            }
+            (n, n.dot(&v[q[0]]))
+        })
+        .collect()
+}
+
+/// The inward normal of the hexahedron (any rounding radius) at a point outside it or on
+/// it: minus the normal of the face the point is farthest outside of.
+pub fn hexahedron_inward_normal(r: [f64; 3]) -> Vector3 {
+    let p = Vector3::from(r);
+    let (n, _) = hexahedron_faces()
+        .into_iter()
+        .max_by(|a, b| (a.0.dot(&p) - a.1).total_cmp(&(b.0.dot(&p) - b.1)))
+        .unwrap();
+    -n
+}
+
+/// Ĝᵃ of Example 2 (φ = 4, ψ = π, θ = π/2), fingertips on the hexahedron's faces.
+pub fn bottle_grasp_a() -> Vec<GraspContact> {
+    let tips = [
+        [11.326, 0.0, -18.576],
+        [-11.179, -15.777, -18.567],
+        [-11.178, 15.778, -18.567],
+    ];
+    let mut g: Vec<GraspContact> = tips
+        .iter()
+        .map(|r| contact(*r, hexahedron_inward_normal(*r)))
+        .collect();
+    g.push(palm(
+        [-4.0, 0.0, 10.0],
+        [0.0, 0.0, -1.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 0.0, 0.0],
+    ));
+    g
+}
+
+/// Ĝᵇ of Example 2 (φ = 4, ψ = 0, θ = π/6).
+pub fn bottle_grasp_b() -> Vec<GraspContact> {
+    let tips = [
+        [11.177, 15.779, -18.567],
+        [11.177, -15.779, -18.567],
+        [-11.326, 0.0, -18.576],
+    ];
+    let mut g: Vec<GraspContact> = tips
+        .iter()
+        .map(|r| contact(*r, hexahedron_inward_normal(*r)))
+        .collect();
+    g.push(palm(
+        [4.0, 0.0, 10.0],
+        [0.0, 0.0, -1.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 0.0, 0.0],
+    ));
+    g
+}
+
+/// A random unit vector.
+pub fn unit<R: Rng>(rng: &mut R) -> Vector3 {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > 0.1 && n <= 1.0 {
+            return v / n;
+        }
+    }
+}
+
+/// A random grasp of `m` contacts on a sphere of radius 20 (normals roughly inward, tilted),
+/// μ ∈ [0, 0.6], f^U ∈ [5, 15].
+pub fn random_grasp<R: Rng>(rng: &mut R, m: usize) -> Vec<GraspContact> {
+    (0..m)
+        .map(|_| {
+            let d = unit(rng);
+            let n = (-d + unit(rng) * rng.random_range(0.0..0.5)).normalize();
+            GraspContact::new(
+                Point3::from(d * 20.0),
+                n,
+                rng.random_range(0.0..0.6),
+                rng.random_range(5.0..15.0),
+            )
+            .unwrap()
+        })
+        .collect()
+}
+
+/// A random wrench: forces in [−s, s] N, moments in [−20 s, 20 s] N·mm.
+pub fn random_wrench<R: Rng>(rng: &mut R, s: f64) -> grasplan::contact::Wrench {
+    grasplan::contact::Wrench::from_fn(|i, _| {
+        let scale = if i < 3 { s } else { 20.0 * s };
+        rng.random_range(-scale..scale)
+    })
+}
