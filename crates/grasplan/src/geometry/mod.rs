@@ -19,9 +19,9 @@
 //! planner S1 is a fingertip and S2 the object, so −ẑ is the object's inward normal at the
 //! contact.
 
-pub mod contact;
 pub mod error;
 pub mod support;
+pub mod contact;
 
 pub use contact::{Contact, PointProjection};
 pub use error::GeometryError;
