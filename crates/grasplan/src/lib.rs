@@ -14,3 +14,4 @@
 //! 7. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
 
 pub mod geometry;
+pub mod lp;

@@ -1,0 +1,88 @@
+//! Simplex settings: every tolerance named, documented and validated.
+
+use serde::{Deserialize, Serialize};
+
+use super::LpError;
+
+/// Tolerances and limits of [`SigmaSolver`](super::SigmaSolver).
+///
+/// All tolerances are dimensionless: they apply to the internally scaled problem (each
+/// equality row scaled to unit max-norm, each column divided by its weight, b normalised to
+/// unit max-norm), where primal values are in units of σ_min / ‖b‖ and reduced costs in
+/// units of σ. Build with [`Default`] and change fields, then pass to the solver, which
+/// calls [`SimplexSettings::validate`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimplexSettings {
+    /// A basic variable counts as non-negative when ≥ −`primal_feasibility_tol`, and an
+    /// artificial (equality-row) variable as zero when |x| ≤ this. Default 1e-9.
+    pub primal_feasibility_tol: f64,
+    /// A reduced cost counts as non-negative when ≥ −`dual_feasibility_tol`; also the width
+    /// of the ratio-test window in which the largest pivot is preferred. Default 1e-9.
+    pub dual_feasibility_tol: f64,
+    /// Smallest |tableau entry| accepted as a pivot. A primal-infeasible row with no entry
+    /// beyond this (of the right sign) proves infeasibility. Default 1e-9.
+    pub pivot_tol: f64,
+    /// Largest accepted residual ‖B x_B − b‖∞ of a solution (scaled problem); beyond it the
+    /// basis is refactorised and the solve resumed. Default 1e-10.
+    pub residual_tol: f64,
+    /// Pivots between two refactorisations of the basis inverse. Default 32.
+    pub refactor_period: usize,
+    /// Pivots allowed in one solve before giving up with
+    /// [`SigmaOutcome::IterationLimit`](super::SigmaOutcome::IterationLimit). Default 1000.
+    pub max_iterations: usize,
+    /// Consecutive degenerate pivots (no change in σ) after which Bland's rule is used for
+    /// the rest of the solve. Default 16.
+    pub bland_after_degenerate: usize,
+}
+
+impl Default for SimplexSettings {
+    fn default() -> Self {
+        Self {
+            primal_feasibility_tol: 1e-9,
+            dual_feasibility_tol: 1e-9,
+            pivot_tol: 1e-9,
+            residual_tol: 1e-10,
+            refactor_period: 32,
+            max_iterations: 1000,
+            bland_after_degenerate: 16,
+        }
+    }
+}
+
+impl SimplexSettings {
+    /// Checks every field: tolerances finite, positive and below 1e-2; the periods and
+    /// limits at least 1.
+    pub fn validate(&self) -> Result<(), LpError> {
+        let tols = [
+            ("primal_feasibility_tol", self.primal_feasibility_tol),
+            ("dual_feasibility_tol", self.dual_feasibility_tol),
+            ("pivot_tol", self.pivot_tol),
+            ("residual_tol", self.residual_tol),
+        ];
+        for (name, value) in tols {
+            if !(value.is_finite() && value > 0.0 && value < 1e-2) {
+                return Err(LpError::InvalidSetting {
+                    name,
+                    value,
+                    reason: "must be finite, positive and below 1e-2",
+                });
+            }
+        }
+        let counts = [
+            ("refactor_period", self.refactor_period),
+            ("max_iterations", self.max_iterations),
+            ("bland_after_degenerate", self.bland_after_degenerate),
+        ];
+        for (name, value) in counts {
+            if value == 0 {
+                return Err(LpError::InvalidSetting {
+                    name,
+                    value: 0.0,
+                    reason: "must be at least 1",
+                });
+            }
+        }
+        Ok(())
+    }
+}

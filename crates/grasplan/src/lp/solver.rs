@@ -1,0 +1,794 @@
+//! The dual simplex workspace.
+//!
+//! Internal column layout of the standard form (rows: 6 equality rows, then m group rows):
+//!
+//! | columns            | variable            | column of A                      |
+//! |--------------------|---------------------|----------------------------------|
+//! | 0..n               | μ_j = c_j λ_j       | [D a_j / c_j ; e_{g(j)}]          |
+//! | n                  | σ                   | [0 ; −1]                         |
+//! | n+1 .. n+1+m       | slack s_g           | [0 ; e_g]                        |
+//! | n+1+m .. n+7+m     | artificial (fixed 0)| [e_i ; 0]                        |
+//!
+//! where D is the diagonal row scaling. The last 6 + m columns form the identity, so their
+//! tableau columns are B⁻¹.
+
+use super::{LpError, SigmaProblem, SimplexSettings, Wrench, WRENCH_DIM};
+
+/// Marks a non-basic column in `pos`.
+const NONBASIC: usize = usize::MAX;
+/// Pivots smaller than this (relative to the largest entry of their column of B) make
+/// Gauss–Jordan declare the basis singular. A numerical guard, not a modelling tolerance.
+const SINGULAR_PIVOT: f64 = 1e-13;
+
+/// The outcome of one solve. `Infeasible` is the paper's Q = −1 (eq. 25) for this wrench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SigmaOutcome {
+    /// b is in the cone of the generators; `sigma` is σ_min(b) ≥ 0 in the units of the
+    /// weights (1 = every contact at its bound). λ: [`SigmaSolver::lambda`].
+    Optimal {
+        /// σ_min(b).
+        sigma: f64,
+    },
+    /// b is not in the cone of the generators: the wrench cannot be equilibrated. A
+    /// Farkas certificate: [`SigmaSolver::infeasibility_certificate`].
+    Infeasible,
+    /// The iteration limit was reached even after a cold restart under Bland's rule.
+    /// Not expected for well-scaled data; reported rather than guessed.
+    IterationLimit,
+}
+
+impl SigmaOutcome {
+    /// σ_min if optimal.
+    pub fn sigma(&self) -> Option<f64> {
+        match *self {
+            SigmaOutcome::Optimal { sigma } => Some(sigma),
+            _ => None,
+        }
+    }
+    /// True for [`SigmaOutcome::Infeasible`].
+    pub fn is_infeasible(&self) -> bool {
+        matches!(self, SigmaOutcome::Infeasible)
+    }
+}
+
+/// Statistics of the last solve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveStats {
+    /// Dual simplex pivots in this solve.
+    pub pivots: usize,
+    /// Of those, pivots made under Bland's rule.
+    pub bland_pivots: usize,
+    /// Refactorisations of the basis inverse in this solve (periodic, residual-triggered
+    /// or after loading a basis).
+    pub refactorisations: usize,
+    /// The solve started from the previous basis.
+    pub warm_start: bool,
+    /// A warm start that needed no pivot (Proposition 5 applied).
+    pub warm_zero_pivot: bool,
+    /// The solve fell back to a cold start (singular basis or iteration limit).
+    pub restarted: bool,
+    /// Residual ‖B x_B − b‖∞ of the final basis on the scaled problem.
+    pub residual: f64,
+}
+
+/// An optimal dual solution, in the caller's units: bᵀz = σ_min,
+/// a_jᵀz ≤ c_j v_{g(j)} for every j, v ≥ 0, Σ v ≤ 1 (within the tolerances).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SigmaDual {
+    /// The wrench-space multiplier z (the paper's z_k of (31) when every c_j = 1).
+    pub z: Wrench,
+    /// One multiplier per group.
+    pub v: Vec<f64>,
+}
+
+/// Workspace of the dual simplex for one [`SigmaProblem`]: scaled data, basis and dense
+/// tableau. Create once per problem (or reuse with [`SigmaSolver::set_problem`]); solves
+/// do not allocate. Not shared between threads: make one per thread.
+#[derive(Debug, Clone)]
+pub struct SigmaSolver {
+    settings: SimplexSettings,
+    /// Generator count n.
+    n: usize,
+    /// Group count m.
+    m: usize,
+    /// Rows 6 + m.
+    rows: usize,
+    /// Columns n + 1 + m + 6.
+    cols: usize,
+    /// Scaled generator columns D a_j / c_j.
+    a: Vec<[f64; WRENCH_DIM]>,
+    group: Vec<usize>,
+    weight: Vec<f64>,
+    /// Row scaling D.
+    row_scale: [f64; WRENCH_DIM],
+    /// Scaled, normalised right-hand side of the current solve, and the normalising factor.
+    b: [f64; WRENCH_DIM],
+    b_norm: f64,
+    /// Tableau B⁻¹A, row-major rows × cols.
+    t: Vec<f64>,
+    /// Primal basic values B⁻¹b.
+    beta: Vec<f64>,
+    /// Column basic in each row.
+    basis: Vec<usize>,
+    /// Row of each basic column, `NONBASIC` otherwise.
+    pos: Vec<usize>,
+    /// Scratch: a pivot row; the basis matrix and its inverse for refactorisation.
+    scratch_row: Vec<f64>,
+    bmat: Vec<f64>,
+    binv: Vec<f64>,
+    /// A usable (dual feasible) basis is loaded.
+    has_basis: bool,
+    pivots_since_refactor: usize,
+    last: Last,
+    stats: SolveStats,
+}
+
+/// What the last solve ended with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Last {
+    None,
+    Optimal,
+    /// Infeasible, proved by this tableau row with this sign (+1: x_r > 0 on an artificial,
+    /// −1: x_r < 0).
+    Infeasible {
+        row: usize,
+        sign: f64,
+    },
+    IterationLimit,
+}
+
+/// What one run of the dual simplex loop ended with.
+enum Run {
+    Optimal,
+    Infeasible { row: usize, sign: f64 },
+    IterationLimit,
+    Singular,
+}
+
+impl SigmaSolver {
+    /// Builds the workspace for `problem`. Errors only on invalid `settings`.
+    pub fn new(problem: &SigmaProblem, settings: SimplexSettings) -> Result<Self, LpError> {
+        settings.validate()?;
+        let mut solver = Self {
+            settings,
+            n: 0,
+            m: 0,
+            rows: 0,
+            cols: 0,
+            a: Vec::new(),
+            group: Vec::new(),
+            weight: Vec::new(),
+            row_scale: [1.0; WRENCH_DIM],
+            b: [0.0; WRENCH_DIM],
+            b_norm: 0.0,
+            t: Vec::new(),
+            beta: Vec::new(),
+            basis: Vec::new(),
+            pos: Vec::new(),
+            scratch_row: Vec::new(),
+            bmat: Vec::new(),
+            binv: Vec::new(),
+            has_basis: false,
+            pivots_since_refactor: 0,
+            last: Last::None,
+            stats: SolveStats::default(),
+        };
+        solver.set_problem(problem);
+        Ok(solver)
+    }
+
+    /// Replaces the problem, reusing the buffers (no allocation when the new problem is
+    /// not larger). The next solve is a cold start.
+    pub fn set_problem(&mut self, problem: &SigmaProblem) {
+        let n = problem.num_columns();
+        let m = problem.num_groups();
+        self.n = n;
+        self.m = m;
+        self.rows = WRENCH_DIM + m;
+        self.cols = n + 1 + m + WRENCH_DIM;
+        let columns = problem.columns();
+        let weights = problem.weights();
+
+        // Row scaling: unit max-norm of each row of A·diag(1/c).
+        let mut row_max = [0.0f64; WRENCH_DIM];
+        for j in 0..n {
+            for (i, rm) in row_max.iter_mut().enumerate() {
+                *rm = rm.max((columns[(i, j)] / weights[j]).abs());
+            }
+        }
+        for (scale, rm) in self.row_scale.iter_mut().zip(row_max) {
+            *scale = if rm > 0.0 && rm.is_finite() {
+                1.0 / rm
+            } else {
+                1.0
+            };
+        }
+        self.a.clear();
+        self.a.extend((0..n).map(|j| {
+            let mut col = [0.0; WRENCH_DIM];
+            for (i, c) in col.iter_mut().enumerate() {
+                *c = columns[(i, j)] / weights[j] * self.row_scale[i];
+            }
+            col
+        }));
+        self.group.clear();
+        self.group.extend_from_slice(problem.groups());
+        self.weight.clear();
+        self.weight.extend_from_slice(weights);
+
+        let (rows, cols) = (self.rows, self.cols);
+        resize(&mut self.t, rows * cols);
+        resize(&mut self.beta, rows);
+        self.basis.clear();
+        self.basis.resize(rows, 0);
+        self.pos.clear();
+        self.pos.resize(cols, NONBASIC);
+        resize(&mut self.scratch_row, cols);
+        resize(&mut self.bmat, rows * rows);
+        resize(&mut self.binv, rows * rows);
+        self.has_basis = false;
+        self.pivots_since_refactor = 0;
+        self.last = Last::None;
+        self.stats = SolveStats::default();
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &SimplexSettings {
+        &self.settings
+    }
+
+    /// Solves from the crash basis, ignoring any previous basis.
+    pub fn solve_cold(&mut self, b: &Wrench) -> Result<SigmaOutcome, LpError> {
+        self.load_rhs(b)?;
+        self.stats = SolveStats::default();
+        self.load_crash_basis();
+        Ok(self.run_and_finish())
+    }
+
+    /// Solves from the basis left by the previous solve (a cold start if there is none).
+    /// When that basis is still primal feasible for `b` the answer needs no pivot
+    /// (Proposition 5); otherwise dual simplex pivots follow.
+    pub fn solve_warm(&mut self, b: &Wrench) -> Result<SigmaOutcome, LpError> {
+        if !self.has_basis {
+            return self.solve_cold(b);
+        }
+        self.load_rhs(b)?;
+        self.stats = SolveStats {
+            warm_start: true,
+            ..SolveStats::default()
+        };
+        self.compute_beta();
+        Ok(self.run_and_finish())
+    }
+
+    /// Statistics of the last solve.
+    pub fn stats(&self) -> &SolveStats {
+        &self.stats
+    }
+
+    /// σ_min of the last solve if it was optimal.
+    pub fn sigma(&self) -> Option<f64> {
+        match self.last {
+            Last::Optimal => Some(self.sigma_value()),
+            _ => None,
+        }
+    }
+
+    /// Writes λ of the last optimal solve into `out` (length n; entries within the primal
+    /// tolerance of 0 below are reported as 0). Returns false, leaving `out` untouched, if
+    /// the last solve was not optimal.
+    ///
+    /// # Panics
+    /// If `out.len()` is not the number of columns n.
+    pub fn lambda_into(&self, out: &mut [f64]) -> bool {
+        assert_eq!(out.len(), self.n, "lambda_into: output length must be n");
+        if self.last != Last::Optimal {
+            return false;
+        }
+        for (j, o) in out.iter_mut().enumerate() {
+            let r = self.pos[j];
+            *o = if r == NONBASIC {
+                0.0
+            } else {
+                self.beta[r].max(0.0) * self.b_norm / self.weight[j]
+            };
+        }
+        true
+    }
+
+    /// λ of the last optimal solve (allocates; see [`SigmaSolver::lambda_into`]).
+    pub fn lambda(&self) -> Option<Vec<f64>> {
+        let mut out = vec![0.0; self.n];
+        self.lambda_into(&mut out).then_some(out)
+    }
+
+    /// The optimal dual of the last solve, in the caller's units (see [`SigmaDual`]).
+    pub fn dual(&self) -> Option<SigmaDual> {
+        if self.last != Last::Optimal {
+            return None;
+        }
+        let mut z = Wrench::zeros();
+        let mut v = vec![0.0; self.m];
+        let rs = self.pos[self.sigma_col()];
+        if rs != NONBASIC {
+            let row = &self.t[rs * self.cols..(rs + 1) * self.cols];
+            for i in 0..WRENCH_DIM {
+                z[i] = row[self.art_col(i)] * self.row_scale[i];
+            }
+            for (g, vg) in v.iter_mut().enumerate() {
+                *vg = -row[self.slack_col(g)];
+            }
+        }
+        Some(SigmaDual { z, v })
+    }
+
+    /// After an [`SigmaOutcome::Infeasible`] solve: a unit z with a_jᵀz ≤ 0 for every
+    /// generator and bᵀz > 0 (within the tolerances), proving b is not in their cone.
+    pub fn infeasibility_certificate(&self) -> Option<Wrench> {
+        let Last::Infeasible { row, sign } = self.last else {
+            return None;
+        };
+        // u = −sign · (row of B⁻¹) has uᵀA_j ≥ 0 and uᵀb < 0; z = −D u_eq.
+        let t = &self.t[row * self.cols..(row + 1) * self.cols];
+        let mut z = Wrench::zeros();
+        for i in 0..WRENCH_DIM {
+            z[i] = sign * t[self.art_col(i)] * self.row_scale[i];
+        }
+        let norm = z.norm();
+        if norm > 0.0 {
+            z /= norm;
+        }
+        Some(z)
+    }
+
+    // ----- internals -------------------------------------------------------------------
+
+    #[inline]
+    fn sigma_col(&self) -> usize {
+        self.n
+    }
+    #[inline]
+    fn slack_col(&self, g: usize) -> usize {
+        self.n + 1 + g
+    }
+    #[inline]
+    fn art_col(&self, i: usize) -> usize {
+        self.n + 1 + self.m + i
+    }
+    #[inline]
+    fn is_art(&self, j: usize) -> bool {
+        j >= self.n + 1 + self.m
+    }
+
+    fn sigma_value(&self) -> f64 {
+        let r = self.pos[self.sigma_col()];
+        if r == NONBASIC {
+            0.0
+        } else {
+            self.beta[r].max(0.0) * self.b_norm
+        }
+    }
+
+    /// Validates, scales and normalises b.
+    fn load_rhs(&mut self, b: &Wrench) -> Result<(), LpError> {
+        let mut norm = 0.0f64;
+        for i in 0..WRENCH_DIM {
+            let value = b[i];
+            if !value.is_finite() {
+                return Err(LpError::NonFiniteRhs { row: i, value });
+            }
+            self.b[i] = value * self.row_scale[i];
+            norm = norm.max(self.b[i].abs());
+        }
+        if norm > 0.0 {
+            for v in &mut self.b {
+                *v /= norm;
+            }
+            self.b_norm = norm;
+        } else {
+            self.b_norm = 1.0;
+        }
+        Ok(())
+    }
+
+    /// β = B⁻¹ [b; 0], read from the artificial columns of the tableau.
+    #[inline]
+    fn compute_beta(&mut self) {
+        let cols = self.cols;
+        let a0 = self.art_col(0);
+        let b = self.b;
+        for (r, beta) in self.beta.iter_mut().enumerate() {
+            let row = &self.t[r * cols + a0..r * cols + a0 + WRENCH_DIM];
+            let mut s = 0.0;
+            for i in 0..WRENCH_DIM {
+                s += row[i] * b[i];
+            }
+            *beta = s;
+        }
+    }
+
+    /// Entry (i, j) of the (scaled) standard-form constraint matrix.
+    #[inline]
+    fn a_entry(&self, i: usize, j: usize) -> f64 {
+        let n = self.n;
+        if j < n {
+            if i < WRENCH_DIM {
+                self.a[j][i]
+            } else if self.group[j] == i - WRENCH_DIM {
+                1.0
+            } else {
+                0.0
+            }
+        } else if j == n {
+            if i < WRENCH_DIM {
+                0.0
+            } else {
+                -1.0
+            }
+        } else {
+            let k = j - n - 1; // index into the identity block: slacks then artificials
+            let row = if k < self.m {
+                WRENCH_DIM + k
+            } else {
+                k - self.m
+            };
+            if i == row {
+                1.0
+            } else {
+                0.0
+            }
+        }
+    }
+
+    /// The crash basis: artificials in the equality rows, σ in group row 0, slacks in the
+    /// other group rows. Dual feasible for every b; its tableau is written directly.
+    fn load_crash_basis(&mut self) {
+        let (rows, cols) = (self.rows, self.cols);
+        self.pos.iter_mut().for_each(|p| *p = NONBASIC);
+        for i in 0..WRENCH_DIM {
+            let j = self.art_col(i);
+            self.basis[i] = j;
+            self.pos[j] = i;
+        }
+        let sc = self.sigma_col();
+        self.basis[WRENCH_DIM] = sc;
+        self.pos[sc] = WRENCH_DIM;
+        for g in 1..self.m {
+            let j = self.slack_col(g);
+            self.basis[WRENCH_DIM + g] = j;
+            self.pos[j] = WRENCH_DIM + g;
+        }
+        // B⁻¹ of the group block: σ = −y_0, s_g = y_g − y_0.
+        for i in 0..rows {
+            for j in 0..cols {
+                let v = if i < WRENCH_DIM {
+                    self.a_entry(i, j)
+                } else if i == WRENCH_DIM {
+                    -self.a_entry(WRENCH_DIM, j)
+                } else {
+                    self.a_entry(i, j) - self.a_entry(WRENCH_DIM, j)
+                };
+                self.t[i * cols + j] = v;
+            }
+        }
+        self.compute_beta();
+        self.has_basis = true;
+        self.pivots_since_refactor = 0;
+    }
+
+    /// Recomputes B⁻¹, the tableau and β from the original (scaled) data. Returns false if
+    /// the basis is numerically singular.
+    fn refactor(&mut self) -> bool {
+        let r = self.rows;
+        self.stats.refactorisations += 1;
+        self.pivots_since_refactor = 0;
+        for i in 0..r {
+            for k in 0..r {
+                self.bmat[i * r + k] = self.a_entry(i, self.basis[k]);
+                self.binv[i * r + k] = if i == k { 1.0 } else { 0.0 };
+            }
+        }
+        // Gauss–Jordan with partial pivoting on [B | I].
+        let (bm, bi) = (&mut self.bmat, &mut self.binv);
+        for c in 0..r {
+            let mut best = c;
+            let mut best_abs = bm[c * r + c].abs();
+            let mut col_max = best_abs;
+            for i in c + 1..r {
+                let v = bm[i * r + c].abs();
+                col_max = col_max.max(v);
+                if v > best_abs {
+                    best = i;
+                    best_abs = v;
+                }
+            }
+            if best_abs <= SINGULAR_PIVOT * col_max.max(1.0) {
+                return false;
+            }
+            if best != c {
+                for k in 0..r {
+                    bm.swap(c * r + k, best * r + k);
+                    bi.swap(c * r + k, best * r + k);
+                }
+            }
+            let inv = 1.0 / bm[c * r + c];
+            for k in 0..r {
+                bm[c * r + k] *= inv;
+                bi[c * r + k] *= inv;
+            }
+            for i in 0..r {
+                if i == c {
+                    continue;
+                }
+                let f = bm[i * r + c];
+                if f != 0.0 {
+                    for k in 0..r {
+                        bm[i * r + k] -= f * bm[c * r + k];
+                        bi[i * r + k] -= f * bi[c * r + k];
+                    }
+                }
+            }
+        }
+        // Tableau = B⁻¹ A.
+        let (n, m, cols) = (self.n, self.m, self.cols);
+        for i in 0..r {
+            let brow = &self.binv[i * r..(i + 1) * r];
+            let trow = &mut self.t[i * cols..(i + 1) * cols];
+            for j in 0..n {
+                let a = &self.a[j];
+                let mut s = brow[WRENCH_DIM + self.group[j]];
+                for k in 0..WRENCH_DIM {
+                    s += brow[k] * a[k];
+                }
+                trow[j] = s;
+            }
+            let mut sum_groups = 0.0;
+            for g in 0..m {
+                sum_groups += brow[WRENCH_DIM + g];
+                trow[n + 1 + g] = brow[WRENCH_DIM + g];
+            }
+            trow[n] = -sum_groups;
+            for k in 0..WRENCH_DIM {
+                trow[n + 1 + m + k] = brow[k];
+            }
+        }
+        // Exact unit columns for the basic variables.
+        for (row, &j) in self.basis.iter().enumerate() {
+            for i in 0..r {
+                self.t[i * cols + j] = if i == row { 1.0 } else { 0.0 };
+            }
+        }
+        self.compute_beta();
+        true
+    }
+
+    /// ‖B β − b‖∞ on the scaled problem.
+    fn residual(&self) -> f64 {
+        let mut res = self.b.map(|v| -v);
+        let mut worst = 0.0f64;
+        // Equality rows.
+        for (r, &j) in self.basis.iter().enumerate() {
+            let x = self.beta[r];
+            if j < self.n {
+                for (i, v) in res.iter_mut().enumerate() {
+                    *v += self.a[j][i] * x;
+                }
+            } else if self.is_art(j) {
+                res[j - self.art_col(0)] += x;
+            }
+        }
+        for v in res {
+            worst = worst.max(v.abs());
+        }
+        // Group rows: Σ_{j∈g} μ_j − σ + s_g = 0.
+        let sigma = {
+            let rs = self.pos[self.sigma_col()];
+            if rs == NONBASIC {
+                0.0
+            } else {
+                self.beta[rs]
+            }
+        };
+        for g in 0..self.m {
+            let rg = self.pos[self.slack_col(g)];
+            let mut s = if rg == NONBASIC { 0.0 } else { self.beta[rg] } - sigma;
+            for (r, &j) in self.basis.iter().enumerate() {
+                if j < self.n && self.group[j] == g {
+                    s += self.beta[r];
+                }
+            }
+            worst = worst.max(s.abs());
+        }
+        worst
+    }
+
+    /// Runs the dual simplex from the loaded basis and records the outcome; restarts cold
+    /// under Bland's rule if the basis goes singular or the iteration limit is hit.
+    fn run_and_finish(&mut self) -> SigmaOutcome {
+        let mut run = self.run(false);
+        if matches!(run, Run::Singular | Run::IterationLimit) {
+            self.stats.restarted = true;
+            self.stats.warm_zero_pivot = false;
+            self.load_crash_basis();
+            run = self.run(true);
+        }
+        self.stats.residual = self.residual();
+        self.stats.warm_zero_pivot = self.stats.warm_start && self.stats.pivots == 0;
+        match run {
+            Run::Optimal => {
+                self.last = Last::Optimal;
+                SigmaOutcome::Optimal {
+                    sigma: self.sigma_value(),
+                }
+            }
+            Run::Infeasible { row, sign } => {
+                self.last = Last::Infeasible { row, sign };
+                SigmaOutcome::Infeasible
+            }
+            Run::IterationLimit | Run::Singular => {
+                self.last = Last::IterationLimit;
+                self.has_basis = false;
+                SigmaOutcome::IterationLimit
+            }
+        }
+    }
+
+    /// The dual simplex loop.
+    fn run(&mut self, bland_from_start: bool) -> Run {
+        let s = self.settings;
+        let (rows, cols) = (self.rows, self.cols);
+        let mut bland = bland_from_start;
+        let mut degenerate_run = 0usize;
+        let mut iterations = 0usize;
+        let mut refactored_for_residual = false;
+        loop {
+            // Leaving row: the most infeasible (Bland: smallest basic column index).
+            let mut leave = usize::MAX;
+            let mut leave_key = 0.0f64;
+            let mut leave_col = usize::MAX;
+            for r in 0..rows {
+                let x = self.beta[r];
+                let j = self.basis[r];
+                let infeas = if self.is_art(j) { x.abs() } else { -x };
+                if infeas > s.primal_feasibility_tol {
+                    if bland {
+                        if j < leave_col {
+                            leave_col = j;
+                            leave = r;
+                        }
+                    } else if infeas > leave_key {
+                        leave_key = infeas;
+                        leave = r;
+                    }
+                }
+            }
+            if leave == usize::MAX {
+                // Primal feasible: optimal, if the solution is accurate.
+                let pivoted = self.stats.pivots > 0 || self.stats.restarted;
+                if pivoted && !refactored_for_residual && self.residual() > s.residual_tol {
+                    refactored_for_residual = true;
+                    if !self.refactor() {
+                        return Run::Singular;
+                    }
+                    continue;
+                }
+                return Run::Optimal;
+            }
+            if iterations >= s.max_iterations {
+                return Run::IterationLimit;
+            }
+            let r = leave;
+            // sign = −1: x_r < 0, entering needs α_rj < 0; +1: artificial x_r > 0, α_rj > 0.
+            let sign = if self.beta[r] < 0.0 { -1.0 } else { 1.0 };
+            let trow = &self.t[r * cols..(r + 1) * cols];
+            let rs = self.pos[self.sigma_col()];
+            let sig_row = if rs == NONBASIC {
+                None
+            } else {
+                Some(&self.t[rs * cols..(rs + 1) * cols])
+            };
+            let sc = self.sigma_col();
+            let reduced = |j: usize| -> f64 {
+                let c = if j == sc { 1.0 } else { 0.0 };
+                match sig_row {
+                    Some(row) => c - row[j],
+                    None => c,
+                }
+            };
+            let n_entering = self.n + 1 + self.m; // artificials never enter
+                                                  // Pass 1: the widened ratio bound.
+            let mut theta_max = f64::INFINITY;
+            for (j, &alpha) in trow.iter().enumerate().take(n_entering) {
+                let a = sign * alpha;
+                if a > s.pivot_tol && self.pos[j] == NONBASIC {
+                    let d = reduced(j).max(0.0);
+                    theta_max = theta_max.min((d + s.dual_feasibility_tol) / a);
+                }
+            }
+            if theta_max == f64::INFINITY {
+                return Run::Infeasible { row: r, sign };
+            }
+            // Pass 2: within the bound, the largest |α| (Bland: the smallest index).
+            let mut enter = usize::MAX;
+            let mut best_alpha = 0.0f64;
+            let mut enter_d = 0.0f64;
+            for (j, &alpha) in trow.iter().enumerate().take(n_entering) {
+                let a = sign * alpha;
+                if a > s.pivot_tol && self.pos[j] == NONBASIC {
+                    let d = reduced(j).max(0.0);
+                    if d / a <= theta_max {
+                        if bland {
+                            enter = j;
+                            enter_d = d;
+                            break;
+                        }
+                        if a > best_alpha {
+                            best_alpha = a;
+                            enter = j;
+                            enter_d = d;
+                        }
+                    }
+                }
+            }
+            debug_assert!(enter != usize::MAX);
+            if enter_d <= s.dual_feasibility_tol {
+                degenerate_run += 1;
+                if degenerate_run >= s.bland_after_degenerate {
+                    bland = true;
+                }
+            } else {
+                degenerate_run = 0;
+            }
+            self.pivot(r, enter);
+            iterations += 1;
+            self.stats.pivots += 1;
+            if bland {
+                self.stats.bland_pivots += 1;
+            }
+            if self.pivots_since_refactor >= s.refactor_period && !self.refactor() {
+                return Run::Singular;
+            }
+        }
+    }
+
+    /// Pivots column `q` into row `r`.
+    fn pivot(&mut self, r: usize, q: usize) {
+        let (rows, cols) = (self.rows, self.cols);
+        let inv = 1.0 / self.t[r * cols + q];
+        {
+            let prow = &mut self.t[r * cols..(r + 1) * cols];
+            for (dst, v) in self.scratch_row.iter_mut().zip(prow.iter_mut()) {
+                *v *= inv;
+                *dst = *v;
+            }
+            prow[q] = 1.0;
+            self.scratch_row[q] = 1.0;
+        }
+        self.beta[r] *= inv;
+        let beta_r = self.beta[r];
+        for i in 0..rows {
+            if i == r {
+                continue;
+            }
+            let f = self.t[i * cols + q];
+            if f != 0.0 {
+                let row = &mut self.t[i * cols..(i + 1) * cols];
+                for (v, p) in row.iter_mut().zip(self.scratch_row.iter()) {
+                    *v -= f * p;
+                }
+                row[q] = 0.0;
+                self.beta[i] -= f * beta_r;
+            }
+        }
+        let old = self.basis[r];
+        self.pos[old] = NONBASIC;
+        self.basis[r] = q;
+        self.pos[q] = r;
+        self.pivots_since_refactor += 1;
+    }
+}
+
+fn resize(v: &mut Vec<f64>, len: usize) {
+    v.clear();
+    v.resize(len, 0.0);
+}
