@@ -15,5 +15,6 @@
 
 pub mod contact;
 pub mod geometry;
+pub mod lp;
 pub mod quality;
 pub mod task;
