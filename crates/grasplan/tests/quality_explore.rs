@@ -1,36 +1,268 @@
 mod quality_fixtures;
-use grasplan::quality::q;
+use grasplan::contact::{ContactModel, GraspContact, TangentBasis, Wrench};
+use grasplan::geometry::Vector3;
+use grasplan::quality::{q, QualitySettings};
+use grasplan::task::Task;
 use quality_fixtures::*;
+
+fn rot_tangents(
+    g: &[GraspContact],
+    angle: f64,
+    swap: bool,
+    fingertips_only: bool,
+) -> Vec<GraspContact> {
+    let frames = grasplan::contact::contact_frames(g, TangentBasis::Paper).unwrap();
+    g.iter()
+        .zip(frames)
+        .enumerate()
+        .map(|(i, (c, f))| {
+            if fingertips_only && i == 3 {
+                return c.clone();
+            }
+            let (o, t) = if swap { (f.t, -f.o) } else { (f.o, f.t) };
+            let o2 = o * angle.cos() + t * angle.sin();
+            let t2 = f.normal.cross(&o2);
+            let mut c = c.clone();
+            c.tangent = None;
+            c.with_tangents(o2, t2).unwrap()
+        })
+        .collect()
+}
+
+fn qv(g: &[GraspContact], s: &QualitySettings, t: &Task) -> String {
+    match q(g, s, t).unwrap().value() {
+        Some(v) => format!("{v:.4}"),
+        None => "cannot".into(),
+    }
+}
+
+fn shifted(sign: f64) -> Task {
+    let f = bulb_formulas(sign);
+    let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
+    let tr = grasplan::task::FormulaTrajectory::new(refs, 5.0, 500).unwrap();
+    Task::from_vertices(
+        "s",
+        (0..500)
+            .map(|k| tr.wrench_at((k + 1) as f64 * 0.01).unwrap())
+            .collect(),
+    )
+    .unwrap()
+}
 
 #[test]
 fn explore() {
     let s = paper_settings();
-    for (name, g, t) in [
-        ("bulb a,a", bulb_grasp_a(), bulb_task(1.0)),
-        ("bulb b,b", bulb_grasp_b(), bulb_task(-1.0)),
-        ("bulb a,b", bulb_grasp_a(), bulb_task(-1.0)),
-        ("bulb b,a", bulb_grasp_b(), bulb_task(1.0)),
-        ("bottle a,a", bottle_grasp_a(), bottle_task(true)),
-        ("bottle b,b", bottle_grasp_b(), bottle_task(false)),
-        ("bottle a,b", bottle_grasp_a(), bottle_task(false)),
-        ("bottle b,a", bottle_grasp_b(), bottle_task(true)),
-    ] {
-        let r = q(&g, &s, &t).unwrap();
-        println!("{name}: {r:?}");
+    let ga = bulb_grasp_a();
+    let gb = bulb_grasp_b();
+    let (wa, wb) = (bulb_task(1.0), bulb_task(-1.0));
+    let four = |label: &str,
+                ga: &[GraspContact],
+                gb: &[GraspContact],
+                s: &QualitySettings,
+                wa: &Task,
+                wb: &Task| {
+        println!(
+            "{label:40} aa {} bb {} ab {} ba {}",
+            qv(ga, s, wa),
+            qv(gb, s, wb),
+            qv(ga, s, wb),
+            qv(gb, s, wa)
+        );
+    };
+    four("paper reading", &ga, &gb, &s, &wa, &wb);
+    four("t_k=(k+1)T/K", &ga, &gb, &s, &shifted(1.0), &shifted(-1.0));
+    let neg = |t: &Task| t.map_wrenches(|w| -w);
+    four(
+        "sign flipped (contacts apply +w)",
+        &ga,
+        &gb,
+        &s,
+        &neg(&wa),
+        &neg(&wb),
+    );
+    for sc in [1e-3, 0.1, 10.0, 1e3] {
+        let m = |t: &Task| {
+            t.map_wrenches(|w| {
+                let mut w = *w;
+                w.fixed_rows_mut::<3>(3).scale_mut(sc);
+                w
+            })
+        };
+        four(&format!("moments x{sc}"), &ga, &gb, &s, &m(&wa), &m(&wb));
     }
-    for r in [
+    for (label, ang, swap) in [
+        ("edges rotated pi/10", std::f64::consts::PI / 10.0, false),
+        ("o,t swapped", 0.0, true),
+        ("rot pi/2", std::f64::consts::FRAC_PI_2, false),
+    ] {
+        four(
+            label,
+            &rot_tangents(&ga, ang, swap, false),
+            &rot_tangents(&gb, ang, swap, false),
+            &s,
+            &wa,
+            &wb,
+        );
+        four(
+            &format!("{label} tips only"),
+            &rot_tangents(&ga, ang, swap, true),
+            &rot_tangents(&gb, ang, swap, true),
+            &s,
+            &wa,
+            &wb,
+        );
+    }
+    let cen = QualitySettings {
+        tangent_basis: TangentBasis::Centroid,
+        ..s
+    };
+    let strip = |g: &[GraspContact]| {
+        g.iter()
+            .map(|c| {
+                let mut c = c.clone();
+                c.tangent = None;
+                c
+            })
+            .collect::<Vec<_>>()
+    };
+    four(
+        "centroid basis everywhere",
+        &strip(&ga),
+        &strip(&gb),
+        &cen,
+        &wa,
+        &wb,
+    );
+    four("centroid basis tips", &ga, &gb, &cen, &wa, &wb);
+    let ex = QualitySettings {
+        model: ContactModel::ExactCone,
+        ..s
+    };
+    four("exact cone", &ga, &gb, &ex, &wa, &wb);
+    for l in [4, 6, 8, 12, 20] {
+        let sl = QualitySettings {
+            model: ContactModel::LinearizedFriction { edges: l },
+            ..s
+        };
+        four(&format!("l = {l}"), &ga, &gb, &sl, &wa, &wb);
+    }
+    // palm frictionless
+    let fl = |g: &[GraspContact]| {
+        let mut g = g.to_vec();
+        g[3].mu = 0.0;
+        g
+    };
+    four("palm mu=0", &fl(&ga), &fl(&gb), &s, &wa, &wb);
+    // wrench about the palm point or centroid
+    for (label, p) in [("moments about palm", 3usize), ("moments about tip1", 0)] {
+        let shift = |g: &[GraspContact], t: &Task| {
+            let r = g[p].position.coords;
+            t.map_wrenches(move |w| {
+                let f = Vector3::new(w[0], w[1], w[2]);
+                let m = Vector3::new(w[3], w[4], w[5]) + r.cross(&f);
+                Wrench::new(f.x, f.y, f.z, m.x, m.y, m.z)
+            })
+        };
+        println!(
+            "{label:40} aa {} bb {} ab {} ba {}",
+            qv(&ga, &s, &shift(&ga, &wa)),
+            qv(&gb, &s, &shift(&gb, &wb)),
+            qv(&ga, &s, &shift(&ga, &wb)),
+            qv(&gb, &s, &shift(&gb, &wa))
+        );
+    }
+    // bottle
+    let (ba, bb) = (bottle_grasp_a(), bottle_grasp_b());
+    let (pa, pb) = (bottle_task(true), bottle_task(false));
+    four("bottle paper", &ba, &bb, &s, &pa, &pb);
+    four("bottle exact", &ba, &bb, &ex, &pa, &pb);
+    four("bottle sign flipped", &ba, &bb, &s, &neg(&pa), &neg(&pb));
+}
+
+#[test]
+fn explore_scan() {
+    let s = paper_settings();
+    let (ga, gb) = (bulb_grasp_a(), bulb_grasp_b());
+    let (wa, wb) = (bulb_task(1.0), bulb_task(-1.0));
+    for sc in [2.0, 5.0, 8.0, 12.0, 15.0, 20.0, 30.0] {
+        let m = |t: &Task| {
+            t.map_wrenches(|w| {
+                let mut w = *w;
+                w.fixed_rows_mut::<3>(3).scale_mut(sc);
+                w
+            })
+        };
+        println!(
+            "moments x{sc}: aa {} bb {} ab {} ba {}",
+            qv(&ga, &s, &m(&wa)),
+            qv(&gb, &s, &m(&wb)),
+            qv(&ga, &s, &m(&wb)),
+            qv(&gb, &s, &m(&wa))
+        );
+    }
+    let tips_a = [
         [11.326, 0.0, -18.576],
         [-11.179, -15.777, -18.567],
         [-11.178, 15.778, -18.567],
-    ] {
-        let p = grasplan::geometry::Vector3::from(r);
-        let d: Vec<f64> = hexahedron_faces()
+    ];
+    let tips_b = [
+        [11.177, 15.779, -18.567],
+        [11.177, -15.779, -18.567],
+        [-11.326, 0.0, -18.576],
+    ];
+    let faces = hexahedron_faces();
+    let build = |tips: &[[f64; 3]; 3], palm_x: f64, normal: &dyn Fn([f64; 3]) -> Vector3| {
+        let mut g: Vec<GraspContact> = tips.iter().map(|r| contact(*r, normal(*r))).collect();
+        g.push(palm(
+            [palm_x, 0.0, 10.0],
+            [0.0, 0.0, -1.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ));
+        g
+    };
+    let xface = |r: [f64; 3]| -> Vector3 {
+        // the ±x face by the sign of x
+        let f = faces
             .iter()
-            .map(|(n, d)| n.dot(&p) - d)
-            .collect();
+            .find(|(n, _)| n.x.signum() == r[0].signum() && n.x.abs() > 0.9)
+            .unwrap();
+        -f.0
+    };
+    let bisect = |r: [f64; 3]| -> Vector3 {
+        let p = Vector3::from(r);
+        let mut v: Vec<&(Vector3, f64)> = faces.iter().collect();
+        v.sort_by(|a, b| (b.0.dot(&p) - b.1).total_cmp(&(a.0.dot(&p) - a.1)));
+        if r[1].abs() > 1.0 {
+            -(v[0].0 + v[1].0).normalize()
+        } else {
+            -v[0].0
+        }
+    };
+    let radial = |r: [f64; 3]| -> Vector3 { -Vector3::new(r[0], r[1], 0.0).normalize() };
+    let ellip = |r: [f64; 3]| -> Vector3 {
+        -Vector3::new(r[0] / 100.0, r[1] / 100.0, r[2] / 400.0).normalize()
+    };
+    let (pa, pb) = (bottle_task(true), bottle_task(false));
+    let variants: [(&str, &dyn Fn([f64; 3]) -> Vector3); 5] = [
+        ("face farthest outside", &hexahedron_inward_normal),
+        ("x faces", &xface),
+        ("edge bisector", &bisect),
+        ("radial horizontal", &radial),
+        ("ellipsoid gradient", &ellip),
+    ];
+    for (label, nf) in variants {
+        let ba = build(&tips_a, -4.0, nf);
+        let bb = build(&tips_b, 4.0, nf);
         println!(
-            "{r:?} face excess {d:.4?} ellipsoid {:.4}",
-            (r[0] * r[0] + r[1] * r[1]) / 100.0 + r[2] * r[2] / 400.0
+            "bottle {label:25}: aa {} bb {} ab {} ba {}   normals a {:?}",
+            qv(&ba, &s, &pa),
+            qv(&bb, &s, &pb),
+            qv(&ba, &s, &pb),
+            qv(&bb, &s, &pa),
+            ba.iter()
+                .map(|c| format!("{:.3?}", c.inward_normal.as_slice()))
+                .collect::<Vec<_>>()
         );
     }
 }

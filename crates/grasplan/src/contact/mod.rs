@@ -56,7 +56,7 @@ pub fn wrench_of_force(position: &Vector3, force: &Vector3) -> Wrench {
 #[derive(Debug, Clone, PartialEq)]
 pub struct WrenchGenerators {
     /// 6 × n generator columns.
-    pub columns: nalgebra::DMatrix<f64>,
+    pub columns: nalgebra::Matrix6xX<f64>,
     /// The contact index of each column.
     pub group: Vec<usize>,
     /// The weight c_j of each column in its contact's σ row.
@@ -95,7 +95,7 @@ pub fn wrench_generators(
         ContactModel::ExactCone => return Err(ContactError::NotPolyhedral),
     };
     let n = per_contact * contacts.len();
-    let mut columns = nalgebra::DMatrix::zeros(6, n);
+    let mut columns = nalgebra::Matrix6xX::zeros(n);
     let mut group = Vec::with_capacity(n);
     let mut weight = Vec::with_capacity(n);
     let mut j = 0;

@@ -5,6 +5,7 @@ use crate::contact::{
     contact_frames, wrench_generators, ContactFrame, ContactModel, GraspContact, Wrench,
     WrenchGenerators,
 };
+use crate::lp::{LpError, SigmaOutcome, SigmaProblem, SigmaSolver, SimplexSettings};
 use crate::task::Task;
 
 /// σ_min of one wrench.
@@ -37,20 +38,34 @@ enum Backend {
     },
 }
 
-/// The σ_min LP of one grasp with its warm-start state (placeholder until the simplex).
+/// The σ_min LP of one grasp (the dense simplex of [`crate::lp`]) with its warm-start basis.
 struct LinearSolver {
-    gen: WrenchGenerators,
+    solver: SigmaSolver,
+}
+
+fn lp_error(e: LpError) -> QualityError {
+    QualityError::Lp(e.to_string())
 }
 
 impl LinearSolver {
     fn new(gen: WrenchGenerators) -> Result<Self, QualityError> {
-        Ok(LinearSolver { gen })
+        let problem = SigmaProblem::new(gen.columns, gen.group, gen.weight, gen.contacts)
+            .map_err(lp_error)?;
+        let solver = SigmaSolver::new(&problem, SimplexSettings::default()).map_err(lp_error)?;
+        Ok(LinearSolver { solver })
+    }
+    fn convert(out: SigmaOutcome) -> Result<SigmaMin, QualityError> {
+        match out {
+            SigmaOutcome::Optimal { sigma } => Ok(SigmaMin::Equilibrated { sigma }),
+            SigmaOutcome::Infeasible => Ok(SigmaMin::CannotEquilibrate),
+            SigmaOutcome::IterationLimit => Err(QualityError::Lp("iteration limit reached".into())),
+        }
     }
     fn cold(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
-        reference::sigma_min_lp(&self.gen, b)
+        Self::convert(self.solver.solve_cold(b).map_err(lp_error)?)
     }
     fn warm(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
-        reference::sigma_min_lp(&self.gen, b)
+        Self::convert(self.solver.solve_warm(b).map_err(lp_error)?)
     }
 }
 

@@ -1,0 +1,173 @@
+//! Tasks: the paper's formulas, CSV tables, wrench boxes, and bad input.
+
+use grasplan::task::{SampleAt, Task, TaskError, TaskKind};
+use std::f64::consts::PI;
+
+const WA: [&str; 6] = [
+    "0.5*cos(2.4*pi*t) + 10",
+    "(2 + 0.5*sin(2.4*pi*t))*sin(0.4*pi*t)",
+    "(2 + 0.5*sin(2.4*pi*t))*cos(0.4*pi*t)",
+    "cos(sin(1.2*pi*t))*sin(cos(0.4*pi*t))",
+    "sin(sin(1.2*pi*t))",
+    "cos(sin(1.2*pi*t))*cos(cos(0.4*pi*t))",
+];
+
+fn wa_exact(t: f64) -> [f64; 6] {
+    let a = 2.0 + 0.5 * (2.4 * PI * t).sin();
+    [
+        0.5 * (2.4 * PI * t).cos() + 10.0,
+        a * (0.4 * PI * t).sin(),
+        a * (0.4 * PI * t).cos(),
+        (1.2 * PI * t).sin().cos() * (0.4 * PI * t).cos().sin(),
+        (1.2 * PI * t).sin().sin(),
+        (1.2 * PI * t).sin().cos() * (0.4 * PI * t).cos().cos(),
+    ]
+}
+
+#[test]
+fn paper_formulas_parse_and_sample_at_k_t_over_k() {
+    let task = Task::from_formulas("w_a", WA, 5.0, 500).unwrap();
+    assert_eq!(task.samples().len(), 500);
+    for k in [0usize, 1, 37, 250, 499] {
+        let s = task.samples()[k];
+        let t = k as f64 * 5.0 / 500.0;
+        assert_eq!(s.at, SampleAt::Time(t));
+        for (c, v) in wa_exact(t).iter().enumerate() {
+            assert!((s.wrench[c] - v).abs() < 1e-13, "k={k} component {c}");
+        }
+    }
+    // Known values at t = 0: [10.5, 0, 2, sin 1, 0, cos 1].
+    let w0 = task.samples()[0].wrench;
+    let want = [10.5, 0.0, 2.0, 1f64.sin(), 0.0, 1f64.cos()];
+    for c in 0..6 {
+        assert!((w0[c] - want[c]).abs() < 1e-15);
+    }
+    assert!(matches!(task.kind(), TaskKind::Formulas(_)));
+}
+
+#[test]
+fn the_pi_symbol_and_uppercase_pi_are_accepted() {
+    let f = ["0.5*cos(2.4*π*t) - 10", "PI", "pi", "0", "0", "0"];
+    let task = Task::from_formulas("w", f, 5.0, 4).unwrap();
+    let w = task.samples()[1].wrench; // t = 1.25
+    assert!((w[0] - (0.5 * (2.4 * PI * 1.25).cos() - 10.0)).abs() < 1e-13);
+    assert!((w[1] - PI).abs() < 1e-15 && (w[2] - PI).abs() < 1e-15);
+}
+
+#[test]
+fn formula_errors_name_the_component() {
+    let mut f = WA;
+    f[3] = "cos(sin(1.2*pi*t)";
+    match Task::from_formulas("w", f, 5.0, 10) {
+        Err(TaskError::Parse { component, .. }) => assert_eq!(component, "mx"),
+        other => panic!("{other:?}"),
+    }
+    let mut f = WA;
+    f[1] = "2*x + t";
+    assert_eq!(
+        Task::from_formulas("w", f, 5.0, 10).unwrap_err(),
+        TaskError::UnknownVariable {
+            component: "fy",
+            variable: "x".into()
+        }
+    );
+    assert_eq!(
+        Task::from_formulas("w", WA, 5.0, 0).unwrap_err(),
+        TaskError::ZeroSamples
+    );
+    assert!(matches!(
+        Task::from_formulas("w", WA, -1.0, 3),
+        Err(TaskError::BadPeriod(_))
+    ));
+    let mut f = WA;
+    f[5] = "1/t";
+    assert!(matches!(
+        Task::from_formulas("w", f, 5.0, 3),
+        Err(TaskError::NonFinite {
+            component: "mz",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn csv_tables_read_rows_in_order() {
+    let text = "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,6\n0.5, -1, 0, 0, 0, 0, 1e-3\n";
+    let task = Task::from_csv_str("table", text).unwrap();
+    assert_eq!(task.samples().len(), 2);
+    assert_eq!(task.samples()[1].at, SampleAt::Time(0.5));
+    assert_eq!(task.samples()[0].wrench[5], 6.0);
+}
+
+#[test]
+fn csv_errors_carry_line_numbers() {
+    assert!(matches!(
+        Task::from_csv_str("x", "0,1,2,3,4,5,6\n"),
+        Err(TaskError::CsvHeader { .. })
+    ));
+    assert_eq!(
+        Task::from_csv_str("x", "t,fx,fy,fz,mx,my,mz\n").unwrap_err(),
+        TaskError::Empty
+    );
+    match Task::from_csv_str("x", "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,6\n1,1,abc,3,4,5,6\n") {
+        Err(TaskError::Csv { line, message }) => {
+            assert_eq!(line, 3);
+            assert!(message.contains("fy"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        Task::from_csv_str("x", "t,fx,fy,fz,mx,my,mz\n0,1,2\n"),
+        Err(TaskError::Csv { line: 2, .. })
+    ));
+    assert!(matches!(
+        Task::from_csv_str("x", "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,inf\n"),
+        Err(TaskError::Csv { line: 2, .. })
+    ));
+}
+
+#[test]
+fn a_wrench_box_has_64_distinct_vertices_in_bit_order() {
+    let lo = [-2.0, -1.0, -3.0, -1.0, -1.0, -1.0];
+    let hi = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let task = Task::from_box("W_a", lo, hi).unwrap();
+    let s = task.samples();
+    assert_eq!(s.len(), 64);
+    for i in 0..64 {
+        for j in 0..i {
+            assert!(s[i].wrench != s[j].wrench);
+        }
+        assert_eq!(s[i].at, SampleAt::Vertex(i));
+    }
+    assert_eq!(s[0].wrench.as_slice(), lo);
+    assert_eq!(s[63].wrench.as_slice(), hi);
+    assert_eq!(s[1].wrench[0], 1.0); // bit 0 = f_x
+    assert_eq!(s[32].wrench[5], 1.0); // bit 5 = m_z
+}
+
+#[test]
+fn bad_boxes_and_vertex_lists_are_errors() {
+    let mut lo = [-1.0; 6];
+    let hi = [1.0; 6];
+    lo[2] = 2.0;
+    assert_eq!(
+        Task::from_box("b", lo, hi).unwrap_err(),
+        TaskError::InvertedLimits {
+            component: "fz",
+            lo: 2.0,
+            hi: 1.0
+        }
+    );
+    lo[2] = f64::NAN;
+    assert!(matches!(
+        Task::from_box("b", lo, hi),
+        Err(TaskError::NonFinite {
+            component: "fz",
+            ..
+        })
+    ));
+    assert_eq!(
+        Task::from_vertices("v", vec![]).unwrap_err(),
+        TaskError::Empty
+    );
+}
