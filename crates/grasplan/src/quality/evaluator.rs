@@ -85,6 +85,21 @@ pub struct GraspEvaluator {
     backend: Backend,
     record_sigmas: bool,
     warm: bool,
+    counts: SolveCounts,
+}
+
+/// How the σ_min solves of a [`GraspEvaluator`] went (LP models only; the exact cone
+/// counts every solve as cold).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SolveCounts {
+    /// All solves.
+    pub solves: usize,
+    /// Solves from the crash basis.
+    pub cold: usize,
+    /// Warm starts that needed no pivot (Proposition 5).
+    pub warm_zero_pivot: usize,
+    /// Dual simplex pivots in all solves.
+    pub pivots: usize,
 }
 
 impl GraspEvaluator {
@@ -109,7 +124,26 @@ impl GraspEvaluator {
             backend,
             record_sigmas: settings.record_sigmas,
             warm: false,
+            counts: SolveCounts::default(),
         })
+    }
+
+    /// Counts of the solves made so far.
+    pub fn solve_counts(&self) -> SolveCounts {
+        self.counts
+    }
+
+    fn count(&mut self) {
+        self.counts.solves += 1;
+        match &self.backend {
+            Backend::Linear(s) => {
+                let st = s.solver.stats();
+                self.counts.pivots += st.pivots;
+                self.counts.cold += usize::from(!st.warm_start || st.restarted);
+                self.counts.warm_zero_pivot += usize::from(st.warm_zero_pivot);
+            }
+            Backend::Cone { .. } => self.counts.cold += 1,
+        }
     }
 
     /// σ_min for the external wrench `w_ext` from a cold start.
@@ -121,6 +155,7 @@ impl GraspEvaluator {
                 reference::sigma_min_exact_cone(contacts, frames, &b)
             }
         }?;
+        self.count();
         self.warm = matches!(out, SigmaMin::Equilibrated { .. });
         Ok(out)
     }
@@ -137,6 +172,7 @@ impl GraspEvaluator {
                 reference::sigma_min_exact_cone(contacts, frames, &b)
             }
         }?;
+        self.count();
         self.warm = matches!(out, SigmaMin::Equilibrated { .. });
         Ok(out)
     }

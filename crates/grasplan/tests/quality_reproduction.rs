@@ -1,9 +1,105 @@
+//! Reproduction of Examples 1 and 2 (paper Section 5) with the printed optimal contacts, and
+//! the alternative readings examined in `REPRODUCTION_quality.md`. Values are pinned to
+//! 5e-6 absolute (they are LP optima, reproducible to ~1e-12; the slack covers rounding of
+//! the printed digits in the table only).
+
 mod quality_fixtures;
+use grasplan::contact::wrench_generators;
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis, Wrench};
 use grasplan::geometry::Vector3;
 use grasplan::quality::{q, QualitySettings};
+use grasplan::quality::{reference, GraspEvaluator, Quality};
 use grasplan::task::Task;
 use quality_fixtures::*;
+
+/// Pinning tolerance of our values.
+const PIN: f64 = 5e-6;
+
+fn value(g: &[GraspContact], s: &QualitySettings, t: &Task) -> f64 {
+    q(g, s, t).unwrap().value().unwrap()
+}
+
+/// Example 1 with the paper's stated model (Section 5: μ = 0.2, f^U = 10 N, l = 10, K = 500
+/// over 5 s, mm / N / N·mm, palm frictional with its printed o_p, t_p, `Paper` basis at the
+/// fingertips). Paper: 0.8322, 0.8321, 1.1020, 1.1022.
+#[test]
+fn example_1_bulb_q_with_the_papers_stated_model() {
+    let s = paper_settings();
+    let (ga, gb) = (bulb_grasp_a(), bulb_grasp_b());
+    let (wa, wb) = (bulb_task(1.0), bulb_task(-1.0));
+    let ours = [
+        value(&ga, &s, &wa),
+        value(&gb, &s, &wb),
+        value(&ga, &s, &wb),
+        value(&gb, &s, &wa),
+    ];
+    let want = [0.776561, 0.770591, 1.097611, 1.103172];
+    for (o, w) in ours.iter().zip(want) {
+        assert!((o - w).abs() < PIN, "{ours:?}");
+    }
+    // The paper's qualitative claim holds: each grasp is best for its own task and over
+    // unity for the other.
+    assert!(ours[0] < ours[3] && ours[1] < ours[2] && ours[2] > 1.0 && ours[3] > 1.0);
+}
+
+/// Example 2 with the fingertip normals of the hexahedron faces the printed points lie
+/// outside of. Paper: 0.9844 (both), 1.3321 (both crosses).
+#[test]
+fn example_2_bottle_q_with_hexahedron_face_normals() {
+    let s = paper_settings();
+    let (ga, gb) = (bottle_grasp_a(), bottle_grasp_b());
+    let (wa, wb) = (bottle_task(true), bottle_task(false));
+    let ours = [
+        value(&ga, &s, &wa),
+        value(&gb, &s, &wb),
+        value(&ga, &s, &wb),
+        value(&gb, &s, &wa),
+    ];
+    let want = [2.014966, 2.014818, 2.593362, 2.593167];
+    for (o, w) in ours.iter().zip(want) {
+        assert!((o - w).abs() < PIN, "{ours:?}");
+    }
+    assert!(ours[0] < ours[3] && ours[1] < ours[2]);
+}
+
+/// Our Q is the LP optimum: the paper's dual (31) over all 14 640 Minkowski-sum points,
+/// solved independently by clarabel, gives the same σ_min at the critical samples.
+#[test]
+fn dual_31_confirms_our_bulb_values_at_the_critical_samples() {
+    let s = paper_settings();
+    for (g, t) in [
+        (bulb_grasp_a(), bulb_task(1.0)),
+        (bulb_grasp_b(), bulb_task(-1.0)),
+        (bulb_grasp_a(), bulb_task(-1.0)),
+    ] {
+        let Quality::Holds {
+            q: qv,
+            critical_index,
+            ..
+        } = q(&g, &s, &t).unwrap()
+        else {
+            panic!()
+        };
+        let gen = wrench_generators(&g, &s.model, s.tangent_basis).unwrap();
+        let dual = reference::sigma_min_dual31(&gen, &-t.samples()[critical_index].wrench).unwrap();
+        let d = dual.sigma().unwrap();
+        println!("k̂ = {critical_index}: compact LP {qv:.9}, dual (31) {d:.9}");
+        assert!((d - qv).abs() < 1e-7 * qv);
+    }
+}
+
+/// Algorithm 2's warm starts along the bulb trajectory: most steps need no pivot
+/// (Proposition 5).
+#[test]
+fn warm_starts_along_the_bulb_task_mostly_need_no_pivot() {
+    let mut ev = GraspEvaluator::new(&bulb_grasp_a(), &paper_settings()).unwrap();
+    ev.quality(&bulb_task(1.0)).unwrap();
+    let c = ev.solve_counts();
+    println!("{c:?}");
+    assert_eq!(c.solves, 500);
+    assert_eq!(c.cold, 1);
+    assert!(c.warm_zero_pivot > 250, "{c:?}");
+}
 
 fn rot_tangents(
     g: &[GraspContact],
@@ -31,7 +127,7 @@ fn rot_tangents(
 
 fn qv(g: &[GraspContact], s: &QualitySettings, t: &Task) -> String {
     match q(g, s, t).unwrap().value() {
-        Some(v) => format!("{v:.4}"),
+        Some(v) => format!("{v:.6}"),
         None => "cannot".into(),
     }
 }
@@ -50,7 +146,7 @@ fn shifted(sign: f64) -> Task {
 }
 
 #[test]
-fn explore() {
+fn alternative_readings_of_example_1_table() {
     let s = paper_settings();
     let ga = bulb_grasp_a();
     let gb = bulb_grasp_b();
@@ -177,10 +273,13 @@ fn explore() {
     four("bottle paper", &ba, &bb, &s, &pa, &pb);
     four("bottle exact", &ba, &bb, &ex, &pa, &pb);
     four("bottle sign flipped", &ba, &bb, &s, &neg(&pa), &neg(&pb));
+    // t_k = (k+1)T/K gives the same sample set (the task is 5 s periodic): same Q.
+    let a = value(&ga, &s, &shifted(1.0));
+    assert!((a - value(&ga, &s, &wa)).abs() < 1e-9);
 }
 
 #[test]
-fn explore_scan() {
+fn moment_scale_and_bottle_normal_readings_table() {
     let s = paper_settings();
     let (ga, gb) = (bulb_grasp_a(), bulb_grasp_b());
     let (wa, wb) = (bulb_task(1.0), bulb_task(-1.0));
