@@ -1,1 +1,78 @@
-fn main() {}
+//! Quality kernels on the bulb of Example 1 (paper settings: l = 10, K = 500).
+//!
+//! `cargo bench -p grasplan --bench quality`
+
+#[path = "../tests/quality_fixtures/mod.rs"]
+mod quality_fixtures;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use grasplan::contact::GraspContact;
+use grasplan::geometry::Point3;
+use grasplan::quality::{optimal_grasp, q, GraspEvaluator};
+use nalgebra::{Rotation3, Vector3};
+use quality_fixtures::*;
+use std::hint::black_box;
+
+/// A bulb-like candidate set: Ĝᵃ and Ĝᵇ rotated about the sphere's centre by a grid of
+/// angles (176 candidates, the size of the paper's feasible set).
+fn candidates() -> Vec<Vec<GraspContact>> {
+    let mut out = Vec::new();
+    for (i, base) in [bulb_grasp_a(), bulb_grasp_b()].iter().enumerate() {
+        for a in 0..88 {
+            let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), a as f64 * 0.0714)
+                * Rotation3::from_axis_angle(
+                    &Vector3::x_axis(),
+                    (a % 11) as f64 * 0.05 * (i as f64 + 1.0),
+                );
+            out.push(
+                base.iter()
+                    .map(|c| {
+                        let mut g = GraspContact::new(
+                            Point3::from(rot * c.position.coords),
+                            rot * c.inward_normal.into_inner(),
+                            c.mu,
+                            c.f_max,
+                        )
+                        .unwrap();
+                        if let Some((o, t)) = c.tangent {
+                            g = g.with_tangents(rot * o, rot * t).unwrap();
+                        }
+                        g
+                    })
+                    .collect(),
+            );
+        }
+    }
+    out
+}
+
+fn bench(c: &mut Criterion) {
+    let s = paper_settings();
+    let ga = bulb_grasp_a();
+    let wa = bulb_task(1.0);
+    let wb = bulb_task(-1.0);
+    let mut ev = GraspEvaluator::new(&ga, &s).unwrap();
+    c.bench_function("q_bulb_k500_warm (evaluator reused)", |b| {
+        b.iter(|| black_box(ev.quality(black_box(&wa)).unwrap()))
+    });
+    c.bench_function("q_bulb_k500 (with setup)", |b| {
+        b.iter(|| black_box(q(black_box(&ga), &s, &wa).unwrap()))
+    });
+    let w = wa.samples()[179].wrench;
+    c.bench_function("sigma_cold_bulb", |b| {
+        b.iter(|| black_box(ev.sigma_cold(black_box(&w)).unwrap()))
+    });
+    let set = candidates();
+    let mut group = c.benchmark_group("algorithm3");
+    group.sample_size(10);
+    group.bench_function("bulb_176_w_a", |b| {
+        b.iter(|| black_box(optimal_grasp(&set, &s, &wa).unwrap()))
+    });
+    group.bench_function("bulb_176_w_b", |b| {
+        b.iter(|| black_box(optimal_grasp(&set, &s, &wb).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -175,14 +175,14 @@ fn bad_contacts_and_models_are_errors() {
     let b = TangentBasis::Paper;
     assert_eq!(
         wrench_generators(
-            &[ok.clone()],
+            std::slice::from_ref(&ok),
             &ContactModel::LinearizedFriction { edges: 2 },
             b
         ),
         Err(ContactError::TooFewEdges(2))
     );
     assert_eq!(
-        wrench_generators(&[ok.clone()], &ContactModel::ExactCone, b),
+        wrench_generators(std::slice::from_ref(&ok), &ContactModel::ExactCone, b),
         Err(ContactError::NotPolyhedral)
     );
     assert_eq!(

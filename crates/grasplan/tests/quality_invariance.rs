@@ -112,7 +112,7 @@ fn q_is_unchanged_by_moving_and_rotating_the_object_frame() {
         let g = random_grasp(&mut rng, 4);
         let task = random_task(&mut rng);
         let axis = Unit::new_normalize(unit(&mut rng));
-        let rot = Rotation3::from_axis_angle(&axis, rng.random_range(0.0..6.28));
+        let rot = Rotation3::from_axis_angle(&axis, rng.random_range(0.0..std::f64::consts::TAU));
         let p = unit(&mut rng) * rng.random_range(0.0..100.0);
         let g2: Vec<GraspContact> = g
             .iter()

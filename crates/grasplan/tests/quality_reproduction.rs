@@ -12,6 +12,9 @@ use grasplan::quality::{reference, GraspEvaluator, Quality};
 use grasplan::task::Task;
 use quality_fixtures::*;
 
+/// A rule giving a fingertip's inward normal from its position.
+type NormalRule<'a> = dyn Fn([f64; 3]) -> Vector3 + 'a;
+
 /// Pinning tolerance of our values.
 const PIN: f64 = 5e-6;
 
@@ -343,7 +346,7 @@ fn moment_scale_and_bottle_normal_readings_table() {
         -Vector3::new(r[0] / 100.0, r[1] / 100.0, r[2] / 400.0).normalize()
     };
     let (pa, pb) = (bottle_task(true), bottle_task(false));
-    let variants: [(&str, &dyn Fn([f64; 3]) -> Vector3); 5] = [
+    let variants: [(&str, &NormalRule<'_>); 5] = [
         ("face farthest outside", &hexahedron_inward_normal),
         ("x faces", &xface),
         ("edge bisector", &bisect),

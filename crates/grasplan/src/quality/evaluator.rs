@@ -31,7 +31,7 @@ impl SigmaMin {
 }
 
 enum Backend {
-    Linear(LinearSolver),
+    Linear(Box<LinearSolver>),
     Cone {
         contacts: Vec<GraspContact>,
         frames: Vec<ContactFrame>,
@@ -114,11 +114,11 @@ impl GraspEvaluator {
                 frames: contact_frames(contacts, settings.tangent_basis)?,
                 contacts: contacts.to_vec(),
             },
-            model => Backend::Linear(LinearSolver::new(wrench_generators(
+            model => Backend::Linear(Box::new(LinearSolver::new(wrench_generators(
                 contacts,
                 &model,
                 settings.tangent_basis,
-            )?)?),
+            )?)?)),
         };
         Ok(GraspEvaluator {
             backend,
