@@ -38,7 +38,8 @@ pub struct ReferenceSolution {
 }
 
 /// Solves min σ s.t. Σ a_j λ_j = b, Σ_{j∈g} c_j λ_j ≤ σ, λ ≥ 0 with clarabel (tolerances
-/// tightened to 1e-10). The slow reference for [`SigmaSolver`](super::SigmaSolver).
+/// tightened to 1e-10; rows equilibrated and b normalised, σ and λ scaled back). The slow
+/// reference for [`SigmaSolver`](super::SigmaSolver).
 pub fn sigma_min_clarabel(problem: &SigmaProblem, b: &Wrench) -> ReferenceSolution {
     let n = problem.num_columns();
     let m = problem.num_groups();
@@ -48,6 +49,28 @@ pub fn sigma_min_clarabel(problem: &SigmaProblem, b: &Wrench) -> ReferenceSoluti
     let nvar = n + 1;
     let ncon = WRENCH_DIM + m + n;
 
+    // Row equilibration of the equality rows (unit max-norm, a zero row scaled like the
+    // largest, tiny rows floored at 1e-6 of the largest) and b normalised: clarabel's
+    // absolute tolerances then mean the same for every unit and scale.
+    let mut row_max = [0.0f64; WRENCH_DIM];
+    for j in 0..n {
+        for (i, rm) in row_max.iter_mut().enumerate() {
+            *rm = rm.max((cols[(i, j)] / weights[j]).abs());
+        }
+    }
+    let largest = row_max.iter().fold(0.0f64, |a, &v| a.max(v));
+    let row_scale = row_max.map(|rm| {
+        let rm = if rm > 0.0 {
+            rm.max(1e-6 * largest)
+        } else {
+            largest
+        };
+        if rm > 0.0 {
+            1.0 / rm
+        } else {
+            1.0
+        }
+    });
     // Column-major sparse A.
     let mut colptr = Vec::with_capacity(nvar + 1);
     let mut rowval = Vec::new();
@@ -55,7 +78,7 @@ pub fn sigma_min_clarabel(problem: &SigmaProblem, b: &Wrench) -> ReferenceSoluti
     colptr.push(0);
     for j in 0..n {
         for i in 0..WRENCH_DIM {
-            let v = cols[(i, j)];
+            let v = cols[(i, j)] * row_scale[i];
             if v != 0.0 {
                 rowval.push(i);
                 nzval.push(v);
@@ -76,9 +99,13 @@ pub fn sigma_min_clarabel(problem: &SigmaProblem, b: &Wrench) -> ReferenceSoluti
     let p = CscMatrix::<f64>::zeros((nvar, nvar));
     let mut q = vec![0.0; nvar];
     q[n] = 1.0;
+    // σ_min is positively homogeneous in b: solve for the scaled b over its max-norm.
+    let scaled_b: [f64; WRENCH_DIM] = std::array::from_fn(|i| b[i] * row_scale[i]);
+    let b_norm = scaled_b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let b_norm = if b_norm > 0.0 { b_norm } else { 1.0 };
     let mut rhs = vec![0.0; ncon];
     for i in 0..WRENCH_DIM {
-        rhs[i] = b[i];
+        rhs[i] = scaled_b[i] / b_norm;
     }
     let cones = [
         SupportedConeT::ZeroConeT(WRENCH_DIM),
@@ -113,7 +140,7 @@ pub fn sigma_min_clarabel(problem: &SigmaProblem, b: &Wrench) -> ReferenceSoluti
     ReferenceSolution {
         status,
         raw_status: sol.status,
-        sigma: sol.x[n],
-        lambda: sol.x[..n].to_vec(),
+        sigma: sol.x[n] * b_norm,
+        lambda: sol.x[..n].iter().map(|v| v * b_norm).collect(),
     }
 }

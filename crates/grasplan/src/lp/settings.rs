@@ -31,6 +31,17 @@ pub struct SimplexSettings {
     /// Pivots allowed in one solve before giving up with
     /// [`SigmaOutcome::IterationLimit`](super::SigmaOutcome::IterationLimit). Default 1000.
     pub max_iterations: usize,
+    /// Entries of a column below this fraction of its largest |entry| are treated as zero:
+    /// rounding noise, e.g. the moment r × f of a force whose line passes through the
+    /// origin. Default 1e-12.
+    pub drop_tol: f64,
+    /// Row-scaling floor: an equality row whose largest |entry| is below this fraction of
+    /// the largest |entry| of the whole matrix is scaled as if it were at that fraction, so
+    /// rounding noise (e.g. the moments of forces through the origin, ~1e-17) is not
+    /// amplified into constraints. Rows within this ratio of the largest row are scaled to
+    /// unit max-norm exactly, which is what makes the result independent of the length
+    /// unit. Default 1e-6.
+    pub row_scale_floor: f64,
     /// Consecutive degenerate pivots (no change in σ) after which Bland's rule is used for
     /// the rest of the solve. Default 16.
     pub bland_after_degenerate: usize,
@@ -45,6 +56,8 @@ impl Default for SimplexSettings {
             residual_tol: 1e-10,
             refactor_period: 32,
             max_iterations: 1000,
+            drop_tol: 1e-12,
+            row_scale_floor: 1e-6,
             bland_after_degenerate: 16,
         }
     }
@@ -59,6 +72,8 @@ impl SimplexSettings {
             ("dual_feasibility_tol", self.dual_feasibility_tol),
             ("pivot_tol", self.pivot_tol),
             ("residual_tol", self.residual_tol),
+            ("drop_tol", self.drop_tol),
+            ("row_scale_floor", self.row_scale_floor),
         ];
         for (name, value) in tols {
             if !(value.is_finite() && value > 0.0 && value < 1e-2) {

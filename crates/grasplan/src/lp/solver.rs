@@ -189,28 +189,42 @@ impl SigmaSolver {
         let columns = problem.columns();
         let weights = problem.weights();
 
-        // Row scaling: unit max-norm of each row of A·diag(1/c).
-        let mut row_max = [0.0f64; WRENCH_DIM];
-        for j in 0..n {
-            for (i, rm) in row_max.iter_mut().enumerate() {
-                *rm = rm.max((columns[(i, j)] / weights[j]).abs());
-            }
-        }
-        for (scale, rm) in self.row_scale.iter_mut().zip(row_max) {
-            *scale = if rm > 0.0 && rm.is_finite() {
-                1.0 / rm
-            } else {
-                1.0
-            };
-        }
+        // Columns A·diag(1/c), with rounding noise dropped.
         self.a.clear();
         self.a.extend((0..n).map(|j| {
             let mut col = [0.0; WRENCH_DIM];
             for (i, c) in col.iter_mut().enumerate() {
-                *c = columns[(i, j)] / weights[j] * self.row_scale[i];
+                *c = columns[(i, j)] / weights[j];
+            }
+            let cmax = col.iter().fold(0.0f64, |a, &v| a.max(v.abs()));
+            for c in &mut col {
+                if c.abs() <= self.settings.drop_tol * cmax {
+                    *c = 0.0;
+                }
             }
             col
         }));
+        // Row scaling: unit max-norm of each row, down to a floor.
+        let mut row_max = [0.0f64; WRENCH_DIM];
+        for col in &self.a {
+            for (rm, v) in row_max.iter_mut().zip(col) {
+                *rm = rm.max(v.abs());
+            }
+        }
+        // Rows far below the largest are not amplified beyond the floor; a zero row is
+        // scaled like the largest row, so that b's entry there is judged against the
+        // other rows (not blown up, not shrunk).
+        let largest = row_max.iter().fold(0.0f64, |a, &v| a.max(v));
+        let floor = self.settings.row_scale_floor * largest;
+        for (scale, rm) in self.row_scale.iter_mut().zip(row_max) {
+            let rm = if rm > 0.0 { rm.max(floor) } else { largest };
+            *scale = if rm > 0.0 { 1.0 / rm } else { 1.0 };
+        }
+        for col in &mut self.a {
+            for (c, d) in col.iter_mut().zip(self.row_scale) {
+                *c *= d;
+            }
+        }
         self.group.clear();
         self.group.extend_from_slice(problem.groups());
         self.weight.clear();
@@ -706,6 +720,13 @@ impl SigmaSolver {
                 }
             }
             if theta_max == f64::INFINITY {
+                // Only a tableau fresh from the data may prove infeasibility.
+                if self.pivots_since_refactor > 0 {
+                    if !self.refactor() {
+                        return Run::Singular;
+                    }
+                    continue;
+                }
                 return Run::Infeasible { row: r, sign };
             }
             // Pass 2: within the bound, the largest |α| (Bland: the smallest index).
