@@ -67,8 +67,9 @@ pub struct SolveStats {
     pub warm_zero_pivot: bool,
     /// The solve fell back to a cold start (singular basis or iteration limit).
     pub restarted: bool,
-    /// Residual ‖B x_B − b‖∞ of the final basis on the scaled problem.
-    pub residual: f64,
+    /// Residual ‖B x_B − b‖∞ of the final basis on the scaled problem, computed when the
+    /// solve pivoted (`None` for a solve without pivots, whose basis was checked before).
+    pub residual: Option<f64>,
 }
 
 /// An optimal dual solution, in the caller's units: bᵀz = σ_min,
@@ -114,6 +115,8 @@ pub struct SigmaSolver {
     pos: Vec<usize>,
     /// Scratch: a pivot row; the basis matrix and its inverse for refactorisation.
     scratch_row: Vec<f64>,
+    /// Scratch: reduced costs of one iteration.
+    scratch_d: Vec<f64>,
     bmat: Vec<f64>,
     binv: Vec<f64>,
     /// A usable (dual feasible) basis is loaded.
@@ -166,6 +169,7 @@ impl SigmaSolver {
             basis: Vec::new(),
             pos: Vec::new(),
             scratch_row: Vec::new(),
+            scratch_d: Vec::new(),
             bmat: Vec::new(),
             binv: Vec::new(),
             has_basis: false,
@@ -238,6 +242,7 @@ impl SigmaSolver {
         self.pos.clear();
         self.pos.resize(cols, NONBASIC);
         resize(&mut self.scratch_row, cols);
+        resize(&mut self.scratch_d, cols);
         resize(&mut self.bmat, rows * rows);
         resize(&mut self.binv, rows * rows);
         self.has_basis = false;
@@ -395,8 +400,9 @@ impl SigmaSolver {
             norm = norm.max(self.b[i].abs());
         }
         if norm > 0.0 {
+            let inv = 1.0 / norm;
             for v in &mut self.b {
-                *v /= norm;
+                *v *= inv;
             }
             self.b_norm = norm;
         } else {
@@ -409,15 +415,16 @@ impl SigmaSolver {
     #[inline]
     fn compute_beta(&mut self) {
         let cols = self.cols;
-        let a0 = self.art_col(0);
         let b = self.b;
-        for (r, beta) in self.beta.iter_mut().enumerate() {
-            let row = &self.t[r * cols + a0..r * cols + a0 + WRENCH_DIM];
-            let mut s = 0.0;
-            for i in 0..WRENCH_DIM {
-                s += row[i] * b[i];
-            }
-            *beta = s;
+        // The artificial columns are the last six of each row.
+        for (beta, row) in self.beta.iter_mut().zip(self.t.chunks_exact(cols)) {
+            let art: &[f64; WRENCH_DIM] = row[cols - WRENCH_DIM..].try_into().unwrap();
+            *beta = art[0] * b[0]
+                + art[1] * b[1]
+                + art[2] * b[2]
+                + art[3] * b[3]
+                + art[4] * b[4]
+                + art[5] * b[5];
         }
     }
 
@@ -458,7 +465,7 @@ impl SigmaSolver {
     /// other group rows. Dual feasible for every b; its tableau is written directly.
     fn load_crash_basis(&mut self) {
         let (rows, cols) = (self.rows, self.cols);
-        self.pos.iter_mut().for_each(|p| *p = NONBASIC);
+        self.pos.fill(NONBASIC);
         for i in 0..WRENCH_DIM {
             let j = self.art_col(i);
             self.basis[i] = j;
@@ -472,17 +479,37 @@ impl SigmaSolver {
             self.basis[WRENCH_DIM + g] = j;
             self.pos[j] = WRENCH_DIM + g;
         }
-        // B⁻¹ of the group block: σ = −y_0, s_g = y_g − y_0.
-        for i in 0..rows {
-            for j in 0..cols {
-                let v = if i < WRENCH_DIM {
-                    self.a_entry(i, j)
-                } else if i == WRENCH_DIM {
-                    -self.a_entry(WRENCH_DIM, j)
-                } else {
-                    self.a_entry(i, j) - self.a_entry(WRENCH_DIM, j)
-                };
-                self.t[i * cols + j] = v;
+        // Tableau = B⁻¹A with B⁻¹ of the group block: σ = −y_0, s_g = y_g − y_0.
+        let (n, m) = (self.n, self.m);
+        self.t[..rows * cols].fill(0.0);
+        for i in 0..WRENCH_DIM {
+            let row = &mut self.t[i * cols..(i + 1) * cols];
+            for (j, a) in self.a.iter().enumerate() {
+                row[j] = a[i];
+            }
+            row[n + 1 + m + i] = 1.0;
+        }
+        for g in 0..m {
+            let row = &mut self.t[(WRENCH_DIM + g) * cols..(WRENCH_DIM + g + 1) * cols];
+            if g == 0 {
+                // σ's row: −(row of group 0).
+                for (j, &gj) in self.group.iter().enumerate() {
+                    if gj == 0 {
+                        row[j] = -1.0;
+                    }
+                }
+                row[n] = 1.0;
+                row[n + 1] = -1.0;
+            } else {
+                for (j, &gj) in self.group.iter().enumerate() {
+                    if gj == g {
+                        row[j] = 1.0;
+                    } else if gj == 0 {
+                        row[j] = -1.0;
+                    }
+                }
+                row[n + 1] = -1.0;
+                row[n + 1 + g] = 1.0;
             }
         }
         self.compute_beta();
@@ -626,7 +653,12 @@ impl SigmaSolver {
             self.load_crash_basis();
             run = self.run(true);
         }
-        self.stats.residual = self.residual();
+        // The residual is checked after pivots; a zero-pivot step reuses a checked basis.
+        self.stats.residual = if self.stats.pivots > 0 || self.stats.restarted {
+            Some(self.residual())
+        } else {
+            None
+        };
         self.stats.warm_zero_pivot = self.stats.warm_start && self.stats.pivots == 0;
         match run {
             Run::Optimal => {
@@ -656,7 +688,9 @@ impl SigmaSolver {
         let mut iterations = 0usize;
         let mut refactored_for_residual = false;
         loop {
-            // Leaving row: the most infeasible (Bland: smallest basic column index).
+            // Leaving row: largest infeasibility² / ‖row of B⁻¹‖² (dual steepest edge, exact
+            // weights read from the identity columns); Bland: smallest basic column index.
+            let id0 = self.n + 1;
             let mut leave = usize::MAX;
             let mut leave_key = 0.0f64;
             let mut leave_col = usize::MAX;
@@ -670,9 +704,14 @@ impl SigmaSolver {
                             leave_col = j;
                             leave = r;
                         }
-                    } else if infeas > leave_key {
-                        leave_key = infeas;
-                        leave = r;
+                    } else {
+                        let brow = &self.t[r * cols + id0..(r + 1) * cols];
+                        let w: f64 = brow.iter().map(|v| v * v).sum();
+                        let key = infeas * infeas / w;
+                        if key > leave_key {
+                            leave_key = key;
+                            leave = r;
+                        }
                     }
                 }
             }
@@ -695,31 +734,40 @@ impl SigmaSolver {
             // sign = −1: x_r < 0, entering needs α_rj < 0; +1: artificial x_r > 0, α_rj > 0.
             let sign = if self.beta[r] < 0.0 { -1.0 } else { 1.0 };
             let trow = &self.t[r * cols..(r + 1) * cols];
-            let rs = self.pos[self.sigma_col()];
-            let sig_row = if rs == NONBASIC {
-                None
-            } else {
-                Some(&self.t[rs * cols..(rs + 1) * cols])
-            };
             let sc = self.sigma_col();
-            let reduced = |j: usize| -> f64 {
-                let c = if j == sc { 1.0 } else { 0.0 };
-                match sig_row {
-                    Some(row) => c - row[j],
-                    None => c,
-                }
-            };
+            let rs = self.pos[sc];
+            // Reduced costs d_j = c_j − (row of σ)_j: c is 1 for σ, 0 elsewhere. Basic
+            // columns have exact unit tableau columns, so α_rj = 0 for every basic j but
+            // the leaving one (which is excluded by the sign, or is artificial).
+            let sig_row = (rs != NONBASIC).then(|| &self.t[rs * cols..(rs + 1) * cols]);
             let n_entering = self.n + 1 + self.m; // artificials never enter
-                                                  // Pass 1: the widened ratio bound.
-            let mut theta_max = f64::INFINITY;
-            for (j, &alpha) in trow.iter().enumerate().take(n_entering) {
-                let a = sign * alpha;
-                if a > s.pivot_tol && self.pos[j] == NONBASIC {
-                    let d = reduced(j).max(0.0);
-                    theta_max = theta_max.min((d + s.dual_feasibility_tol) / a);
+            let d = &mut self.scratch_d[..n_entering];
+            match sig_row {
+                Some(row) => {
+                    for (dj, &t) in d.iter_mut().zip(&row[..n_entering]) {
+                        *dj = (-t).max(0.0);
+                    }
+                    d[sc] = (1.0 - row[sc]).max(0.0);
+                }
+                None => {
+                    d.fill(0.0);
+                    d[sc] = 1.0;
                 }
             }
-            if theta_max == f64::INFINITY {
+            // Pass 1: the widened ratio bound θ = num / den = min (d_j + tol) / a_j,
+            // kept as a fraction to avoid divisions.
+            let (mut num, mut den) = (f64::INFINITY, 1.0f64);
+            for (&alpha, &dj) in trow[..n_entering].iter().zip(d.iter()) {
+                let a = sign * alpha;
+                if a > s.pivot_tol {
+                    let cand = dj + s.dual_feasibility_tol;
+                    if cand * den < num * a {
+                        num = cand;
+                        den = a;
+                    }
+                }
+            }
+            if num == f64::INFINITY {
                 // Only a tableau fresh from the data may prove infeasibility.
                 if self.pivots_since_refactor > 0 {
                     if !self.refactor() {
@@ -733,21 +781,18 @@ impl SigmaSolver {
             let mut enter = usize::MAX;
             let mut best_alpha = 0.0f64;
             let mut enter_d = 0.0f64;
-            for (j, &alpha) in trow.iter().enumerate().take(n_entering) {
+            for (j, (&alpha, &dj)) in trow[..n_entering].iter().zip(d.iter()).enumerate() {
                 let a = sign * alpha;
-                if a > s.pivot_tol && self.pos[j] == NONBASIC {
-                    let d = reduced(j).max(0.0);
-                    if d / a <= theta_max {
-                        if bland {
-                            enter = j;
-                            enter_d = d;
-                            break;
-                        }
-                        if a > best_alpha {
-                            best_alpha = a;
-                            enter = j;
-                            enter_d = d;
-                        }
+                if a > s.pivot_tol && dj * den <= num * a {
+                    if bland {
+                        enter = j;
+                        enter_d = dj;
+                        break;
+                    }
+                    if a > best_alpha {
+                        best_alpha = a;
+                        enter = j;
+                        enter_d = dj;
                     }
                 }
             }

@@ -1,0 +1,125 @@
+//! σ_min LP kernels on the paper's bulb task (Example 1): 4 contacts × 10 edges, μ = 0.2,
+//! f^U = 10 N, contacts on a 20 mm sphere, units N and N·mm, b = −w_ext(t_k) at K = 500
+//! samples over the 5 s period.
+//!
+//! Run: `cargo bench -p grasplan --bench lp`.
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use grasplan::lp::{SigmaProblem, SigmaSolver, SimplexSettings, Wrench};
+use nalgebra::{Matrix6xX, Vector3};
+
+const K: usize = 500;
+const PERIOD: f64 = 5.0;
+
+/// The bulb task's external wrench (N, N·mm).
+fn w_ext(t: f64) -> Wrench {
+    let a = 2.0 + 0.5 * (2.4 * PI * t).sin();
+    Wrench::from_column_slice(&[
+        0.5 * (2.4 * PI * t).cos() + 10.0,
+        a * (0.4 * PI * t).sin(),
+        a * (0.4 * PI * t).cos(),
+        (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().sin(),
+        (1.2 * PI * t).sin().sin(),
+        (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().cos(),
+    ])
+}
+
+fn trajectory() -> Vec<Wrench> {
+    (0..K)
+        .map(|k| -w_ext(PERIOD * k as f64 / K as f64))
+        .collect()
+}
+
+/// Four contacts on a 20 mm sphere (tetrahedral directions), inward normals, 10-edge
+/// cones s = f^U [n + μ (cos θ o + sin θ t)], wrench [s; r × s].
+fn grasp() -> SigmaProblem {
+    let (radius, mu, fu, l) = (20.0, 0.2, 10.0, 10);
+    let dirs = [
+        Vector3::new(1.0, 1.0, 1.0),
+        Vector3::new(1.0, -1.0, -1.0),
+        Vector3::new(-1.0, 1.0, -1.0),
+        Vector3::new(-1.0, -1.0, 1.0),
+    ];
+    let mut cols = Vec::new();
+    for d in dirs {
+        let d = d.normalize();
+        let r = d * radius;
+        let n = -d;
+        let o = n.cross(&Vector3::z()).normalize();
+        let t = n.cross(&o);
+        for h in 0..l {
+            let th = 2.0 * PI * h as f64 / l as f64;
+            let s = fu * (n + mu * (th.cos() * o + th.sin() * t));
+            let m = r.cross(&s);
+            cols.extend_from_slice(&[s.x, s.y, s.z, m.x, m.y, m.z]);
+        }
+    }
+    SigmaProblem::with_uniform_groups(Matrix6xX::from_column_slice(&cols), l).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let p = grasp();
+    let traj = trajectory();
+    let mut s = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
+
+    // One pass to report the trajectory's statistics.
+    let (mut zero, mut pivots, mut q) = (0usize, 0usize, 0.0f64);
+    for b in &traj {
+        let sigma = s
+            .solve_warm(b)
+            .unwrap()
+            .sigma()
+            .expect("bulb task is feasible");
+        q = q.max(sigma);
+        zero += s.stats().warm_zero_pivot as usize;
+        pivots += s.stats().pivots;
+    }
+    eprintln!("bulb trajectory: Q = {q:.6}, {zero}/{K} zero-pivot warm steps, {pivots} pivots");
+    let cold_pivots: usize = traj
+        .iter()
+        .map(|b| {
+            s.solve_cold(b).unwrap();
+            s.stats().pivots
+        })
+        .sum();
+    eprintln!(
+        "cold starts: {:.1} pivots on average",
+        cold_pivots as f64 / K as f64
+    );
+
+    let mut g = c.benchmark_group("lp");
+    let mut k = 0usize;
+    g.bench_function("warm_along_trajectory", |bch| {
+        bch.iter(|| {
+            k = (k + 1) % K;
+            black_box(s.solve_warm(black_box(&traj[k])).unwrap())
+        })
+    });
+    let b0 = traj[0];
+    s.solve_cold(&b0).unwrap();
+    g.bench_function("warm_zero_pivot", |bch| {
+        bch.iter(|| black_box(s.solve_warm(black_box(&b0)).unwrap()))
+    });
+    g.bench_function("cold", |bch| {
+        bch.iter(|| {
+            k = (k + 1) % K;
+            black_box(s.solve_cold(black_box(&traj[k])).unwrap())
+        })
+    });
+    g.bench_function("q_over_500_warm", |bch| {
+        bch.iter(|| {
+            let mut q = s.solve_cold(&traj[0]).unwrap().sigma().unwrap();
+            for b in &traj[1..] {
+                q = q.max(s.solve_warm(b).unwrap().sigma().unwrap());
+            }
+            black_box(q)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
