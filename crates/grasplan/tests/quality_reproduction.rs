@@ -171,6 +171,16 @@ fn alternative_readings_of_example_1_table() {
     four("paper reading", &ga, &gb, &s, &wa, &wb);
     four("t_k=(k+1)T/K", &ga, &gb, &s, &shifted(1.0), &shifted(-1.0));
     let neg = |t: &Task| t.map_wrenches(|w| -w);
+    let swap = |t: &Task| t.map_wrenches(|w| Wrench::new(w[3], w[4], w[5], w[0], w[1], w[2]));
+    four(
+        "components read as [m; f]",
+        &ga,
+        &gb,
+        &s,
+        &swap(&wa),
+        &swap(&wb),
+    );
+
     four(
         "sign flipped (contacts apply +w)",
         &ga,
@@ -367,4 +377,52 @@ fn moment_scale_and_bottle_normal_readings_table() {
                 .collect::<Vec<_>>()
         );
     }
+}
+
+/// Every tangent basis gives a Q between the exact cone with μ and the exact cone with the
+/// l = 10 cone's inscribed radius μ cos(π/10) (the polyhedral cone lies between the two).
+/// The upper bound is below the paper's 0.8322 / 0.8321, so no choice of fingertip tangents
+/// reproduces the printed Q of the optimal grasps.
+#[test]
+fn no_tangent_basis_can_reach_the_printed_bulb_values() {
+    let exact = QualitySettings {
+        model: ContactModel::ExactCone,
+        ..paper_settings()
+    };
+    let shrink = |g: Vec<GraspContact>| -> Vec<GraspContact> {
+        g.into_iter()
+            .map(|mut c| {
+                c.mu *= (std::f64::consts::PI / 10.0).cos();
+                c
+            })
+            .collect()
+    };
+    let (wa, wb) = (bulb_task(1.0), bulb_task(-1.0));
+    let bounds = [
+        (
+            value(&bulb_grasp_a(), &exact, &wa),
+            value(&shrink(bulb_grasp_a()), &exact, &wa),
+            0.8322,
+        ),
+        (
+            value(&bulb_grasp_b(), &exact, &wb),
+            value(&shrink(bulb_grasp_b()), &exact, &wb),
+            0.8321,
+        ),
+        (
+            value(&bulb_grasp_a(), &exact, &wb),
+            value(&shrink(bulb_grasp_a()), &exact, &wb),
+            1.1020,
+        ),
+        (
+            value(&bulb_grasp_b(), &exact, &wa),
+            value(&shrink(bulb_grasp_b()), &exact, &wa),
+            1.1022,
+        ),
+    ];
+    for (lo, hi, paper) in bounds {
+        println!("any basis: Q in [{lo:.6}, {hi:.6}], paper {paper}");
+        assert!(lo <= hi);
+    }
+    assert!(bounds[0].1 < 0.8322 && bounds[1].1 < 0.8321);
 }
