@@ -426,3 +426,69 @@ fn no_tangent_basis_can_reach_the_printed_bulb_values() {
     }
     assert!(bounds[0].1 < 0.8322 && bounds[1].1 < 0.8321);
 }
+
+/// The fingertip centres from the hand's kinematics (Section 5, L = 60, R = 10, h = 30,
+/// β = 0.0614π, φ = 4, θ = π/2 or π/6) give the normal as the direction from the centre
+/// to the printed contact point (the paper's −ẑ_i). The centres lie 6.18 mm (tip 1) and
+/// 4.58 mm (tips 2, 3) from the printed points instead of r = 5 mm.
+#[test]
+fn bottle_with_normals_from_the_fingertip_centres() {
+    let s = paper_settings();
+    let tips_a = [
+        [11.326, 0.0, -18.576],
+        [-11.179, -15.777, -18.567],
+        [-11.178, 15.778, -18.567],
+    ];
+    let tips_b = [
+        [11.177, 15.779, -18.567],
+        [11.177, -15.779, -18.567],
+        [-11.326, 0.0, -18.576],
+    ];
+    let (l, rr, h, beta) = (60.0_f64, 10.0, 30.0, 0.0614 * std::f64::consts::PI);
+    let build = |tips: &[[f64; 3]; 3], psi: f64, theta: f64| -> Vec<GraspContact> {
+        let rp = Vector3::new(4.0 * psi.cos(), 4.0 * psi.sin(), 10.0);
+        let (n, o, t) = (
+            Vector3::new(0.0, 0.0, -1.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+        );
+        let p_oh = rp - n * h;
+        let rot = nalgebra::Matrix3::from_columns(&[o, t, n])
+            * nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), theta).into_inner();
+        let mut g: Vec<GraspContact> = (0..3)
+            .map(|i| {
+                let a = 2.0 * std::f64::consts::PI * i as f64 / 3.0;
+                let rad = l * beta.sin() + rr;
+                let centre =
+                    p_oh + rot * Vector3::new(rad * a.cos(), rad * a.sin(), l * beta.cos());
+                let tip = tips
+                    .iter()
+                    .map(|x| Vector3::from(*x))
+                    .min_by(|x, y| (x - centre).norm().total_cmp(&(y - centre).norm()))
+                    .unwrap();
+                contact(tip.into(), tip - centre)
+            })
+            .collect();
+        g.push(palm(
+            [rp.x, rp.y, 10.0],
+            [0.0, 0.0, -1.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ));
+        g
+    };
+    let ga = build(&tips_a, std::f64::consts::PI, std::f64::consts::FRAC_PI_2);
+    let gb = build(&tips_b, 0.0, std::f64::consts::FRAC_PI_6);
+    let (pa, pb) = (bottle_task(true), bottle_task(false));
+    let v = [
+        value(&ga, &s, &pa),
+        value(&gb, &s, &pb),
+        value(&ga, &s, &pb),
+        value(&gb, &s, &pa),
+    ];
+    println!("bottle, normals from fingertip centres: aa {:.6} bb {:.6} ab {:.6} ba {:.6}; normals a {:?}", v[0], v[1], v[2], v[3], ga.iter().map(|c| format!("{:.4?}", c.inward_normal.as_slice())).collect::<Vec<_>>());
+    let want = [0.945081, 0.945053, 1.275520, 1.275514];
+    for (o, w) in v.iter().zip(want) {
+        assert!((o - w).abs() < PIN, "{v:?}");
+    }
+}
