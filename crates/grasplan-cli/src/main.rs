@@ -1,3 +1,334 @@
-fn main() {
-    println!("grasplan {}", env!("CARGO_PKG_VERSION"));
+//! `grasplan`: task-oriented optimal grasp planning from the command line.
+//!
+//! This binary parses arguments, loads files through the library, runs it, and formats the
+//! output; no algorithm lives here.
+//!
+//! Exit codes: 0 success; 2 bad input (the message names the file, line and field);
+//! 3 an empty result (no feasible grasp, or no grasp can hold some task); 1 anything else.
+
+mod output;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use grasplan::contact::{ContactModel, TangentBasis};
+use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
+use grasplan::files::FileError;
+use grasplan::plan::{plan, Phase, PlanOptions};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "grasplan", version, about = "Task-oriented optimal grasp planning", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Find every feasible grasp (Algorithm 1), the optimum for every task (Algorithm 3), and
+    /// the cross table.
+    Plan {
+        /// The scene file.
+        scene: PathBuf,
+        #[command(flatten)]
+        common: Common,
+        /// Also report Q of every feasible grasp under every task (`q_by_grasp`).
+        #[arg(long)]
+        all_q: bool,
+    },
+    /// Find every feasible grasp (Algorithm 1) only.
+    Feasible {
+        /// The scene file.
+        scene: PathBuf,
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Evaluate Q of one grasp of a scene under every task, or of any contact set.
+    Quality {
+        /// The scene file (its grasps and tasks).
+        scene: Option<PathBuf>,
+        /// The id of a feasible grasp (as in the `plan` or `feasible` report).
+        #[arg(long, conflicts_with_all = ["placement", "contacts"])]
+        grasp: Option<usize>,
+        /// A placement by its parameters, e.g. `phi=0,psi=180,theta=0` (in the scene's angle
+        /// and length units); every feasible grasp there is evaluated.
+        #[arg(long, conflicts_with = "contacts")]
+        placement: Option<String>,
+        /// A contacts file (positions, inward normals, μ, f^U, model, tasks); with a scene,
+        /// the scene's tasks are evaluated too.
+        #[arg(long)]
+        contacts: Option<PathBuf>,
+        #[command(flatten)]
+        common: Common,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BasisArg {
+    /// The rule behind the paper's palm frame.
+    Paper,
+    /// Frame-independent: o towards the contacts' centroid.
+    Centroid,
+}
+
+#[derive(Args, Clone)]
+struct Common {
+    /// Write the full report as JSON to stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write the JSON report to FILE (written to a temporary file, then renamed).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Coupling tolerance on max |β_i − β_j| [rad].
+    #[arg(long, value_name = "RAD")]
+    coupling_tolerance: Option<f64>,
+    /// Tangent basis of the fingertip contacts.
+    #[arg(long, value_enum)]
+    tangent_basis: Option<BasisArg>,
+    /// Friction cone: `linearized` (with --edges) or `exact`.
+    #[arg(long, value_name = "CONE")]
+    cone: Option<String>,
+    /// Number of edges of the linearised cone.
+    #[arg(long, value_name = "L")]
+    edges: Option<usize>,
+    /// Number of samples K of every trajectory task given by formulas.
+    #[arg(long, value_name = "K")]
+    samples: Option<usize>,
+    /// Number of threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+}
+
+/// An error with its exit code.
+#[derive(Debug)]
+enum Failure {
+    /// Bad input: exit code 2.
+    Input(anyhow::Error),
+    /// Anything else: exit code 1.
+    Other(anyhow::Error),
+}
+
+impl From<FileError> for Failure {
+    fn from(e: FileError) -> Self {
+        Failure::Input(e.into())
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::Other(e)
+    }
+}
+
+/// What a command found.
+enum Outcome {
+    /// A full result.
+    Found,
+    /// An empty result (exit code 3), with the reason shown.
+    Empty,
+}
+
+fn overrides(common: &Common) -> Result<SceneOverrides, Failure> {
+    let model = match (common.cone.as_deref(), common.edges) {
+        (None, None) => None,
+        (None | Some("linearized"), edges) => Some(ContactModel::LinearizedFriction {
+            edges: edges.unwrap_or(10),
+        }),
+        (Some("exact"), None) => Some(ContactModel::ExactCone),
+        (Some("exact"), Some(_)) => {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--edges applies to the linearized cone only"
+            )))
+        }
+        (Some(other), _) => {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--cone {other}: expected `linearized` or `exact`"
+            )))
+        }
+    };
+    if let Some(ContactModel::LinearizedFriction { edges }) = model {
+        if edges < 3 {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--edges {edges}: a linearised cone needs at least 3 edges"
+            )));
+        }
+    }
+    if common.samples == Some(0) {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--samples must be at least 1"
+        )));
+    }
+    Ok(SceneOverrides {
+        coupling_tolerance: common.coupling_tolerance,
+        tangent_basis: common.tangent_basis.map(|b| match b {
+            BasisArg::Paper => TangentBasis::Paper,
+            BasisArg::Centroid => TangentBasis::Centroid,
+        }),
+        model,
+        samples: common.samples,
+    })
+}
+
+fn thread_pool(common: &Common) -> Result<rayon::ThreadPool, Failure> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = common.threads {
+        if n == 0 {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--threads must be at least 1"
+            )));
+        }
+        b = b.num_threads(n);
+    }
+    b.build()
+        .context("cannot start the thread pool")
+        .map_err(Failure::Other)
+}
+
+/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
+fn write_atomically(path: &Path, text: &str) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("cannot rename {} to {}", tmp.display(), path.display())
+    })?;
+    Ok(())
+}
+
+fn emit_json(common: &Common, value: &serde_json::Value) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value).context("cannot serialise the report")? + "\n";
+    if let Some(out) = &common.out {
+        write_atomically(out, &text)?;
+    }
+    if common.json {
+        print!("{text}");
+    }
+    Ok(())
+}
+
+fn progress_bar(total_hint: u64) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let pb = indicatif::ProgressBar::new(total_hint);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{msg:12} [{bar:40}] {pos}/{len} {elapsed}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        // Only drawn when the run lasts: indicatif draws at most every 100 ms.
+        pb.set_draw_target(indicatif::ProgressDrawTarget::stderr_with_hz(4));
+        pb
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn load(scene: &Path, common: &Common) -> Result<Scene, Failure> {
+    Ok(load_scene(scene, &overrides(common)?)?)
+}
+
+fn run_plan(
+    scene_path: &Path,
+    common: &Common,
+    all_q: bool,
+    feasible_only: bool,
+) -> Result<Outcome, Failure> {
+    let scene = load(scene_path, common)?;
+    let pool = thread_pool(common)?;
+    let pb = progress_bar(0);
+    let progress = |phase: Phase, done: usize, total: usize| {
+        pb.set_length(total as u64);
+        pb.set_position(done as u64);
+        pb.set_message(match phase {
+            Phase::Feasible => "feasible",
+            Phase::Optimum => "optimum",
+        });
+    };
+    let result = if feasible_only {
+        pool.install(|| grasplan::plan::feasible_only(&scene, &progress))
+    } else {
+        pool.install(|| plan(&scene, PlanOptions { all_q }, &progress))
+    }
+    .map_err(|e| classify(e.into()))?;
+    pb.finish_and_clear();
+    let report = grasplan::plan::report::Report::new(&scene, &result);
+    let value = output::json::report_value(&report, feasible_only);
+    emit_json(common, &value)?;
+    if !common.json {
+        print!(
+            "{}",
+            output::text::summary(&scene, &result, &report, feasible_only)
+        );
+    }
+    let empty = result.search.grasps.is_empty()
+        || (!feasible_only && result.tasks.iter().any(|t| t.optimum.is_none()));
+    Ok(if empty {
+        Outcome::Empty
+    } else {
+        Outcome::Found
+    })
+}
+
+/// Bad input found while running (a patch off the object, a finger that never reaches) is
+/// an input error; the rest is not.
+fn classify(e: anyhow::Error) -> Failure {
+    use grasplan::plan::PlanError;
+    match e.downcast_ref::<PlanError>() {
+        Some(PlanError::Feasible(_))
+        | Some(PlanError::Placement(_))
+        | Some(PlanError::Contact(_)) => Failure::Input(e),
+        _ => Failure::Other(e),
+    }
+}
+
+fn run() -> Result<Outcome, Failure> {
+    let cli = Cli::parse();
+    match &cli.command {
+        Command::Plan {
+            scene,
+            common,
+            all_q,
+        } => run_plan(scene, common, *all_q, false),
+        Command::Feasible { scene, common } => run_plan(scene, common, false, true),
+        Command::Quality {
+            scene,
+            grasp,
+            placement,
+            contacts,
+            common,
+        } => output::quality::run(
+            scene.as_deref(),
+            *grasp,
+            placement.as_deref(),
+            contacts.as_deref(),
+            common,
+        ),
+    }
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(Outcome::Found) => ExitCode::SUCCESS,
+        Ok(Outcome::Empty) => ExitCode::from(3),
+        Err(Failure::Input(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
 }

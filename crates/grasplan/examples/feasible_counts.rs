@@ -76,7 +76,10 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for (name, object, set) in &sets {
         let placements = set.placements(0, &hand.palm().point).unwrap();
-        for tol in [1e-9, 1e-6, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1] {
+        for tol in [
+            1e-9, 1e-6, 1e-3, 2e-3, 5e-3, 1e-2, 1.5e-2, 2e-2, 2.5e-2, 3e-2, 4e-2, 5e-2, 7e-2, 1e-1,
+            0.2,
+        ] {
             let settings = FeasibleSettings {
                 coupling_tolerance: tol,
                 ..Default::default()

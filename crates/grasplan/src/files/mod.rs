@@ -2,9 +2,11 @@
 //! types with a versioned `schema` and `deny_unknown_fields`, converted into the model types
 //! once, at load time, with every length and angle converted to the caller's units.
 
+pub mod contacts;
 pub mod hand;
 pub mod object;
 pub mod placement;
+pub mod scene;
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;

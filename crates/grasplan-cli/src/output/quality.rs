@@ -1,0 +1,279 @@
+//! `grasplan quality`: Q of one grasp of a scene, or of any contact set, under every task.
+
+use super::text::placement_text;
+use crate::{emit_json, load, thread_pool, Common, Failure, Outcome};
+use grasplan::contact::GraspContact;
+use grasplan::files::contacts::load_contacts;
+use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::plan::report::{critical, grasp_report};
+use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
+use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::task::Task;
+use serde_json::json;
+use std::fmt::Write;
+use std::path::Path;
+
+fn input(msg: impl Into<String>) -> Failure {
+    Failure::Input(anyhow::anyhow!(msg.into()))
+}
+
+fn quality_json(task: &Task, quality: &Quality) -> serde_json::Value {
+    match quality {
+        Quality::Holds {
+            q, critical_index, ..
+        } => {
+            json!({"task": task.name(), "holds": true, "q": q, "critical": critical(task, *critical_index)})
+        }
+        Quality::CannotHold {
+            first_failing_index,
+        } => {
+            json!({"task": task.name(), "holds": false, "q": null, "first_failing": critical(task, *first_failing_index)})
+        }
+    }
+}
+
+fn quality_line(task: &Task, quality: &Quality) -> String {
+    match quality {
+        Quality::Holds {
+            q, critical_index, ..
+        } => format!(
+            "  task {:<10} Q = {q:.4} (critical sample k = {critical_index})",
+            task.name()
+        ),
+        Quality::CannotHold {
+            first_failing_index,
+        } => format!(
+            "  task {:<10} cannot hold: sample k = {first_failing_index} cannot be equilibrated",
+            task.name()
+        ),
+    }
+}
+
+fn evaluate(
+    contacts: &[GraspContact],
+    settings: &QualitySettings,
+    tasks: &[Task],
+) -> Result<Vec<Quality>, Failure> {
+    tasks
+        .iter()
+        .map(|t| q(contacts, settings, t).map_err(|e| Failure::Other(e.into())))
+        .collect()
+}
+
+/// Parses `phi=0,psi=180,theta=0` (optionally `set=NAME`).
+fn parse_placement(text: &str) -> Result<(Option<String>, [Option<f64>; 3]), Failure> {
+    let mut set = None;
+    let mut vals = [None; 3];
+    for item in text.split(',') {
+        let (k, v) = item
+            .split_once('=')
+            .ok_or_else(|| input(format!("--placement: `{item}` is not name=value")))?;
+        let k = k.trim();
+        if k == "set" {
+            set = Some(v.trim().to_string());
+            continue;
+        }
+        let idx = ["phi", "psi", "theta"]
+            .iter()
+            .position(|n| *n == k)
+            .ok_or_else(|| {
+                input(format!(
+                    "--placement: unknown parameter `{k}` (phi, psi, theta, set)"
+                ))
+            })?;
+        let x: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| input(format!("--placement: `{v}` is not a number")))?;
+        vals[idx] = Some(x);
+    }
+    Ok((set, vals))
+}
+
+/// Runs the command.
+pub fn run(
+    scene: Option<&Path>,
+    grasp: Option<usize>,
+    placement: Option<&str>,
+    contacts: Option<&Path>,
+    common: &Common,
+) -> Result<Outcome, Failure> {
+    let pool = thread_pool(common)?;
+    let mut text = String::new();
+    let mut any_cannot_hold = false;
+    let value = if let Some(cpath) = contacts {
+        let set = load_contacts(cpath)?;
+        let mut tasks = set.tasks.clone();
+        if let Some(sp) = scene {
+            let sc = load(sp, common)?;
+            let k = sc.length_unit.to(set.length_unit);
+            tasks.extend(sc.tasks.iter().map(|t| t.scaled_lengths(k)));
+        }
+        if tasks.is_empty() {
+            return Err(input(format!(
+                "{}: no task: add `[[task]]` entries or give a scene",
+                cpath.display()
+            )));
+        }
+        let settings = QualitySettings {
+            model: set.model,
+            tangent_basis: set.tangent_basis,
+            record_sigmas: false,
+            parallel: false,
+        };
+        let qs = pool.install(|| evaluate(&set.contacts, &settings, &tasks))?;
+        let _ = writeln!(
+            text,
+            "contacts   {} ({} contacts)",
+            cpath.display(),
+            set.contacts.len()
+        );
+        for (t, qv) in tasks.iter().zip(&qs) {
+            any_cannot_hold |= qv.value().is_none();
+            let _ = writeln!(text, "{}", quality_line(t, qv));
+        }
+        json!({
+            "schema": "grasplan-quality/1",
+            "contacts": cpath.display().to_string(),
+            "units": {"length": set.length_unit.symbol(), "force": "N"},
+            "tasks": tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
+        })
+    } else {
+        let sp = scene.ok_or_else(|| {
+            input("give a scene (with --grasp or --placement) or --contacts FILE")
+        })?;
+        let sc = load(sp, common)?;
+        let no_progress = |_: grasplan::plan::Phase, _: usize, _: usize| {};
+        let search = match (grasp, placement) {
+            (Some(_), None) => pool
+                .install(|| search_scene(&sc, &no_progress))
+                .map_err(|e| Failure::Input(e.into()))?,
+            (None, Some(p)) => {
+                let (set_name, vals) = parse_placement(p)?;
+                let base = match &set_name {
+                    Some(n) => sc
+                        .placement_sets
+                        .iter()
+                        .find(|s| &s.name == n)
+                        .ok_or_else(|| input(format!("--placement: no placement set `{n}`")))?,
+                    None => &sc.placement_sets[0],
+                };
+                let (phi_scale, angle) = match base.patch {
+                    Patch::Sphere { .. } => (common_angle(&sc), common_angle(&sc)),
+                    Patch::Disc { .. } => (1.0, common_angle(&sc)),
+                };
+                let v = |i: usize, s: f64| -> Result<Grid, Failure> {
+                    let x = vals[i].ok_or_else(|| {
+                        input(format!(
+                            "--placement: `{}` is missing",
+                            ["phi", "psi", "theta"][i]
+                        ))
+                    })?;
+                    Ok(Grid::Values(vec![x * s]))
+                };
+                let patch = match &base.patch {
+                    Patch::Sphere { center, radius, .. } => Patch::Sphere {
+                        center: *center,
+                        radius: *radius,
+                        phi: v(0, phi_scale)?,
+                        psi: v(1, angle)?,
+                    },
+                    Patch::Disc {
+                        center,
+                        u,
+                        v: vv,
+                        o,
+                        t,
+                        n,
+                        ..
+                    } => Patch::Disc {
+                        center: *center,
+                        u: *u,
+                        v: *vv,
+                        o: *o,
+                        t: *t,
+                        n: *n,
+                        phi: v(0, phi_scale)?,
+                        psi: v(1, angle)?,
+                    },
+                };
+                let one = PlacementSet {
+                    name: base.name.clone(),
+                    patch,
+                    theta: v(2, angle)?,
+                };
+                pool.install(|| search_sets(&sc, std::slice::from_ref(&one), &no_progress))
+                    .map_err(|e| Failure::Input(e.into()))?
+            }
+            _ => {
+                return Err(input(
+                    "give exactly one of --grasp ID and --placement PARAMS",
+                ))
+            }
+        };
+        let ids: Vec<usize> = match grasp {
+            Some(id) if id < search.grasps.len() => vec![id],
+            Some(id) => {
+                return Err(input(format!(
+                    "--grasp {id}: the scene has {} feasible grasps (ids 0..{})",
+                    search.grasps.len(),
+                    search.grasps.len().saturating_sub(1)
+                )))
+            }
+            None => (0..search.grasps.len()).collect(),
+        };
+        if ids.is_empty() {
+            let _ = writeln!(text, "no feasible grasp at this placement");
+        }
+        let settings = QualitySettings {
+            parallel: false,
+            ..quality_settings(&sc.contact)
+        };
+        let mut grasps = Vec::new();
+        for id in ids {
+            let g = &search.grasps[id];
+            let gr = grasp_report(&sc, &search, id, g);
+            let contacts = grasp_contacts(g, &sc.contact).map_err(|e| Failure::Other(e.into()))?;
+            let qs = pool.install(|| evaluate(&contacts, &settings, &sc.tasks))?;
+            let _ = writeln!(text, "grasp {id}   {}", placement_text(&sc, &gr));
+            for (t, qv) in sc.tasks.iter().zip(&qs) {
+                any_cannot_hold |= qv.value().is_none();
+                let _ = writeln!(text, "{}", quality_line(t, qv));
+            }
+            grasps.push(json!({
+                "grasp": gr,
+                "tasks": sc.tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
+            }));
+        }
+        let empty = grasps.is_empty();
+        let value = json!({
+            "schema": "grasplan-quality/1",
+            "scene": sc.name,
+            "units": {"length": sc.length_unit.symbol(), "angle": "rad", "force": "N"},
+            "grasps": grasps,
+        });
+        if empty {
+            emit_json(common, &value)?;
+            if !common.json {
+                print!("{text}");
+            }
+            return Ok(Outcome::Empty);
+        }
+        value
+    };
+    emit_json(common, &value)?;
+    if !common.json {
+        print!("{text}");
+    }
+    Ok(if any_cannot_hold {
+        Outcome::Empty
+    } else {
+        Outcome::Found
+    })
+}
+
+/// Radians per unit of the scene's angles. Scenes store radians after loading, so the
+/// command-line placement is read in degrees when the scene file used degrees.
+fn common_angle(scene: &grasplan::files::scene::Scene) -> f64 {
+    scene.angle_unit.radians()
+}

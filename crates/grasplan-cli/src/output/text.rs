@@ -1,0 +1,191 @@
+//! The readable summary printed by `grasplan plan` and `grasplan feasible`.
+
+use grasplan::files::scene::Scene;
+use grasplan::plan::report::{GraspReport, Report};
+use grasplan::plan::PlanResult;
+use std::fmt::Write;
+
+fn ms(s: f64) -> String {
+    if s < 1.0 {
+        format!("{:.1} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+/// A placement in the scene's units: `sphere S: φ = 0°, ψ = 180°, θ = 0°`.
+pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
+    use grasplan::plan::report::serde_json_like::Value;
+    let set = match g.placement.get("set") {
+        Some(Value::Text(s)) => s.clone(),
+        _ => String::new(),
+    };
+    let is_disc = scene
+        .placement_sets
+        .iter()
+        .find(|s| s.name == set)
+        .map(|s| matches!(s.patch, grasplan::hand::placement::Patch::Disc { .. }))
+        .unwrap_or(false);
+    let mut parts = Vec::new();
+    for (name, symbol) in [("phi", "φ"), ("psi", "ψ"), ("theta", "θ")] {
+        if let Some(Value::Number(v)) = g.placement.get(name) {
+            if name == "phi" && is_disc {
+                parts.push(format!("{symbol} = {v:.4} {}", scene.length_unit.symbol()));
+            } else {
+                parts.push(format!("{symbol} = {:.4}°", v.to_degrees()));
+            }
+        }
+    }
+    format!("{set}: {}", parts.join(", "))
+}
+
+fn grasp_block(out: &mut String, scene: &Scene, g: &GraspReport) {
+    let unit = scene.length_unit.symbol();
+    let _ = writeln!(out, "  placement  {}", placement_text(scene, g));
+    let joints: Vec<String> = g
+        .joints
+        .iter()
+        .map(|j| {
+            j.iter()
+                .map(|q| format!("{q:.6} ({:.4}π)", q / std::f64::consts::PI))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect();
+    let _ = writeln!(out, "  joints     {} [rad]", joints.join(", "));
+    let _ = writeln!(
+        out,
+        "  contacts   {:<10} {:>28}   {:>26}   part",
+        "",
+        format!("position [{unit}]"),
+        "inward normal"
+    );
+    for c in &g.contacts {
+        let _ = writeln!(
+            out,
+            "             {:<10} [{:>8.3} {:>8.3} {:>8.3}]   [{:>7.4} {:>7.4} {:>7.4}]   {}",
+            c.by,
+            c.position[0],
+            c.position[1],
+            c.position[2],
+            c.normal[0],
+            c.normal[1],
+            c.normal[2],
+            c.part.as_deref().unwrap_or("-")
+        );
+    }
+}
+
+/// The summary.
+pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_only: bool) -> String {
+    let mut out = String::new();
+    let s = &report.search;
+    let _ = writeln!(out, "scene      {} ({})", scene.name, scene.path.display());
+    let _ = writeln!(
+        out,
+        "hand       {} ({} fingers); object {} parts",
+        scene.hand.name(),
+        scene.hand.fingers().len(),
+        scene.object.parts().len()
+    );
+    let _ = writeln!(
+        out,
+        "placements {} ({} distinct hand poses); coupling tolerance {} rad",
+        s.placements, s.distinct_poses, report.settings.coupling_tolerance
+    );
+    let _ = writeln!(
+        out,
+        "feasible   {} grasps ({} on distinct poses)",
+        s.grasps, s.grasps_on_distinct_poses
+    );
+    if report.grasps.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nno feasible grasp: no placement has every finger touching at one coupled joint \
+             value (try a larger --coupling-tolerance)"
+        );
+    }
+    if !feasible_only {
+        let _ = writeln!(
+            out,
+            "model      {}{}, μ = {}, f^U = {} N, tangent basis {}, palm {}",
+            report.settings.contact_model,
+            report
+                .settings
+                .edges
+                .map(|l| format!(" (l = {l})"))
+                .unwrap_or_default(),
+            report.settings.mu,
+            report.settings.f_max,
+            report.settings.tangent_basis,
+            if report.settings.palm_contact {
+                "a contact"
+            } else {
+                "not a contact"
+            }
+        );
+        for t in &report.tasks {
+            let _ = writeln!(out, "\ntask {} ({}, {} samples)", t.name, t.kind, t.samples);
+            match &t.optimum {
+                None if report.grasps.is_empty() => {
+                    let _ = writeln!(out, "  no optimum: there is no feasible grasp");
+                }
+                None => {
+                    let _ = writeln!(out, "  no feasible grasp can hold this task");
+                }
+                Some(o) => {
+                    let at = match (o.critical.time, o.critical.vertex) {
+                        (Some(time), _) => format!("t = {time:.4} s"),
+                        (_, Some(v)) => format!("vertex {v}"),
+                        _ => String::new(),
+                    };
+                    let _ = writeln!(
+                        out,
+                        "  optimum    grasp {}: Q = {:.4} (critical sample k = {}, {at})",
+                        o.grasp, o.q, o.critical.index
+                    );
+                    grasp_block(&mut out, scene, &report.grasps[o.grasp]);
+                    let _ = writeln!(
+                        out,
+                        "  search     {} of {} grasps evaluated along the task, {} pruned at k̂",
+                        t.full_evaluations,
+                        report.grasps.len(),
+                        t.pruned
+                    );
+                }
+            }
+        }
+        if !report.tasks.is_empty() {
+            let _ = writeln!(
+                out,
+                "\ncross table: Q of each task's optimum (rows) under every task (columns)"
+            );
+            let mut header = format!("  {:<12}", "optimum of");
+            for t in &report.tasks {
+                let _ = write!(header, " {:>10}", t.name);
+            }
+            let _ = writeln!(out, "{header}");
+            for row in &report.cross {
+                let mut line = format!("  {:<12}", row.optimum_of);
+                for t in &report.tasks {
+                    let cell = match row.q.get(&t.name).copied().flatten() {
+                        Some(q) => format!("{q:.4}"),
+                        None => "-".into(),
+                    };
+                    let _ = write!(line, " {cell:>10}");
+                }
+                let _ = writeln!(out, "{line}");
+            }
+        }
+    }
+    let t = &result.timing;
+    let _ = writeln!(
+        out,
+        "\ntime       feasible {}, optimum {}, cross {}, total {}",
+        ms(t.feasible),
+        ms(t.optimum),
+        ms(t.cross),
+        ms(t.total)
+    );
+    out
+}

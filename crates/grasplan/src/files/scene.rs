@@ -1,0 +1,483 @@
+//! The scene file (TOML, schema `grasplan-scene/1`): the object, the hand, the placements, the
+//! contact model and the tasks of one planning problem.
+//!
+//! ```toml
+//! schema = "grasplan-scene/1"
+//! name = "bulb"
+//! units = { length = "mm", angle = "deg" }   # every length and angle in this file
+//! hand = "hands/paper_hand.toml"             # relative to this file
+//!
+//! [object]                                   # inline parts, or `file = "bulb.object.toml"`
+//! [[object.part]]
+//! name = "sphere"
+//! shape = { kind = "ball", radius = 20 }
+//!
+//! [[placements]]                             # see `files::placement`
+//! ...
+//!
+//! [search]
+//! coupling_tolerance = 1e-3                  # radians, on max |β_i − β_j| (not converted)
+//!
+//! [contact]
+//! model = "linearized"                       # linearized | exact | frictionless | soft_finger
+//! edges = 10                                 # linearized, soft_finger
+//! torsion_coefficient = 0                    # soft_finger (length unit)
+//! mu = 0.2
+//! f_max = 10                                 # N
+//! tangent_basis = "paper"                    # paper | centroid
+//! palm = true                                # the palm is a contact like the fingertips
+//!
+//! [[task]]
+//! name = "a"
+//! kind = "trajectory"                        # trajectory | table | box | vertices
+//! period = 5                                 # s
+//! samples = 500
+//! wrench = ["0.5*cos(2.4*pi*t) + 10", "...", "...", "...", "...", "..."]  # N, N·length
+//! ```
+//!
+//! Tasks: `trajectory` {period, samples, wrench = six formulas in t}; `table` {file = CSV with
+//! header `t,fx,fy,fz,mx,my,mz`}; `box` {lower, upper: six limits each}; `vertices`
+//! {vertices: list of six-component wrenches}. Forces in N, moments in N·(length unit).
+
+use super::object::{build_object, load_object, PartFile};
+use super::placement::PlacementFile;
+use super::{read, FileError, LengthUnit, Units};
+use crate::contact::ContactModel;
+use crate::contact::TangentBasis;
+use crate::feasible::FeasibleSettings;
+use crate::geometry::object::Object;
+use crate::hand::placement::PlacementSet;
+use crate::hand::HandModel;
+use crate::task::Task;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// The schema identifier of scene files.
+pub const SCENE_SCHEMA: &str = "grasplan-scene/1";
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    schema: String,
+    name: String,
+    units: Units,
+    hand: String,
+    object: ObjectSection,
+    placements: Vec<PlacementFile>,
+    #[serde(default)]
+    search: SearchSection,
+    contact: ContactSection,
+    #[serde(default)]
+    task: Vec<TaskFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectSection {
+    file: Option<String>,
+    #[serde(default)]
+    part: Vec<PartFile>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SearchSection {
+    coupling_tolerance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum ModelFile {
+    Linearized,
+    Exact,
+    Frictionless,
+    SoftFinger,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactSection {
+    model: ModelFile,
+    edges: Option<usize>,
+    torsion_coefficient: Option<f64>,
+    mu: f64,
+    f_max: f64,
+    #[serde(default)]
+    tangent_basis: TangentBasis,
+    #[serde(default = "yes")]
+    palm: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub(crate) enum TaskFile {
+    Trajectory {
+        name: String,
+        period: f64,
+        samples: usize,
+        wrench: Vec<String>,
+    },
+    Table {
+        name: String,
+        file: String,
+    },
+    Box {
+        name: String,
+        lower: [f64; 6],
+        upper: [f64; 6],
+    },
+    Vertices {
+        name: String,
+        vertices: Vec<[f64; 6]>,
+    },
+}
+
+impl TaskFile {
+    fn name(&self) -> &str {
+        match self {
+            TaskFile::Trajectory { name, .. }
+            | TaskFile::Table { name, .. }
+            | TaskFile::Box { name, .. }
+            | TaskFile::Vertices { name, .. } => name,
+        }
+    }
+}
+
+/// How each contact transmits force, and the bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSettings {
+    /// The contact model of every contact (fingertips and palm).
+    pub model: ContactModel,
+    /// Coulomb friction coefficient μ of every contact.
+    pub mu: f64,
+    /// Force bound f^U of every contact [N].
+    pub f_max: f64,
+    /// The tangent basis of the fingertip contacts (the palm keeps its printed o_p, t_p).
+    pub tangent_basis: TangentBasis,
+    /// Whether the palm is a contact.
+    pub palm: bool,
+}
+
+/// Values given on the command line, which win over the scene's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SceneOverrides {
+    /// `search.coupling_tolerance` [rad].
+    pub coupling_tolerance: Option<f64>,
+    /// `contact.tangent_basis`.
+    pub tangent_basis: Option<TangentBasis>,
+    /// `contact.model` (with its edges).
+    pub model: Option<ContactModel>,
+    /// `samples` of every trajectory task given by formulas.
+    pub samples: Option<usize>,
+}
+
+/// A loaded, validated scene: everything converted to the scene's length unit and radians.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file.
+    pub path: PathBuf,
+    /// The scene's name.
+    pub name: String,
+    /// The length unit of everything in the scene (and of the report).
+    pub length_unit: LengthUnit,
+    /// The angle unit the scene file was written in (values are stored in radians).
+    pub angle_unit: super::AngleUnit,
+    /// The object.
+    pub object: Object,
+    /// The hand file it was loaded from.
+    pub hand_path: PathBuf,
+    /// The hand.
+    pub hand: HandModel,
+    /// The placement sets.
+    pub placement_sets: Vec<PlacementSet>,
+    /// Settings of Algorithm 1.
+    pub feasible: FeasibleSettings,
+    /// The contact model.
+    pub contact: ContactSettings,
+    /// The tasks, in file order.
+    pub tasks: Vec<Task>,
+}
+
+fn field_err(
+    path: &Path,
+    text: &str,
+    key: &str,
+    field: impl Into<String>,
+    msg: impl Into<String>,
+) -> FileError {
+    FileError::field(path, field, msg).with_line_of_key(text, key)
+}
+
+/// Loads a scene file and everything it names (hand file, object file, CSV tables), applying
+/// `overrides`.
+pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, FileError> {
+    let text = read(path)?;
+    let file: SceneFile = toml::from_str(&text).map_err(|e| FileError::toml(path, &text, &e))?;
+    if file.schema != SCENE_SCHEMA {
+        return Err(field_err(
+            path,
+            &text,
+            "schema",
+            "schema",
+            format!("expected \"{SCENE_SCHEMA}\", found \"{}\"", file.schema),
+        ));
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let unit = file.units.length;
+    let a = file.units.angle.radians();
+
+    // Hand.
+    let hand_path = dir.join(&file.hand);
+    if !hand_path.is_file() {
+        return Err(field_err(
+            path,
+            &text,
+            "hand",
+            "hand",
+            format!("hand file {} does not exist", hand_path.display()),
+        ));
+    }
+    let hand = super::hand::load_hand(&hand_path, unit)?;
+
+    // Object.
+    let object = match (&file.object.file, file.object.part.is_empty()) {
+        (Some(f), true) => {
+            let p = dir.join(f);
+            if !p.is_file() {
+                return Err(field_err(
+                    path,
+                    &text,
+                    "file",
+                    "object.file",
+                    format!("object file {} does not exist", p.display()),
+                ));
+            }
+            load_object(&p, unit)?
+        }
+        (None, false) => build_object(path, &text, &file.object.part, 1.0, a, "object.part")?,
+        (Some(_), false) => {
+            return Err(field_err(
+                path,
+                &text,
+                "object",
+                "object",
+                "give either `file` or `part` entries, not both",
+            ))
+        }
+        (None, true) => {
+            return Err(field_err(
+                path,
+                &text,
+                "object",
+                "object",
+                "an object needs `file` or at least one `[[object.part]]`",
+            ))
+        }
+    };
+
+    // Placements.
+    if file.placements.is_empty() {
+        return Err(FileError::field(
+            path,
+            "placements",
+            "at least one `[[placements]]` is needed",
+        ));
+    }
+    let placement_sets = file
+        .placements
+        .iter()
+        .enumerate()
+        .map(|(i, p)| p.to_set(path, i, 1.0, a))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, set) in placement_sets.iter().enumerate() {
+        set.placements(i, &hand.palm().point).map_err(|e| {
+            field_err(
+                path,
+                &text,
+                "placements",
+                format!("placements[{i}]"),
+                e.to_string(),
+            )
+        })?;
+    }
+
+    // Search settings.
+    let mut feasible = FeasibleSettings::default();
+    if let Some(t) = overrides
+        .coupling_tolerance
+        .or(file.search.coupling_tolerance)
+    {
+        feasible.coupling_tolerance = t;
+    }
+    feasible.validate().map_err(|e| {
+        field_err(
+            path,
+            &text,
+            "coupling_tolerance",
+            "search.coupling_tolerance",
+            e.to_string(),
+        )
+    })?;
+
+    // Contact model.
+    let c = &file.contact;
+    let model = match c.model {
+        ModelFile::Linearized => ContactModel::LinearizedFriction {
+            edges: c.edges.unwrap_or(10),
+        },
+        ModelFile::Exact => ContactModel::ExactCone,
+        ModelFile::Frictionless => ContactModel::Frictionless,
+        ModelFile::SoftFinger => ContactModel::SoftFinger {
+            edges: c.edges.unwrap_or(10),
+            torsion_coefficient: c.torsion_coefficient.unwrap_or(0.0),
+        },
+    };
+    if c.edges.is_some() && !matches!(c.model, ModelFile::Linearized | ModelFile::SoftFinger) {
+        return Err(field_err(
+            path,
+            &text,
+            "edges",
+            "contact.edges",
+            "only for `linearized` and `soft_finger`",
+        ));
+    }
+    if c.torsion_coefficient.is_some() && c.model != ModelFile::SoftFinger {
+        return Err(field_err(
+            path,
+            &text,
+            "torsion_coefficient",
+            "contact.torsion_coefficient",
+            "only for `soft_finger`",
+        ));
+    }
+    let model = overrides.model.unwrap_or(model);
+    model
+        .validate()
+        .map_err(|e| field_err(path, &text, "model", "contact.model", e.to_string()))?;
+    if !(c.mu.is_finite() && c.mu >= 0.0) {
+        return Err(field_err(
+            path,
+            &text,
+            "mu",
+            "contact.mu",
+            format!("must be finite and ≥ 0, got {}", c.mu),
+        ));
+    }
+    if !(c.f_max.is_finite() && c.f_max > 0.0) {
+        return Err(field_err(
+            path,
+            &text,
+            "f_max",
+            "contact.f_max",
+            format!("must be finite and > 0, got {}", c.f_max),
+        ));
+    }
+    let contact = ContactSettings {
+        model,
+        mu: c.mu,
+        f_max: c.f_max,
+        tangent_basis: overrides.tangent_basis.unwrap_or(c.tangent_basis),
+        palm: c.palm,
+    };
+
+    // Tasks.
+    if file.task.is_empty() {
+        return Err(FileError::field(
+            path,
+            "task",
+            "at least one `[[task]]` is needed",
+        ));
+    }
+    let tasks = build_tasks(path, &text, dir, &file.task, overrides.samples)?;
+
+    Ok(Scene {
+        path: path.to_path_buf(),
+        name: file.name,
+        length_unit: unit,
+        angle_unit: file.units.angle,
+        object,
+        hand_path,
+        hand,
+        placement_sets,
+        feasible,
+        contact,
+        tasks,
+    })
+}
+
+/// Builds the `[[task]]` entries of a file (`dir` resolves table files).
+pub(crate) fn build_tasks(
+    path: &Path,
+    text: &str,
+    dir: &Path,
+    entries: &[TaskFile],
+    samples_override: Option<usize>,
+) -> Result<Vec<Task>, FileError> {
+    let mut tasks = Vec::with_capacity(entries.len());
+    for (i, t) in entries.iter().enumerate() {
+        let name = t.name();
+        let field = format!("task[{i}] (`{name}`)");
+        let line = text
+            .match_indices("[[task]]")
+            .nth(i)
+            .map(|(pos, _)| text[..pos].matches('\n').count() + 1);
+        let err = |msg: String| FileError {
+            path: path.to_path_buf(),
+            line,
+            field: Some(field.clone()),
+            message: msg,
+        };
+        if tasks.iter().any(|x: &Task| x.name() == name) {
+            return Err(err(format!("duplicate task name `{name}`")));
+        }
+        let task = match t {
+            TaskFile::Trajectory {
+                period,
+                samples,
+                wrench,
+                ..
+            } => {
+                let formulas: [&str; 6] = match wrench.len() {
+                    6 => std::array::from_fn(|k| wrench[k].as_str()),
+                    n => {
+                        return Err(err(format!(
+                            "`wrench` needs 6 formulas (fx, fy, fz, mx, my, mz), got {n}"
+                        )))
+                    }
+                };
+                Task::from_formulas(
+                    name,
+                    formulas,
+                    *period,
+                    samples_override.unwrap_or(*samples),
+                )
+                .map_err(|e| err(e.to_string()))?
+            }
+            TaskFile::Table { file: csv, .. } => {
+                let p = dir.join(csv);
+                let data = std::fs::read_to_string(&p)
+                    .map_err(|e| err(format!("cannot read table {}: {e}", p.display())))?;
+                // Errors in the table name the table file and its line.
+                Task::from_csv_str(name, &data).map_err(|e| FileError::file(&p, e.to_string()))?
+            }
+            TaskFile::Box { lower, upper, .. } => {
+                Task::from_box(name, *lower, *upper).map_err(|e| err(e.to_string()))?
+            }
+            TaskFile::Vertices { vertices, .. } => Task::from_vertices(
+                name,
+                vertices
+                    .iter()
+                    .map(|v| crate::contact::Wrench::from_row_slice(v))
+                    .collect(),
+            )
+            .map_err(|e| err(e.to_string()))?,
+        };
+        tasks.push(task);
+    }
+
+    Ok(tasks)
+}

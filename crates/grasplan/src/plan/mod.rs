@@ -1,0 +1,270 @@
+//! The planner: Algorithm 1 over a scene's placements, then Algorithm 3 for every task, and
+//! the cross table (each task's optimum evaluated under every task, as at the end of
+//! Section 5).
+
+pub mod report;
+
+use crate::contact::{ContactError, GraspContact};
+use crate::feasible::{search, FeasibleError, FeasibleGrasp, SearchResult};
+use crate::files::scene::{ContactSettings, Scene};
+use crate::hand::placement::PlacementError;
+use crate::quality::{optimal_grasp, q, OptimumReport, Quality, QualityError, QualitySettings};
+use rayon::prelude::*;
+use std::time::Instant;
+use thiserror::Error;
+
+/// Why a plan could not be made (bad input or a solver failure). "No feasible grasp" and "no
+/// grasp holds the task" are outcomes, in [`PlanResult`].
+#[derive(Debug, Error)]
+pub enum PlanError {
+    /// A placement set could not be enumerated.
+    #[error(transparent)]
+    Placement(#[from] PlacementError),
+    /// Algorithm 1 could not run.
+    #[error(transparent)]
+    Feasible(#[from] FeasibleError),
+    /// A grasp's contacts are invalid.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+    /// Q could not be computed.
+    #[error(transparent)]
+    Quality(#[from] QualityError),
+}
+
+/// Options of a plan run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PlanOptions {
+    /// Also evaluate Q of every feasible grasp under every task (`--all-q`).
+    pub all_q: bool,
+}
+
+/// The phases of a run, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Algorithm 1: `done` of `total` placements.
+    Feasible,
+    /// Algorithm 3 for task `done` of `total`.
+    Optimum,
+}
+
+/// The optimum of one task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskOptimum {
+    /// Index of the optimal grasp in [`SearchResult::grasps`].
+    pub grasp: usize,
+    /// Its Q.
+    pub q: f64,
+    /// Index of the critical sample (time sample or polytope vertex) k̂.
+    pub critical_index: usize,
+}
+
+/// What Algorithm 3 found for one task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskResult {
+    /// The task's name.
+    pub name: String,
+    /// The optimum, or `None` when no feasible grasp can hold the task.
+    pub optimum: Option<TaskOptimum>,
+    /// Algorithm 3's counts.
+    pub report: OptimumReport,
+    /// Q of every feasible grasp, with `PlanOptions::all_q`.
+    pub q_by_grasp: Option<Vec<Quality>>,
+}
+
+/// Wall times of the phases [s].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timing {
+    /// Algorithm 1.
+    pub feasible: f64,
+    /// Algorithm 3, per task.
+    pub optimum: f64,
+    /// The cross table (and `all_q`).
+    pub cross: f64,
+    /// The whole plan.
+    pub total: f64,
+}
+
+/// The result of a plan.
+#[derive(Debug, Clone)]
+pub struct PlanResult {
+    /// Algorithm 1's result.
+    pub search: SearchResult,
+    /// One result per task, in scene order.
+    pub tasks: Vec<TaskResult>,
+    /// `cross[i][j]`: Q of task i's optimum under task j (`None` where task i has no optimum).
+    pub cross: Vec<Vec<Option<Quality>>>,
+    /// Phase times.
+    pub timing: Timing,
+}
+
+/// The contacts of a feasible grasp for the quality criterion: the fingertips (with the
+/// scene's μ and f^U) and, if the palm is a contact, the palm with its printed tangents.
+pub fn grasp_contacts(
+    grasp: &FeasibleGrasp,
+    contact: &ContactSettings,
+) -> Result<Vec<GraspContact>, ContactError> {
+    let mut out = Vec::with_capacity(grasp.fingers.len() + 1);
+    for f in &grasp.fingers {
+        out.push(GraspContact::new(
+            f.position,
+            f.inward_normal.into_inner(),
+            contact.mu,
+            contact.f_max,
+        )?);
+    }
+    if contact.palm {
+        let (o, t) = grasp.palm.tangents;
+        out.push(
+            GraspContact::new(
+                grasp.palm.position,
+                grasp.palm.inward_normal.into_inner(),
+                contact.mu,
+                contact.f_max,
+            )?
+            .with_tangents(o, t)?,
+        );
+    }
+    Ok(out)
+}
+
+/// The quality settings of a scene.
+pub fn quality_settings(contact: &ContactSettings) -> QualitySettings {
+    QualitySettings {
+        model: contact.model,
+        tangent_basis: contact.tangent_basis,
+        record_sigmas: false,
+        parallel: true,
+    }
+}
+
+/// Runs the whole plan on the current rayon pool. The result (but for `timing`) is identical
+/// for any number of threads.
+pub fn plan(
+    scene: &Scene,
+    options: PlanOptions,
+    progress: &(dyn Fn(Phase, usize, usize) + Sync),
+) -> Result<PlanResult, PlanError> {
+    let start = Instant::now();
+    let result = search_scene(scene, progress)?;
+    let t_feasible = start.elapsed().as_secs_f64();
+
+    let settings = quality_settings(&scene.contact);
+    let candidates = result
+        .grasps
+        .iter()
+        .map(|g| grasp_contacts(g, &scene.contact))
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let t1 = Instant::now();
+    let mut tasks = Vec::with_capacity(scene.tasks.len());
+    for (i, task) in scene.tasks.iter().enumerate() {
+        progress(Phase::Optimum, i, scene.tasks.len());
+        let report = optimal_grasp(&candidates, &settings, task)?;
+        let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
+            grasp: o.index,
+            q: o.q,
+            critical_index: o.critical_index,
+        });
+        tasks.push(TaskResult {
+            name: task.name().to_string(),
+            optimum,
+            report,
+            q_by_grasp: None,
+        });
+    }
+    progress(Phase::Optimum, scene.tasks.len(), scene.tasks.len());
+    let t_optimum = t1.elapsed().as_secs_f64();
+
+    let t2 = Instant::now();
+    let serial = QualitySettings {
+        parallel: false,
+        ..settings
+    };
+    let cross = tasks
+        .iter()
+        .map(|tr| {
+            scene
+                .tasks
+                .iter()
+                .map(|task| {
+                    tr.optimum
+                        .as_ref()
+                        .map(|o| q(&candidates[o.grasp], &serial, task))
+                        .transpose()
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, QualityError>>()?;
+    if options.all_q {
+        for (tr, task) in tasks.iter_mut().zip(&scene.tasks) {
+            tr.q_by_grasp = Some(
+                candidates
+                    .par_iter()
+                    .map(|c| q(c, &serial, task))
+                    .collect::<Result<Vec<_>, _>>()?,
+            );
+        }
+    }
+    let t_cross = t2.elapsed().as_secs_f64();
+    Ok(PlanResult {
+        search: result,
+        tasks,
+        cross,
+        timing: Timing {
+            feasible: t_feasible,
+            optimum: t_optimum,
+            cross: t_cross,
+            total: start.elapsed().as_secs_f64(),
+        },
+    })
+}
+
+/// Runs Algorithm 1 alone (`grasplan feasible`): a [`PlanResult`] without tasks.
+pub fn feasible_only(
+    scene: &Scene,
+    progress: &(dyn Fn(Phase, usize, usize) + Sync),
+) -> Result<PlanResult, PlanError> {
+    let start = Instant::now();
+    let search = search_scene(scene, progress)?;
+    let t = start.elapsed().as_secs_f64();
+    Ok(PlanResult {
+        search,
+        tasks: Vec::new(),
+        cross: Vec::new(),
+        timing: Timing {
+            feasible: t,
+            total: t,
+            ..Timing::default()
+        },
+    })
+}
+
+/// Algorithm 1 over every placement set of a scene.
+pub fn search_scene(
+    scene: &Scene,
+    progress: &(dyn Fn(Phase, usize, usize) + Sync),
+) -> Result<SearchResult, PlanError> {
+    search_sets(scene, &scene.placement_sets, progress)
+}
+
+/// Algorithm 1 over the given placement sets, with the scene's object, hand and settings.
+pub fn search_sets(
+    scene: &Scene,
+    sets: &[crate::hand::placement::PlacementSet],
+    progress: &(dyn Fn(Phase, usize, usize) + Sync),
+) -> Result<SearchResult, PlanError> {
+    let mut placements = Vec::new();
+    for (i, set) in sets.iter().enumerate() {
+        placements.extend(set.placements(i, &scene.hand.palm().point)?);
+    }
+    let total = placements.len();
+    let names: Vec<String> = sets.iter().map(|s| s.name.clone()).collect();
+    Ok(search(
+        &scene.object,
+        &scene.hand,
+        placements,
+        &names,
+        &scene.feasible,
+        &|done| progress(Phase::Feasible, done, total),
+    )?)
+}

@@ -1,0 +1,372 @@
+//! The plan report: a serialisable view of a [`PlanResult`] (schema `grasplan-report/1`).
+//! Lengths are in the scene's length unit, angles in radians, forces in N, moments in
+//! N·(length unit); the report states them in `units`.
+
+use super::{PlanResult, Timing};
+use crate::contact::ContactModel;
+use crate::feasible::{FeasibleGrasp, SearchResult};
+use crate::files::scene::Scene;
+use crate::quality::Quality;
+use crate::task::{SampleAt, Task, TaskKind};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The report's schema identifier.
+pub const REPORT_SCHEMA: &str = "grasplan-report/1";
+
+/// Units of every number in the report.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct UnitsReport {
+    /// Length unit ("mm" or "m").
+    pub length: &'static str,
+    /// Always "rad".
+    pub angle: &'static str,
+    /// Always "N".
+    pub force: &'static str,
+    /// "N·mm" or "N·m".
+    pub moment: String,
+}
+
+/// The settings the run used.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SettingsReport {
+    /// Coupling tolerance on max |β_i − β_j| [rad].
+    pub coupling_tolerance: f64,
+    /// Contact model: "linearized", "exact", "frictionless" or "soft_finger".
+    pub contact_model: &'static str,
+    /// Number of cone edges, for linearised models.
+    pub edges: Option<usize>,
+    /// "paper" or "centroid".
+    pub tangent_basis: &'static str,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Force bound [N].
+    pub f_max: f64,
+    /// Whether the palm is a contact.
+    pub palm_contact: bool,
+}
+
+/// Counts of Algorithm 1.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SearchReport {
+    /// Placements searched.
+    pub placements: usize,
+    /// Placements with a hand pose that no earlier placement has.
+    pub distinct_poses: usize,
+    /// Feasible grasps counting every placement (as the paper counts).
+    pub grasps: usize,
+    /// Feasible grasps on distinct poses only.
+    pub grasps_on_distinct_poses: usize,
+    /// Placements where every finger touched with its open hemisphere.
+    pub placements_all_fingers_touch: usize,
+    /// Evaluations of ρ.
+    pub distance_evaluations: u64,
+}
+
+/// A contact of a grasp.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ContactReport {
+    /// The finger's name, or "palm".
+    pub by: String,
+    /// Position r_i (object frame).
+    pub position: [f64; 3],
+    /// Unit inward normal n_i.
+    pub normal: [f64; 3],
+    /// The object part it lies on (`null` for the palm).
+    pub part: Option<String>,
+}
+
+/// One feasible grasp.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct GraspReport {
+    /// Its id (index in `grasps`).
+    pub id: usize,
+    /// The placement: its set's name and parameters by name.
+    pub placement: BTreeMap<String, serde_json_like::Value>,
+    /// The first earlier placement with the same hand pose, if any (index of placement).
+    pub same_pose_as_placement: Option<usize>,
+    /// Joint values per finger [rad or length].
+    pub joints: Vec<Vec<f64>>,
+    /// Finger contacts, then the palm.
+    pub contacts: Vec<ContactReport>,
+}
+
+/// Where the critical sample is.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CriticalReport {
+    /// Sample index k̂ (0-based).
+    pub index: usize,
+    /// Its time [s], for trajectories.
+    pub time: Option<f64>,
+    /// Its vertex index, for polytopes.
+    pub vertex: Option<usize>,
+    /// The external wrench there.
+    pub wrench: [f64; 6],
+}
+
+/// The optimum of a task.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct OptimumReport {
+    /// The grasp id.
+    pub grasp: usize,
+    /// Q of the grasp.
+    pub q: f64,
+    /// The critical sample.
+    pub critical: CriticalReport,
+}
+
+/// One task's result.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TaskReport {
+    /// Name.
+    pub name: String,
+    /// "trajectory", "table", "box" or "vertices".
+    pub kind: &'static str,
+    /// Number of samples or vertices.
+    pub samples: usize,
+    /// The optimum, `null` when no feasible grasp holds the task.
+    pub optimum: Option<OptimumReport>,
+    /// Algorithm 3: candidates whose Q evaluation was started.
+    pub full_evaluations: usize,
+    /// Algorithm 3: candidates discarded from one solve at the incumbent's k̂.
+    pub pruned: usize,
+    /// Q of every grasp by id (`null`: cannot hold the task), with `--all-q`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub q_by_grasp: Option<Vec<Option<f64>>>,
+}
+
+/// Each task's optimum under every task.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CrossReport {
+    /// The task whose optimum is evaluated.
+    pub optimum_of: String,
+    /// Its grasp id.
+    pub grasp: Option<usize>,
+    /// Q under each task by name (`null`: cannot hold, or no optimum).
+    pub q: BTreeMap<String, Option<f64>>,
+}
+
+/// Phase wall times [s].
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TimingReport {
+    /// Algorithm 1.
+    pub feasible_s: f64,
+    /// Algorithm 3 for every task.
+    pub optimum_s: f64,
+    /// Cross table (and `--all-q`).
+    pub cross_s: f64,
+    /// Whole plan.
+    pub total_s: f64,
+}
+
+/// The whole report.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Report {
+    /// `grasplan-report/1`.
+    pub schema: &'static str,
+    /// The scene's name.
+    pub scene: String,
+    /// Units.
+    pub units: UnitsReport,
+    /// Settings used.
+    pub settings: SettingsReport,
+    /// Number of feasible grasps (every placement counted).
+    pub feasible_count: usize,
+    /// Counts of Algorithm 1.
+    pub search: SearchReport,
+    /// The feasible grasps.
+    pub grasps: Vec<GraspReport>,
+    /// The tasks.
+    pub tasks: Vec<TaskReport>,
+    /// The cross table.
+    pub cross: Vec<CrossReport>,
+    /// Phase times (the only part that differs between runs).
+    pub timing: TimingReport,
+}
+
+/// A tiny JSON-like value for placement parameters (a name or a number).
+pub mod serde_json_like {
+    use serde::Serialize;
+    /// A string or a number.
+    #[derive(Debug, Clone, Serialize, PartialEq)]
+    #[serde(untagged)]
+    pub enum Value {
+        /// A number.
+        Number(f64),
+        /// A string.
+        Text(String),
+    }
+}
+
+fn model_name(m: &ContactModel) -> (&'static str, Option<usize>) {
+    match *m {
+        ContactModel::LinearizedFriction { edges } => ("linearized", Some(edges)),
+        ContactModel::ExactCone => ("exact", None),
+        ContactModel::Frictionless => ("frictionless", None),
+        ContactModel::SoftFinger { edges, .. } => ("soft_finger", Some(edges)),
+    }
+}
+
+/// The kind of a task, by name.
+pub fn task_kind(task: &Task) -> &'static str {
+    match task.kind() {
+        TaskKind::Formulas(_) => "trajectory",
+        TaskKind::Table => "table",
+        TaskKind::Box { .. } => "box",
+        TaskKind::Vertices => "vertices",
+    }
+}
+
+/// The critical sample `k` of `task`.
+pub fn critical(task: &Task, k: usize) -> CriticalReport {
+    let s = &task.samples()[k];
+    let (time, vertex) = match s.at {
+        SampleAt::Time(t) => (Some(t), None),
+        SampleAt::Vertex(v) => (None, Some(v)),
+    };
+    let w = &s.wrench;
+    CriticalReport {
+        index: k,
+        time,
+        vertex,
+        wrench: [w[0], w[1], w[2], w[3], w[4], w[5]],
+    }
+}
+
+/// One grasp as reported.
+pub fn grasp_report(
+    scene: &Scene,
+    search: &SearchResult,
+    id: usize,
+    g: &FeasibleGrasp,
+) -> GraspReport {
+    let pl = &search.placements[g.placement];
+    let mut placement = BTreeMap::new();
+    placement.insert(
+        "set".to_string(),
+        serde_json_like::Value::Text(scene.placement_sets[pl.set].name.clone()),
+    );
+    for (name, v) in pl.params {
+        placement.insert(name.to_string(), serde_json_like::Value::Number(v));
+    }
+    let mut contacts: Vec<ContactReport> = g
+        .fingers
+        .iter()
+        .map(|f| ContactReport {
+            by: scene.hand.fingers()[f.finger].name().to_string(),
+            position: f.position.coords.into(),
+            normal: f.inward_normal.into_inner().into(),
+            part: Some(scene.object.parts()[f.part].name.clone()),
+        })
+        .collect();
+    if scene.contact.palm {
+        contacts.push(ContactReport {
+            by: "palm".into(),
+            position: g.palm.position.coords.into(),
+            normal: g.palm.inward_normal.into_inner().into(),
+            part: None,
+        });
+    }
+    GraspReport {
+        id,
+        placement,
+        same_pose_as_placement: search.duplicate_of[g.placement],
+        joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
+        contacts,
+    }
+}
+
+impl Report {
+    /// Builds the report of `result` for `scene`.
+    pub fn new(scene: &Scene, result: &PlanResult) -> Report {
+        let unit = scene.length_unit.symbol();
+        let (contact_model, edges) = model_name(&scene.contact.model);
+        let s = &result.search.stats;
+        let Timing {
+            feasible,
+            optimum,
+            cross,
+            total,
+        } = result.timing;
+        Report {
+            schema: REPORT_SCHEMA,
+            scene: scene.name.clone(),
+            units: UnitsReport {
+                length: unit,
+                angle: "rad",
+                force: "N",
+                moment: format!("N·{unit}"),
+            },
+            settings: SettingsReport {
+                coupling_tolerance: scene.feasible.coupling_tolerance,
+                contact_model,
+                edges,
+                tangent_basis: match scene.contact.tangent_basis {
+                    crate::contact::TangentBasis::Paper => "paper",
+                    crate::contact::TangentBasis::Centroid => "centroid",
+                },
+                mu: scene.contact.mu,
+                f_max: scene.contact.f_max,
+                palm_contact: scene.contact.palm,
+            },
+            feasible_count: result.search.grasps.len(),
+            search: SearchReport {
+                placements: s.placements,
+                distinct_poses: s.distinct_poses,
+                grasps: s.grasps,
+                grasps_on_distinct_poses: s.grasps_on_distinct_poses,
+                placements_all_fingers_touch: s.placements_all_fingers_touch,
+                distance_evaluations: s.distance_evaluations,
+            },
+            grasps: result
+                .search
+                .grasps
+                .iter()
+                .enumerate()
+                .map(|(id, g)| grasp_report(scene, &result.search, id, g))
+                .collect(),
+            tasks: result
+                .tasks
+                .iter()
+                .zip(&scene.tasks)
+                .map(|(tr, task)| TaskReport {
+                    name: tr.name.clone(),
+                    kind: task_kind(task),
+                    samples: task.samples().len(),
+                    optimum: tr.optimum.as_ref().map(|o| OptimumReport {
+                        grasp: o.grasp,
+                        q: o.q,
+                        critical: critical(task, o.critical_index),
+                    }),
+                    full_evaluations: tr.report.full_evaluations,
+                    pruned: tr.report.pruned,
+                    q_by_grasp: tr
+                        .q_by_grasp
+                        .as_ref()
+                        .map(|v| v.iter().map(Quality::value).collect()),
+                })
+                .collect(),
+            cross: result
+                .tasks
+                .iter()
+                .zip(&result.cross)
+                .map(|(tr, row)| CrossReport {
+                    optimum_of: tr.name.clone(),
+                    grasp: tr.optimum.as_ref().map(|o| o.grasp),
+                    q: scene
+                        .tasks
+                        .iter()
+                        .zip(row)
+                        .map(|(t, q)| (t.name().to_string(), q.as_ref().and_then(Quality::value)))
+                        .collect(),
+                })
+                .collect(),
+            timing: TimingReport {
+                feasible_s: feasible,
+                optimum_s: optimum,
+                cross_s: cross,
+                total_s: total,
+            },
+        }
+    }
+}
