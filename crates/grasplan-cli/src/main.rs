@@ -261,7 +261,7 @@ fn run_plan(
     } else {
         pool.install(|| plan(&scene, PlanOptions { all_q }, &progress))
     }
-    .map_err(|e| classify(e.into()))?;
+    .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
     pb.finish_and_clear();
     let report = grasplan::plan::report::Report::new(&scene, &result);
     let value = output::json::report_value(&report, feasible_only);

@@ -147,7 +147,9 @@ pub fn run(
         let search = match (grasp, placement) {
             (Some(_), None) => pool
                 .install(|| search_scene(&sc, &no_progress))
-                .map_err(|e| Failure::Input(e.into()))?,
+                .map_err(|e| {
+                    Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))
+                })?,
             (None, Some(p)) => {
                 let (set_name, vals) = parse_placement(p)?;
                 let base = match &set_name {
@@ -203,7 +205,9 @@ pub fn run(
                     theta: v(2, angle)?,
                 };
                 pool.install(|| search_sets(&sc, std::slice::from_ref(&one), &no_progress))
-                    .map_err(|e| Failure::Input(e.into()))?
+                    .map_err(|e| {
+                        Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))
+                    })?
             }
             _ => {
                 return Err(input(

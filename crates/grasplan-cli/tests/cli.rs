@@ -1,0 +1,325 @@
+//! The real `grasplan` binary on the bundled examples and on broken scenes.
+
+use assert_cmd::Command;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn example(name: &str) -> PathBuf {
+    root().join("examples").join(name)
+}
+
+fn grasplan() -> Command {
+    Command::cargo_bin("grasplan").unwrap()
+}
+
+fn plan_json(scene: &Path, extra: &[&str]) -> Value {
+    let out = grasplan()
+        .arg("plan")
+        .arg(scene)
+        .arg("--json")
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn placement_of(report: &Value, grasp: usize) -> (f64, f64, f64) {
+    let p = &report["grasps"][grasp]["placement"];
+    (
+        p["phi"].as_f64().unwrap(),
+        p["psi"].as_f64().unwrap(),
+        p["theta"].as_f64().unwrap(),
+    )
+}
+
+/// The values the library tests establish (quality_reproduction.rs, feasible_paper.rs) for
+/// the bulb with coupling tolerance 0.05 rad.
+#[test]
+fn bulb_plan_reports_the_paper_optima_and_cross_table() {
+    let r = plan_json(&example("bulb.toml"), &[]);
+    assert_eq!(r["schema"], "grasplan-report/1");
+    assert_eq!(r["units"]["length"], "mm");
+    assert_eq!(r["feasible_count"], 216);
+    assert_eq!(r["search"]["grasps_on_distinct_poses"], 176);
+    assert_eq!(r["grasps"].as_array().unwrap().len(), 216);
+    let a = &r["tasks"][0]["optimum"];
+    let b = &r["tasks"][1]["optimum"];
+    let (phi, psi, theta) = placement_of(&r, a["grasp"].as_u64().unwrap() as usize);
+    assert!(phi.abs() < 1e-12 && (psi - std::f64::consts::PI).abs() < 1e-12 && theta.abs() < 1e-12);
+    let (phi, psi, theta) = placement_of(&r, b["grasp"].as_u64().unwrap() as usize);
+    assert!(phi.abs() < 1e-12 && psi.abs() < 1e-12 && theta.abs() < 1e-12);
+    assert!((a["q"].as_f64().unwrap() - 0.776561).abs() < 5e-6);
+    assert!((b["q"].as_f64().unwrap() - 0.770591).abs() < 5e-6);
+    assert!((r["cross"][0]["q"]["b"].as_f64().unwrap() - 1.097611).abs() < 5e-6);
+    assert!((r["cross"][1]["q"]["a"].as_f64().unwrap() - 1.103172).abs() < 5e-6);
+    // Contacts carry positions and unit inward normals.
+    for c in r["grasps"][0]["contacts"].as_array().unwrap() {
+        let n: Vec<f64> = c["normal"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!(((n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn bottle_plan_finds_an_optimum_for_both_polytope_tasks() {
+    let r = plan_json(&example("bottle.toml"), &[]);
+    assert_eq!(r["feasible_count"], 64);
+    for t in r["tasks"].as_array().unwrap() {
+        assert_eq!(t["kind"], "box");
+        assert_eq!(t["samples"], 64);
+        assert!(t["optimum"]["critical"]["vertex"].is_u64());
+    }
+    // The cross table shows each optimum worse under the other task (Section 5's point).
+    let qa = r["tasks"][0]["optimum"]["q"].as_f64().unwrap();
+    assert!(r["cross"][0]["q"]["b"].as_f64().unwrap() > qa);
+}
+
+fn without_timing(mut v: Value) -> Value {
+    v.as_object_mut().unwrap().remove("timing");
+    v
+}
+
+#[test]
+fn report_is_identical_across_runs_and_thread_counts() {
+    for scene in ["bulb.toml", "bottle.toml"] {
+        let one = without_timing(plan_json(&example(scene), &["--threads", "1", "--all-q"]));
+        let two = without_timing(plan_json(&example(scene), &["--threads", "2", "--all-q"]));
+        let again = without_timing(plan_json(&example(scene), &["--threads", "2", "--all-q"]));
+        assert_eq!(one, two, "{scene}");
+        assert_eq!(two, again, "{scene}");
+    }
+}
+
+#[test]
+fn all_q_lists_the_q_of_every_grasp_and_its_minimum_is_the_optimum() {
+    let r = plan_json(&example("bulb.toml"), &["--all-q"]);
+    for t in r["tasks"].as_array().unwrap() {
+        let qs = t["q_by_grasp"].as_array().unwrap();
+        assert_eq!(qs.len(), 216);
+        let best = qs
+            .iter()
+            .filter_map(Value::as_f64)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(best, t["optimum"]["q"].as_f64().unwrap());
+    }
+}
+
+#[test]
+fn out_file_is_written_and_matches_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("report.json");
+    let stdout = grasplan()
+        .args(["feasible"])
+        .arg(example("bulb.toml"))
+        .arg("--json")
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(stdout.status.success());
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let printed: Value = serde_json::from_slice(&stdout.stdout).unwrap();
+    assert_eq!(file, printed);
+    assert_eq!(file["feasible_count"], 216);
+    assert!(file.get("tasks").is_none(), "feasible reports no tasks");
+    // No temporary file is left behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn text_summary_names_the_optimum_and_the_cross_table() {
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("feasible   216 grasps"), "{text}");
+    assert!(text.contains("Q = 0.7766"), "{text}");
+    assert!(text.contains("cross table"), "{text}");
+}
+
+#[test]
+fn quality_of_one_grasp_and_of_a_placement_agree_with_the_plan() {
+    let r = plan_json(&example("bulb.toml"), &[]);
+    let id = r["tasks"][0]["optimum"]["grasp"].as_u64().unwrap();
+    let q_a = r["tasks"][0]["optimum"]["q"].as_f64().unwrap();
+    let out = grasplan()
+        .arg("quality")
+        .arg(example("bulb.toml"))
+        .args(["--grasp", &id.to_string(), "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grasps"][0]["tasks"][0]["q"].as_f64().unwrap(), q_a);
+    let out = grasplan()
+        .arg("quality")
+        .arg(example("bulb.toml"))
+        .args(["--placement", "phi=0,psi=180,theta=0", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["grasps"].as_array().unwrap().len(), 1);
+    assert_eq!(v["grasps"][0]["tasks"][0]["q"].as_f64().unwrap(), q_a);
+}
+
+#[test]
+fn quality_of_a_contacts_file_is_the_q_of_those_contacts() {
+    let out = grasplan()
+        .arg("quality")
+        .arg("--contacts")
+        .arg(example("contacts/bulb_grasp_a.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The printed contacts of Ĝᵃ (Example 1) under wᵃ: the value of quality_reproduction.rs.
+    assert!((v["tasks"][0]["q"].as_f64().unwrap() - 0.776561).abs() < 5e-4);
+}
+
+/// Writes a copy of the bulb scene with `edit` applied, next to a copy of the hand file.
+fn broken_scene(edit: impl Fn(String) -> String) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("hands")).unwrap();
+    std::fs::copy(
+        example("hands/paper_hand.toml"),
+        dir.path().join("hands/paper_hand.toml"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(example("bulb.toml")).unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    (dir, path)
+}
+
+fn expect_input_error(edit: impl Fn(String) -> String, needles: &[&str]) {
+    let (_dir, path) = broken_scene(edit);
+    let out = grasplan().arg("plan").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(
+        err.contains("scene.toml") || err.contains("paper_hand.toml"),
+        "{err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn broken_scenes_are_input_errors_naming_file_line_and_field() {
+    expect_input_error(
+        |t| t.replace("name = \"bulb\"", "name = \"bulb"),
+        &["scene.toml:"],
+    );
+    expect_input_error(
+        |t| t.replace("[search]\n", "[search]\ncoupling = 1\n"),
+        &["coupling"],
+    );
+    expect_input_error(
+        |t| t.replace("samples = 500", "samples = \"many\""),
+        &["scene.toml:"],
+    );
+    expect_input_error(
+        |t| t.replacen("radius = 20 }", "radius = -20 }", 1),
+        &["radius"],
+    );
+    expect_input_error(|t| t.replace("mu = 0.2", "mu = -0.2"), &["contact.mu"]);
+    expect_input_error(
+        |t| t.replacen("samples = 500", "samples = 0", 1),
+        &["task[0]"],
+    );
+    expect_input_error(
+        |t| t.replacen("\"sin(sin(1.2*pi*t))\"", "\"sin(sin(1.2*pi*t)\"", 1),
+        &["task[0]", "my"],
+    );
+    expect_input_error(
+        |t| t.replace("hands/paper_hand.toml", "hands/missing.toml"),
+        &["hand", "missing.toml"],
+    );
+    expect_input_error(
+        |t| {
+            let start = t.find("[[task]]\nname = \"b\"").unwrap();
+            format!(
+                "{}[[task]]\nname = \"b\"\nkind = \"vertices\"\nvertices = []\n",
+                &t[..start]
+            )
+        },
+        &["task[1]"],
+    );
+    // A placement patch that does not lie on the object.
+    expect_input_error(
+        |t| {
+            t.replace(
+                "patch = { kind = \"sphere\", center = [0, 0, 0], radius = 20 }",
+                "patch = { kind = \"sphere\", center = [0, 0, 0], radius = 25 }",
+            )
+        },
+        &["does not lie on the object"],
+    );
+}
+
+#[test]
+fn no_feasible_grasp_is_an_empty_result_with_its_own_exit_code() {
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bottle.toml"))
+        .args(["--coupling-tolerance", "1e-6"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("no feasible grasp"), "{text}");
+}
+
+#[test]
+fn command_line_overrides_reach_the_report() {
+    let r = plan_json(
+        &example("bulb.toml"),
+        &[
+            "--coupling-tolerance",
+            "1e-3",
+            "--tangent-basis",
+            "centroid",
+            "--cone",
+            "exact",
+            "--samples",
+            "50",
+        ],
+    );
+    assert_eq!(r["settings"]["coupling_tolerance"], 1e-3);
+    assert_eq!(r["settings"]["tangent_basis"], "centroid");
+    assert_eq!(r["settings"]["contact_model"], "exact");
+    assert_eq!(r["tasks"][0]["samples"], 50);
+    assert_eq!(r["feasible_count"], 80);
+}
