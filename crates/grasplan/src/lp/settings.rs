@@ -15,10 +15,13 @@ use super::LpError;
 #[serde(deny_unknown_fields, default)]
 pub struct SimplexSettings {
     /// A basic variable counts as non-negative when ≥ −`primal_feasibility_tol`, and an
-    /// artificial (equality-row) variable as zero when |x| ≤ this. Default 1e-9.
+    /// artificial (equality-row) variable as zero when |x| ≤ this. Default 1e-11: σ is then
+    /// exact to ~1e-11 relative (a basis accepted with x_B ≥ −tol underestimates σ by about
+    /// that much), which keeps warm and cold starts within 1e-10 of each other.
     pub primal_feasibility_tol: f64,
     /// A reduced cost counts as non-negative when ≥ −`dual_feasibility_tol`; also the width
-    /// of the ratio-test window in which the largest pivot is preferred. Default 1e-9.
+    /// of the ratio-test window in which the largest pivot is preferred (Harris). Default
+    /// 1e-11, for the same reason as `primal_feasibility_tol`.
     pub dual_feasibility_tol: f64,
     /// Smallest |tableau entry| accepted as a pivot. A primal-infeasible row with no entry
     /// beyond this (of the right sign) proves infeasibility. Default 1e-9.
@@ -50,8 +53,8 @@ pub struct SimplexSettings {
 impl Default for SimplexSettings {
     fn default() -> Self {
         Self {
-            primal_feasibility_tol: 1e-9,
-            dual_feasibility_tol: 1e-9,
+            primal_feasibility_tol: 1e-11,
+            dual_feasibility_tol: 1e-11,
             pivot_tol: 1e-9,
             residual_tol: 1e-10,
             refactor_period: 32,
