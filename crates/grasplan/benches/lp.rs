@@ -66,7 +66,7 @@ fn bench(c: &mut Criterion) {
     let mut s = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
 
     // One pass to report the trajectory's statistics.
-    let (mut zero, mut pivots, mut q) = (0usize, 0usize, 0.0f64);
+    let (mut zero, mut pivots, mut refac, mut q) = (0usize, 0usize, 0usize, 0.0f64);
     for b in &traj {
         let sigma = s
             .solve_warm(b)
@@ -76,8 +76,12 @@ fn bench(c: &mut Criterion) {
         q = q.max(sigma);
         zero += s.stats().warm_zero_pivot as usize;
         pivots += s.stats().pivots;
+        refac += s.stats().refactorisations;
     }
-    eprintln!("bulb trajectory: Q = {q:.6}, {zero}/{K} zero-pivot warm steps, {pivots} pivots");
+    eprintln!(
+        "bulb trajectory: Q = {q:.6}, {zero}/{K} zero-pivot warm steps, {pivots} pivots, \
+         {refac} refactorisations"
+    );
     let cold_pivots: usize = traj
         .iter()
         .map(|b| {

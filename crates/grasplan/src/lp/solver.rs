@@ -67,8 +67,9 @@ pub struct SolveStats {
     pub warm_zero_pivot: bool,
     /// The solve fell back to a cold start (singular basis or iteration limit).
     pub restarted: bool,
-    /// Residual ‖B x_B − b‖∞ of the final basis on the scaled problem, computed when the
-    /// solve pivoted (`None` for a solve without pivots, whose basis was checked before).
+    /// Residual ‖B x_B − b‖∞ of the final basis on the scaled problem, computed when an
+    /// optimal solve pivoted (`None` otherwise: a zero-pivot step reuses a basis checked
+    /// when it was reached, and an infeasible outcome has no solution to check).
     pub residual: Option<f64>,
 }
 
@@ -276,7 +277,14 @@ impl SigmaSolver {
             warm_start: true,
             ..SolveStats::default()
         };
-        self.compute_beta();
+        // Proposition 5: if the previous basis is primal feasible for b it is optimal.
+        if self.compute_beta_feasible() {
+            self.stats.warm_zero_pivot = true;
+            self.last = Last::Optimal;
+            return Ok(SigmaOutcome::Optimal {
+                sigma: self.sigma_value(),
+            });
+        }
         Ok(self.run_and_finish())
     }
 
@@ -426,6 +434,34 @@ impl SigmaSolver {
                 + art[4] * b[4]
                 + art[5] * b[5];
         }
+    }
+
+    /// [`Self::compute_beta`], returning whether the basis is primal feasible.
+    #[inline]
+    fn compute_beta_feasible(&mut self) -> bool {
+        let cols = self.cols;
+        let b = self.b;
+        let art0 = self.art_col(0);
+        let tol = self.settings.primal_feasibility_tol;
+        let mut feasible = true;
+        for ((beta, row), &j) in self
+            .beta
+            .iter_mut()
+            .zip(self.t.chunks_exact(cols))
+            .zip(&self.basis)
+        {
+            let art: &[f64; WRENCH_DIM] = row[cols - WRENCH_DIM..].try_into().unwrap();
+            let x = art[0] * b[0]
+                + art[1] * b[1]
+                + art[2] * b[2]
+                + art[3] * b[3]
+                + art[4] * b[4]
+                + art[5] * b[5];
+            *beta = x;
+            let infeas = if j >= art0 { x.abs() } else { -x };
+            feasible &= infeas <= tol;
+        }
+        feasible
     }
 
     /// Entry (i, j) of the (scaled) standard-form constraint matrix.
@@ -653,12 +689,6 @@ impl SigmaSolver {
             self.load_crash_basis();
             run = self.run(true);
         }
-        // The residual is checked after pivots; a zero-pivot step reuses a checked basis.
-        self.stats.residual = if self.stats.pivots > 0 || self.stats.restarted {
-            Some(self.residual())
-        } else {
-            None
-        };
         self.stats.warm_zero_pivot = self.stats.warm_start && self.stats.pivots == 0;
         match run {
             Run::Optimal => {
@@ -717,13 +747,18 @@ impl SigmaSolver {
             }
             if leave == usize::MAX {
                 // Primal feasible: optimal, if the solution is accurate.
-                let pivoted = self.stats.pivots > 0 || self.stats.restarted;
-                if pivoted && !refactored_for_residual && self.residual() > s.residual_tol {
-                    refactored_for_residual = true;
-                    if !self.refactor() {
-                        return Run::Singular;
+                // The residual is checked after pivots; a zero-pivot step reuses a basis
+                // that was checked when it was reached.
+                if self.stats.pivots > 0 || self.stats.restarted {
+                    let residual = self.residual();
+                    self.stats.residual = Some(residual);
+                    if residual > s.residual_tol && !refactored_for_residual {
+                        refactored_for_residual = true;
+                        if !self.refactor() {
+                            return Run::Singular;
+                        }
+                        continue;
                     }
-                    continue;
                 }
                 return Run::Optimal;
             }
