@@ -58,25 +58,77 @@
 //!   check.
 //! - **Infeasibility is exact**: when a primal-infeasible row has no eligible entering
 //!   column, that row of B⁻¹ is a Farkas certificate and the outcome is
-//!   [`SigmaOutcome::Infeasible`].
+//!   [`SigmaOutcome::Infeasible`]. The verdict is only taken from a tableau freshly
+//!   recomputed from the data (the solver refactorises first if it has pivoted since).
 //! - **Refactorisation**: B⁻¹ (and so the tableau) is recomputed from the original data by
 //!   Gauss–Jordan elimination with partial pivoting every
 //!   [`SimplexSettings::refactor_period`] pivots, and whenever the residual
 //!   ‖B x_B − b‖∞ of a solution exceeds [`SimplexSettings::residual_tol`].
-//! - **Anti-cycling**: the leaving row is the most infeasible one and the entering column
-//!   the one of largest |pivot| among the (tolerance-widened) ratio ties; after
-//!   [`SimplexSettings::bland_after_degenerate`] consecutive degenerate pivots the solver
-//!   switches to Bland's rule (smallest index) for the rest of the solve.
+//! - **Pricing and anti-cycling**: the leaving row maximises infeasibility² / ‖row of
+//!   B⁻¹‖² (dual steepest edge with exact weights, read from the tableau); the entering
+//!   column is the one of largest |pivot| among the tolerance-widened ratio ties (Harris);
+//!   after [`SimplexSettings::bland_after_degenerate`] consecutive degenerate pivots the
+//!   solver switches to Bland's rule (smallest index) for the rest of the solve. If a solve
+//!   still exhausts [`SimplexSettings::max_iterations`] or meets a singular basis, it is
+//!   restarted cold under Bland's rule, then reported as
+//!   [`SigmaOutcome::IterationLimit`].
 //!
 //! # Scaling and tolerances
 //!
 //! Force rows are in N and moment rows in N·m or N·mm: a change of length unit multiplies
-//! three rows by 1000. The solver therefore scales each equality row to unit max-norm,
-//! divides each column by its weight c_j (so every group row has unit coefficients), and
-//! normalises b to unit max-norm after row scaling (σ_min is positively homogeneous in b).
-//! Every tolerance in [`SimplexSettings`] is dimensionless and applies to that scaled
-//! problem; the tableau entries B⁻¹A and B⁻¹b are themselves invariant under row scaling,
-//! so results in mm and in m agree to rounding (tested to 1e-9 relative).
+//! three rows by 1000. Before solving, the solver
+//!
+//! 1. divides each column by its weight c_j (so every group row has unit coefficients) and
+//!    drops entries below [`SimplexSettings::drop_tol`] (1e-12) of their column's largest
+//!    entry — rounding noise such as the moment r × f of a force whose line passes through
+//!    the origin, which row scaling would otherwise amplify into a constraint;
+//! 2. scales each equality row to unit max-norm, but by no more than
+//!    1 / ([`SimplexSettings::row_scale_floor`] × largest row) (1e-6), and scales an
+//!    all-zero row like the largest row;
+//! 3. normalises b to unit max-norm after row scaling (σ_min is positively homogeneous).
+//!
+//! The tableau entries B⁻¹A and B⁻¹b are invariant under row scaling, so results in mm and
+//! in m agree to rounding (tested to 1e-9 relative on 15,000 cases). Every tolerance in
+//! [`SimplexSettings`] is dimensionless and applies to the scaled problem: primal and dual
+//! feasibility 1e-11 (so σ is exact to about 1e-11 relative, and warm and cold starts
+//! agree to 1e-10), pivots above 1e-9, residual 1e-10.
+//!
+//! # Conventions
+//!
+//! - λ_j ≥ 0 multiplies generator j; σ is in units of the weights (1 = some contact at
+//!   its bound f^U when c_j = normal force / f^U).
+//! - b is the wrench the contacts must produce, i.e. −w_ext; the paper's w is our −b.
+//! - n = 0 (no generators, e.g. every contact removed) is a valid problem: σ = 0 for
+//!   b = 0, infeasible otherwise. `num_groups = 0` is an error.
+//! - Bad input (non-finite data, bad group index, non-positive weight, non-finite b,
+//!   invalid settings) is an [`LpError`]; infeasibility and an exhausted iteration budget
+//!   are outcomes ([`SigmaOutcome`]).
+//!
+//! # Example
+//!
+//! ```
+//! use grasplan::lp::{SigmaOutcome, SigmaProblem, SigmaSolver, SimplexSettings, Wrench};
+//! use nalgebra::Matrix6xX;
+//!
+//! // Two frictionless fingers pinching along x at x = ∓1: generators [±1, 0, 0, 0, 0, 0].
+//! let columns = Matrix6xX::from_column_slice(&[
+//!     1.0, 0.0, 0.0, 0.0, 0.0, 0.0, //
+//!     -1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+//! ]);
+//! let problem = SigmaProblem::with_unit_weights(columns, vec![0, 1], 2)?;
+//! let mut solver = SigmaSolver::new(&problem, SimplexSettings::default())?;
+//!
+//! let b = Wrench::new(2.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+//! assert_eq!(solver.solve_cold(&b)?, SigmaOutcome::Optimal { sigma: 2.0 });
+//! // Along a task: warm starts; this one needs no pivot (Proposition 5).
+//! let b = Wrench::new(2.5, 0.0, 0.0, 0.0, 0.0, 0.0);
+//! assert_eq!(solver.solve_warm(&b)?, SigmaOutcome::Optimal { sigma: 2.5 });
+//! assert!(solver.stats().warm_zero_pivot);
+//! // A sideways force cannot be equilibrated.
+//! let b = Wrench::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+//! assert_eq!(solver.solve_warm(&b)?, SigmaOutcome::Infeasible);
+//! # Ok::<(), grasplan::lp::LpError>(())
+//! ```
 //!
 //! # The reference
 //!
