@@ -227,6 +227,14 @@ fn bad_input_is_an_error() {
         SigmaProblem::new(m.clone(), vec![0, 0], vec![1.0], 1),
         Err(LpError::LengthMismatch { .. })
     ));
+    assert!(matches!(
+        SigmaProblem::with_uniform_groups(Matrix6xX::zeros(3), 2),
+        Err(LpError::BadGroupSize {
+            columns: 3,
+            per_group: 2
+        })
+    ));
+    assert!(SigmaProblem::with_uniform_groups(Matrix6xX::zeros(4), 2).is_ok());
     let mut bad = m.clone();
     bad[(4, 0)] = f64::NAN;
     assert!(matches!(

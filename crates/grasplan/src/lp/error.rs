@@ -20,6 +20,15 @@ pub enum LpError {
         /// Number of weights given.
         weights: usize,
     },
+    /// [`SigmaProblem::with_uniform_groups`](super::SigmaProblem::with_uniform_groups):
+    /// the column count is not a positive multiple of the group size.
+    #[error("{columns} columns cannot be split into groups of {per_group}")]
+    BadGroupSize {
+        /// Number of generator columns.
+        columns: usize,
+        /// The requested group size.
+        per_group: usize,
+    },
     /// A generator entry is NaN or infinite.
     #[error("column {column}, row {row}: non-finite entry {value}")]
     NonFiniteColumn {

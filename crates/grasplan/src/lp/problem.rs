@@ -104,15 +104,15 @@ impl SigmaProblem {
         Self::new(columns, groups, weights, num_groups)
     }
 
-    /// [`SigmaProblem::with_unit_weights`] for `num_groups` groups of `per_group`
-    /// consecutive columns each (column j is in group j / per_group).
+    /// [`SigmaProblem::with_unit_weights`] for groups of `per_group` consecutive columns
+    /// each (column j is in group j / per_group), e.g. m contacts × l cone edges. Errors
+    /// with [`LpError::BadGroupSize`] unless n is a positive multiple of `per_group`.
     pub fn with_uniform_groups(columns: Matrix6xX<f64>, per_group: usize) -> Result<Self, LpError> {
         let n = columns.ncols();
         if per_group == 0 || n % per_group != 0 {
-            return Err(LpError::LengthMismatch {
+            return Err(LpError::BadGroupSize {
                 columns: n,
-                groups: per_group,
-                weights: n,
+                per_group,
             });
         }
         let groups = (0..n).map(|j| j / per_group).collect();
