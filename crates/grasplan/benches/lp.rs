@@ -3,6 +3,19 @@
 //! samples over the 5 s period.
 //!
 //! Run: `cargo bench -p grasplan --bench lp`.
+//!
+//! Figures (criterion medians; 2-core machine shared with other builds, load average
+//! ≈ 4, default x86-64 target without AVX; under load ≈ 8 every figure is ≈ 1.7× higher):
+//!
+//! | bench                      | median  | target   |
+//! |----------------------------|---------|----------|
+//! | `lp/warm_zero_pivot`       | 42 ns   | ≤ 0.1 µs |
+//! | `lp/warm_along_trajectory` | 62 ns   |          |
+//! | `lp/cold`                  | 2.9 µs  | ≤ 3 µs   |
+//! | `lp/q_over_500_warm`       | 35–44 µs| ≤ 30 µs  |
+//!
+//! Trajectory statistics (printed by the bench): Q = 0.884322 for this tetrahedral grasp,
+//! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots.
 
 use std::f64::consts::PI;
 use std::hint::black_box;
