@@ -168,12 +168,19 @@ pub fn degenerate_columns(rng: &mut ChaCha8Rng, length: f64) -> Generators {
 }
 
 /// A family of right-hand sides for `g`: random, zero, interior, on a face (boundary),
-/// the negation of an interior point, and very small/large scales.
+/// the negation of an interior point, very small/large scales, and repeats of the previous
+/// one.
 pub fn rhs_family(rng: &mut ChaCha8Rng, g: &Generators, count: usize) -> Vec<Wrench> {
     let n = g.cols.len();
     let mut out = Vec::with_capacity(count);
     for _ in 0..count {
-        let kind = rng.random_range(0..9);
+        let kind = rng.random_range(0..10);
+        if kind == 9 {
+            // A repeated right-hand side (the warm start must reuse its own basis).
+            let last = out.last().copied().unwrap_or_else(Wrench::zeros);
+            out.push(last);
+            continue;
+        }
         let mut b = Wrench::zeros();
         match kind {
             0 | 1 => {
@@ -364,10 +371,17 @@ pub fn compare(g: &Generators, rhs: &[Wrench], tally: &mut Tally) {
     let p = g.problem();
     let mut cold = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
     let mut warm = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
+    let mut prev: Option<(Wrench, SigmaOutcome)> = None;
     for b in rhs {
         tally.cases += 1;
         let oc = cold.solve_cold(b).unwrap();
         let ow = warm.solve_warm(b).unwrap();
+        if let Some((pb, SigmaOutcome::Optimal { .. })) = prev {
+            if pb == *b {
+                assert!(warm.stats().warm_zero_pivot, "a repeated b needed pivots");
+            }
+        }
+        prev = Some((*b, ow));
         if warm.stats().warm_zero_pivot {
             tally.warm_zero_pivot += 1;
         }
