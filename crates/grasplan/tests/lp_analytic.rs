@@ -162,6 +162,14 @@ fn single_frictional_contact_pushes_along_its_normal_and_no_further_than_its_con
 }
 
 #[test]
+fn the_one_shot_function_is_a_cold_start() {
+    let p = opposing_frictional(0.25);
+    let b = w([0.0, 0.0, 2.0, 0.0, 0.0, 0.0]);
+    let sigma = grasplan::lp::sigma_min(&p, &b).unwrap().sigma().unwrap();
+    assert!((sigma - 4.0).abs() <= TOL * 4.0);
+}
+
+#[test]
 fn weights_scale_sigma_per_contact() {
     // One frictionless contact with weight 2 (f^U = 0.5 per unit λ).
     let m = Matrix6xX::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);

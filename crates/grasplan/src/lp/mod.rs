@@ -63,7 +63,8 @@
 //! - **Refactorisation**: B⁻¹ (and so the tableau) is recomputed from the original data by
 //!   Gauss–Jordan elimination with partial pivoting every
 //!   [`SimplexSettings::refactor_period`] pivots, and whenever the residual
-//!   ‖B x_B − b‖∞ of a solution exceeds [`SimplexSettings::residual_tol`].
+//!   ‖B x_B − b‖∞ of a solution exceeds [`SimplexSettings::residual_tol`] (relative to
+//!   max(1, ‖x_B‖∞)).
 //! - **Pricing and anti-cycling**: the leaving row maximises infeasibility² / ‖row of
 //!   B⁻¹‖² (dual steepest edge with exact weights, read from the tableau); the entering
 //!   column is the one of largest |pivot| among the tolerance-widened ratio ties (Harris);
@@ -145,6 +146,13 @@ pub use error::LpError;
 pub use problem::SigmaProblem;
 pub use settings::SimplexSettings;
 pub use solver::{SigmaDual, SigmaOutcome, SigmaSolver, SolveStats};
+
+/// σ_min(b) for one right-hand side with default settings: a cold start in a fresh
+/// workspace. For many right-hand sides keep a [`SigmaSolver`] and use
+/// [`SigmaSolver::solve_warm`].
+pub fn sigma_min(problem: &SigmaProblem, b: &Wrench) -> Result<SigmaOutcome, LpError> {
+    SigmaSolver::new(problem, SimplexSettings::default())?.solve_cold(b)
+}
 
 /// The dimension of a wrench: force (3) then moment (3).
 pub const WRENCH_DIM: usize = 6;

@@ -26,8 +26,9 @@ pub struct SimplexSettings {
     /// Smallest |tableau entry| accepted as a pivot. A primal-infeasible row with no entry
     /// beyond this (of the right sign) proves infeasibility. Default 1e-9.
     pub pivot_tol: f64,
-    /// Largest accepted residual ‖B x_B − b‖∞ of a solution (scaled problem); beyond it the
-    /// basis is refactorised and the solve resumed. Default 1e-10.
+    /// Largest accepted residual ‖B x_B − b‖∞ of a solution (scaled problem), relative
+    /// to max(1, ‖x_B‖∞); beyond it the basis is refactorised and the solve resumed (once
+    /// per solve). Default 1e-10.
     pub residual_tol: f64,
     /// Pivots between two refactorisations of the basis inverse. Default 32.
     pub refactor_period: usize,

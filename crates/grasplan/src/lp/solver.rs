@@ -752,7 +752,8 @@ impl SigmaSolver {
                 if self.stats.pivots > 0 || self.stats.restarted {
                     let residual = self.residual();
                     self.stats.residual = Some(residual);
-                    if residual > s.residual_tol && !refactored_for_residual {
+                    let x_max = self.beta.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+                    if residual > s.residual_tol * x_max && !refactored_for_residual {
                         refactored_for_residual = true;
                         if !self.refactor() {
                             return Run::Singular;
