@@ -4,15 +4,15 @@
 //!
 //! Run: `cargo bench -p grasplan --bench lp`.
 //!
-//! Figures (criterion medians; 2-core machine shared with other builds, load average
-//! ≈ 4, default x86-64 target without AVX; under load ≈ 8 every figure is ≈ 1.7× higher):
+//! Figures (criterion medians; 2-core machine shared with other builds at load average
+//! 4–8, default x86-64 target without AVX; ranges over runs):
 //!
-//! | bench                      | median  | target   |
-//! |----------------------------|---------|----------|
-//! | `lp/warm_zero_pivot`       | 42 ns   | ≤ 0.1 µs |
-//! | `lp/warm_along_trajectory` | 62 ns   |          |
-//! | `lp/cold`                  | 2.9 µs  | ≤ 3 µs   |
-//! | `lp/q_over_500_warm`       | 35–44 µs| ≤ 30 µs  |
+//! | bench                      | median        | target   |
+//! |----------------------------|---------------|----------|
+//! | `lp/warm_zero_pivot`       | 42–73 ns      | ≤ 0.1 µs |
+//! | `lp/warm_along_trajectory` | 62–105 ns     |          |
+//! | `lp/cold`                  | 2.9–4.8 µs    | ≤ 3 µs   |
+//! | `lp/q_over_500_warm`       | 29–62 µs      | ≤ 30 µs  |
 //!
 //! Trajectory statistics (printed by the bench): Q = 0.884322 for this tetrahedral grasp,
 //! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots.
