@@ -3,6 +3,19 @@
 //! samples over the 5 s period.
 //!
 //! Run: `cargo bench -p grasplan --bench lp`.
+//!
+//! Figures (criterion medians; 2-core machine shared with other builds at load average
+//! 4–8, default x86-64 target without AVX; ranges over runs):
+//!
+//! | bench                      | median        | target   |
+//! |----------------------------|---------------|----------|
+//! | `lp/warm_zero_pivot`       | 42–73 ns      | ≤ 0.1 µs |
+//! | `lp/warm_along_trajectory` | 62–105 ns     |          |
+//! | `lp/cold`                  | 2.9–4.8 µs    | ≤ 3 µs   |
+//! | `lp/q_over_500_warm`       | 29–62 µs      | ≤ 30 µs  |
+//!
+//! Trajectory statistics (printed by the bench): Q = 0.884322 for this tetrahedral grasp,
+//! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots.
 
 use std::f64::consts::PI;
 use std::hint::black_box;
@@ -66,7 +79,7 @@ fn bench(c: &mut Criterion) {
     let mut s = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
 
     // One pass to report the trajectory's statistics.
-    let (mut zero, mut pivots, mut q) = (0usize, 0usize, 0.0f64);
+    let (mut zero, mut pivots, mut refac, mut q) = (0usize, 0usize, 0usize, 0.0f64);
     for b in &traj {
         let sigma = s
             .solve_warm(b)
@@ -76,8 +89,12 @@ fn bench(c: &mut Criterion) {
         q = q.max(sigma);
         zero += s.stats().warm_zero_pivot as usize;
         pivots += s.stats().pivots;
+        refac += s.stats().refactorisations;
     }
-    eprintln!("bulb trajectory: Q = {q:.6}, {zero}/{K} zero-pivot warm steps, {pivots} pivots");
+    eprintln!(
+        "bulb trajectory: Q = {q:.6}, {zero}/{K} zero-pivot warm steps, {pivots} pivots, \
+         {refac} refactorisations"
+    );
     let cold_pivots: usize = traj
         .iter()
         .map(|b| {
