@@ -59,14 +59,19 @@ pub fn optimal_grasp(
         stopped_early: 0,
         pruned: 0,
     };
-    // Candidates still in play, in index order.
+    // Candidates still in play, in index order, and their evaluators (built on first use and
+    // reused: a cold solve ignores the previous basis, so reuse does not change results).
     let mut remaining: Vec<usize> = (0..grasps.len()).collect();
+    let mut evaluators: Vec<Option<GraspEvaluator>> = (0..grasps.len()).map(|_| None).collect();
     let mut incumbent: Option<Optimum> = None;
     while !remaining.is_empty() {
         // Steps 2 / 5: evaluate the next remaining candidate in index order.
         let idx = remaining.remove(0);
         let bound = incumbent.as_ref().map_or(f64::INFINITY, |o| o.q);
-        let mut ev = GraspEvaluator::new(&grasps[idx], &quiet)?;
+        let mut ev = match evaluators[idx].take() {
+            Some(ev) => ev,
+            None => GraspEvaluator::new(&grasps[idx], &quiet)?,
+        };
         report.full_evaluations += 1;
         let improved = match ev.quality_bounded(task, bound)? {
             Bounded::AtLeastBound => {
@@ -96,17 +101,34 @@ pub fn optimal_grasp(
         // Step 4: one solve at the new incumbent's critical sample for every other candidate.
         let inc = incumbent.as_ref().expect("just set");
         let w = task.samples()[inc.critical_index].wrench;
-        let keep = |j: &usize| -> Result<bool, QualityError> {
-            let mut ev = GraspEvaluator::new(&grasps[*j], &quiet)?;
+        let mut in_play = vec![false; grasps.len()];
+        for &j in &remaining {
+            in_play[j] = true;
+        }
+        let keep = |(j, slot): (usize, &mut Option<GraspEvaluator>)| -> Result<bool, QualityError> {
+            if slot.is_none() {
+                *slot = Some(GraspEvaluator::new(&grasps[j], &quiet)?);
+            }
+            let ev = slot.as_mut().expect("just built");
             Ok(match ev.sigma_cold(&w)? {
                 SigmaMin::CannotEquilibrate => false,
                 SigmaMin::Equilibrated { sigma } => sigma < inc.q,
             })
         };
         let flags: Vec<bool> = if settings.parallel {
-            remaining.par_iter().map(keep).collect::<Result<_, _>>()?
+            evaluators
+                .par_iter_mut()
+                .enumerate()
+                .filter(|(j, _)| in_play[*j])
+                .map(keep)
+                .collect::<Result<_, _>>()?
         } else {
-            remaining.iter().map(keep).collect::<Result<_, _>>()?
+            evaluators
+                .iter_mut()
+                .enumerate()
+                .filter(|(j, _)| in_play[*j])
+                .map(keep)
+                .collect::<Result<_, _>>()?
         };
         let before = remaining.len();
         remaining = remaining
