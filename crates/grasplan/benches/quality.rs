@@ -1,6 +1,14 @@
 //! Quality kernels on the bulb of Example 1 (paper settings: l = 10, K = 500).
 //!
 //! `cargo bench -p grasplan --bench quality`
+//!
+//! Figures (medians, 2 shared cores under other builds, so ±2×; 2026-12-12):
+//! - `q_bulb_k500_warm`: 52–108 µs per Q over K = 500 (1 cold + 499 warm solves, 460 of
+//!   them with zero pivots); target ≤ 30 µs.
+//! - `sigma_cold_bulb`: 4.6–12 µs per cold σ_min (m = 4, l = 10).
+//! - `algorithm3/bulb_176_w_a`: 1.6–4.1 ms (27 evaluations started, 25 stopped early,
+//!   149 pruned by Step 4); `bulb_176_w_b`: 16–20 ms (25 started, 12 stopped early,
+//!   151 pruned).
 
 #[path = "../tests/quality_fixtures/mod.rs"]
 mod quality_fixtures;
