@@ -25,6 +25,7 @@ pub use model::{ContactModel, GraspContact};
 
 use crate::geometry::Vector3;
 use nalgebra::{Matrix6x3, Vector6};
+use std::ops::AddAssign;
 
 /// A 6-D wrench [f; m] (force in N, moment in N·length about the object's origin).
 pub type Wrench = Vector6<f64>;
@@ -141,5 +142,3 @@ pub fn wrench_generators(
         contacts: contacts.len(),
     })
 }
-
-use std::ops::AddAssign;

@@ -74,7 +74,7 @@ impl LinearSolver {
 pub(crate) enum Bounded {
     /// The full quality (every σ_min below the bound).
     Done(Quality),
-    /// σ_min at `index` is ≥ the bound, so Q ≥ bound.
+    /// Some σ_min,k is ≥ the bound, so Q ≥ bound.
     AtLeastBound,
 }
 
