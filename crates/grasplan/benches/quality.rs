@@ -2,11 +2,13 @@
 //!
 //! `cargo bench -p grasplan --bench quality`
 //!
-//! Figures (medians, 2 shared cores under other builds, so ±2×; 2026-12-12):
+//! Figures (criterion medians over four runs; 2 cores shared with other builds, load
+//! average 4–8, so they spread by 2×; 2026-12-12):
 //! - `q_bulb_k500_warm`: 52–108 µs per Q over K = 500 (1 cold + 499 warm solves, 460 of
-//!   them with zero pivots); target ≤ 30 µs.
-//! - `sigma_cold_bulb`: 4.6–12 µs per cold σ_min (m = 4, l = 10).
-//! - `algorithm3/bulb_176_w_a`: 1.6–4.1 ms (27 evaluations started, 25 stopped early,
+//!   them with zero pivots, 46 pivots in all); target ≤ 30 µs. 78 µs at load 8.4.
+//! - `q_bulb_k500` (evaluator built per call): 54–129 µs.
+//! - `sigma_cold_bulb`: 4.6–12 µs per cold σ_min (m = 4, l = 10); 7.1 µs at load 8.4.
+//! - `algorithm3/bulb_176_w_a`: 1.6–4.5 ms (27 evaluations started, 25 stopped early,
 //!   149 pruned by Step 4); `bulb_176_w_b`: 16–20 ms (25 started, 12 stopped early,
 //!   151 pruned).
 
