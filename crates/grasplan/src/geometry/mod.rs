@@ -19,12 +19,18 @@
 //! planner S1 is a fingertip and S2 the object, so −ẑ is the object's inward normal at the
 //! contact.
 
-pub mod error;
-pub mod support;
 pub mod contact;
+pub mod error;
+pub mod query;
+pub mod support;
 
 pub use contact::{Contact, PointProjection};
 pub use error::GeometryError;
+pub use query::general::{
+    round_contact, signed_distance, signed_distance_rounded, DistanceSettings,
+    DistanceSettingsError,
+};
+pub use query::support_formula::{support_formula_distance, SupportFormulaSettings};
 pub use support::{ConvexShape, SupportMap};
 
 /// Points, vectors and rigid transforms used throughout the crate (one scalar type: `f64`).

@@ -1,0 +1,12 @@
+//! What you may ask of shapes: the signed L2 distance ρ(S1, S2) and its witnesses, one file
+//! per algorithm or pair.
+//!
+//! * [`general`]: any two convex shapes (GJK in [`gjk`], EPA in [`epa`]) and the rounding
+//!   rule of eq. (10).
+//! * [`support_formula`]: the paper's formula (eq. 13, 16) by direct minimisation over the unit
+//!   sphere, a slow independent cross-check.
+
+pub mod epa;
+pub mod general;
+pub mod gjk;
+pub mod support_formula;

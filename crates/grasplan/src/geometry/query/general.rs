@@ -1,0 +1,276 @@
+//! The general path: the signed L2 distance ρ(S1, S2) of Definition 2 for any two convex
+//! shapes, from their support maps alone (GJK for separation, EPA for touching and
+//! penetration), and the rounding rule of eq. (10).
+//!
+//! # Conventions
+//!
+//! The result is a [`Contact`]: `dist` > 0 is the separation distance, = 0 touching, < 0 minus
+//! the penetration depth, in the caller's length unit. The normal ẑ points out of S2 into S1
+//! (Theorem 5); `point1` lies on the supporting plane of S1 in −ẑ and `point2` on that of S2 in
+//! ẑ, and `dist = ẑᵀ(point1 − point2)`. All points are in the world frame.
+//!
+//! # Accuracy
+//!
+//! Tolerances are relative to the size of the pair, `scale = r1 + r2` with r the shapes'
+//! [`ConvexShape::bounding_radius`], so the same settings serve a 5 mm fingertip and a 2 m
+//! shelf. With the default settings ρ is within about `1e-10 · scale` of the exact value for
+//! polyhedral and smooth shapes alike (both algorithms stop on a certified bracket of ρ).
+
+use super::epa::{epa, EpaTolerances};
+use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
+use crate::geometry::{Contact, ConvexShape, Isometry3, UnitVector3, Vector3};
+use thiserror::Error;
+
+/// Tolerances and iteration caps of [`signed_distance`]; built valid (see [`Self::new`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DistanceSettings {
+    rel_tolerance: f64,
+    epa_margin: f64,
+    max_gjk_iterations: u32,
+    max_epa_iterations: u32,
+}
+
+/// Why a [`DistanceSettings`] could not be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DistanceSettingsError {
+    /// A relative tolerance or margin is outside its allowed range.
+    #[error("distance settings: `{field}` must be finite and in ({min}, {max}], got {value}")]
+    OutOfRange {
+        /// The offending setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Exclusive lower bound.
+        min: f64,
+        /// Inclusive upper bound.
+        max: f64,
+    },
+    /// An iteration cap is zero.
+    #[error("distance settings: `{field}` must be at least 1")]
+    ZeroIterations {
+        /// The offending setting.
+        field: &'static str,
+    },
+}
+
+impl Default for DistanceSettings {
+    fn default() -> Self {
+        Self {
+            rel_tolerance: Self::DEFAULT_REL_TOLERANCE,
+            epa_margin: Self::DEFAULT_EPA_MARGIN,
+            max_gjk_iterations: Self::DEFAULT_MAX_GJK_ITERATIONS,
+            max_epa_iterations: Self::DEFAULT_MAX_EPA_ITERATIONS,
+        }
+    }
+}
+
+impl DistanceSettings {
+    /// Default [`Self::rel_tolerance`]: 1e-10, three orders below the 1e-7 the planner needs,
+    /// and well above rounding for pairs within ~10⁴ sizes of the world origin.
+    pub const DEFAULT_REL_TOLERANCE: f64 = 1e-10;
+    /// Default [`Self::epa_margin`]: 1e-3. Large enough that the initial EPA polytope is well
+    /// conditioned, small enough that the inflated corners add few EPA iterations.
+    pub const DEFAULT_EPA_MARGIN: f64 = 1e-3;
+    /// Default GJK iteration cap (GJK typically needs 5–30 on curved pairs).
+    pub const DEFAULT_MAX_GJK_ITERATIONS: u32 = 200;
+    /// Default EPA iteration cap (support points added; curved deep penetrations need ~100).
+    pub const DEFAULT_MAX_EPA_ITERATIONS: u32 = 1000;
+
+    /// Builds settings, checking every value.
+    ///
+    /// * `rel_tolerance` ∈ (0, 1e-2]: both algorithms stop once ρ is bracketed within
+    ///   `rel_tolerance · scale` (dimensionless; `scale` = sum of the bounding radii).
+    /// * `epa_margin` ∈ (0, 0.5]: EPA runs on the difference inflated by
+    ///   `epa_margin · scale`, and GJK hands over to EPA when the distance is below a quarter of
+    ///   that (dimensionless). Must exceed `rel_tolerance`.
+    /// * `max_gjk_iterations`, `max_epa_iterations` ≥ 1: caps on support-point additions; when
+    ///   hit, the best bracket found is returned.
+    pub fn new(
+        rel_tolerance: f64,
+        epa_margin: f64,
+        max_gjk_iterations: u32,
+        max_epa_iterations: u32,
+    ) -> Result<Self, DistanceSettingsError> {
+        check_range("rel_tolerance", rel_tolerance, 0.0, 1e-2)?;
+        check_range("epa_margin", epa_margin, rel_tolerance, 0.5)?;
+        if max_gjk_iterations == 0 {
+            return Err(DistanceSettingsError::ZeroIterations {
+                field: "max_gjk_iterations",
+            });
+        }
+        if max_epa_iterations == 0 {
+            return Err(DistanceSettingsError::ZeroIterations {
+                field: "max_epa_iterations",
+            });
+        }
+        Ok(Self {
+            rel_tolerance,
+            epa_margin,
+            max_gjk_iterations,
+            max_epa_iterations,
+        })
+    }
+
+    /// Stopping tolerance on ρ, relative to the pair's scale (dimensionless).
+    pub fn rel_tolerance(&self) -> f64 {
+        self.rel_tolerance
+    }
+    /// EPA inflation radius, relative to the pair's scale (dimensionless).
+    pub fn epa_margin(&self) -> f64 {
+        self.epa_margin
+    }
+    /// GJK iteration cap.
+    pub fn max_gjk_iterations(&self) -> u32 {
+        self.max_gjk_iterations
+    }
+    /// EPA iteration cap.
+    pub fn max_epa_iterations(&self) -> u32 {
+        self.max_epa_iterations
+    }
+}
+
+fn check_range(
+    field: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<(), DistanceSettingsError> {
+    if value.is_finite() && value > min && value <= max {
+        Ok(())
+    } else {
+        Err(DistanceSettingsError::OutOfRange {
+            field,
+            value,
+            min,
+            max,
+        })
+    }
+}
+
+/// The length scale of a pair, `r1 + r2` from the bounding radii (never zero).
+pub fn pair_scale(s1: &dyn ConvexShape, s2: &dyn ConvexShape) -> f64 {
+    let s = s1.bounding_radius() + s2.bounding_radius();
+    if s.is_finite() && s > 0.0 {
+        s
+    } else {
+        1.0
+    }
+}
+
+/// The signed L2 distance ρ(S1, S2) of Definition 2 between two placed convex shapes, with
+/// the normal and witness points of Theorem 5 (see the module documentation for the
+/// conventions and accuracy).
+///
+/// GJK runs first on S = S2 − S1. If the shapes are separated by more than a quarter of the
+/// EPA margin, its result (a bracket of ρ narrower than the tolerance) is returned. Otherwise
+/// (near touching, touching, penetrating) EPA runs on S inflated by the margin, which gives
+/// the depth, the normal and ρ of either sign. Works for any shapes, including flat or
+/// degenerate ones (a segment, a disc); never panics.
+pub fn signed_distance(
+    s1: &dyn ConvexShape,
+    pose1: &Isometry3,
+    s2: &dyn ConvexShape,
+    pose2: &Isometry3,
+    settings: &DistanceSettings,
+) -> Contact {
+    let scale = pair_scale(s1, s2);
+    let abs_tol = settings.rel_tolerance * scale;
+    let margin = settings.epa_margin * scale;
+    // Work in the frame of S1: coordinates stay small when the pair is far from the origin.
+    let diff = MinkowskiDifference {
+        s1,
+        pose1: Isometry3::identity(),
+        s2,
+        pose2: pose1.inv_mul(pose2),
+    };
+    let centre_offset = diff.pose2.translation.vector;
+    let initial_dir = if centre_offset.norm_squared() > 0.0 {
+        -centre_offset
+    } else {
+        Vector3::x()
+    };
+    let outcome = gjk(
+        &diff,
+        &initial_dir,
+        &GjkTolerances {
+            abs_tolerance: abs_tol,
+            handover: 0.25 * margin,
+            max_iterations: settings.max_gjk_iterations,
+        },
+    );
+    let local = match outcome {
+        GjkOutcome::Separated {
+            dist,
+            point1,
+            point2,
+            ..
+        } => {
+            // v = point2 − point1 is the closest point of S2 − S1; ẑ = −v̂.
+            let normal = UnitVector3::new_normalize(point1 - point2);
+            Contact {
+                dist,
+                point1,
+                point2,
+                normal,
+            }
+        }
+        GjkOutcome::Close => {
+            let r = epa(
+                &diff,
+                &EpaTolerances {
+                    abs_tolerance: abs_tol,
+                    margin,
+                    max_iterations: settings.max_epa_iterations,
+                },
+            );
+            Contact {
+                dist: r.dist,
+                point1: r.point1,
+                point2: r.point2,
+                normal: r.normal,
+            }
+        }
+    };
+    Contact {
+        dist: local.dist,
+        point1: pose1 * local.point1,
+        point2: pose1 * local.point2,
+        normal: pose1.rotation * local.normal,
+    }
+}
+
+/// Applies the rounding rule, eq. (10): from the contact of the cores S1, S2, the contact of
+/// their spherical extensions S1^r1 = S1 + r1·B0 and S2^r2 = S2 + r2·B0 (eq. 9).
+///
+/// ρ(S1^r1, S2^r2) = ρ(S1, S2) − r1 − r2; the normal is unchanged; the witnesses move by the
+/// radii along the normal (point1 − r1·ẑ, point2 + r2·ẑ), the support points of the extended
+/// sets. `r1`, `r2` ≥ 0 in the caller's length unit.
+pub fn round_contact(core: &Contact, r1: f64, r2: f64) -> Contact {
+    debug_assert!(r1 >= 0.0 && r2 >= 0.0);
+    let n = core.normal.into_inner();
+    Contact {
+        dist: core.dist - r1 - r2,
+        point1: core.point1 - n * r1,
+        point2: core.point2 + n * r2,
+        normal: core.normal,
+    }
+}
+
+/// ρ between two rounded shapes S1^r1 and S2^r2 (eq. 9, 10), computed on their cores: the
+/// general path on (S1, S2), then [`round_contact`]. This is the per-pair term of eq. (12)
+/// for unions of rounded parts. `r1`, `r2` ≥ 0 in the caller's length unit.
+pub fn signed_distance_rounded(
+    core1: &dyn ConvexShape,
+    pose1: &Isometry3,
+    r1: f64,
+    core2: &dyn ConvexShape,
+    pose2: &Isometry3,
+    r2: f64,
+    settings: &DistanceSettings,
+) -> Contact {
+    round_contact(
+        &signed_distance(core1, pose1, core2, pose2, settings),
+        r1,
+        r2,
+    )
+}

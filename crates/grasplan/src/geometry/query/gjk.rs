@@ -1,0 +1,364 @@
+//! GJK: the distance from the origin to the Minkowski difference S = S2 − S1 of two convex
+//! shapes, with witness points on both shapes.
+//!
+//! # Algorithm
+//!
+//! Gilbert–Johnson–Keerthi on the support map of S (Theorem 4, part 1:
+//! s_S(d) = s_{S2}(d) − s_{S1}(−d)). A simplex of at most four support points of S is kept;
+//! each iteration replaces the current point v by the point of the simplex closest to the
+//! origin (a Voronoi-region sub-algorithm on the segment, triangle and tetrahedron, with an
+//! explicit fall-back for flat simplices), then adds the support point w of S in direction −v.
+//!
+//! After every support call the distance is bracketed (Theorem 3):
+//! v̂ᵀw ≤ ρ(S1, S2) ≤ |v| (the upper bound because v ∈ S, the lower bound because
+//! −p_S(−v̂) = v̂ᵀw). The loop stops as soon as the bracket is narrower than the absolute
+//! tolerance, when |v| falls below the hand-over distance (the origin is then within that
+//! distance of S: penetration, touching or near touching, which EPA resolves), when a
+//! tetrahedron contains the origin, or when no progress is made (the bracket is then limited
+//! by rounding).
+//!
+//! The witness points are the barycentric combinations, with the weights of v, of the S1 and
+//! S2 points that produced the simplex vertices.
+
+// `!(x > t)` is used on purpose: it is true for NaN as well, which sends a value spoiled by an
+// invalid shape down the safe branch instead of looping on it.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
+
+/// A support point of the Minkowski difference S = S2 − S1 and the two points that make it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiffPoint {
+    /// `p2 − p1`, a point of S.
+    pub w: Vector3,
+    /// The point of S1 (support point of S1 in −d).
+    pub p1: Point3,
+    /// The point of S2 (support point of S2 in d).
+    pub p2: Point3,
+}
+
+/// The Minkowski difference S = S2 − S1 of two placed shapes, seen through its support map.
+///
+/// Both shapes are expressed in the frame `frame` (usually the pose of S1, which keeps the
+/// coordinates small when the pair is far from the world origin).
+#[derive(Debug, Clone, Copy)]
+pub struct MinkowskiDifference<'a> {
+    /// The first shape S1.
+    pub s1: &'a dyn ConvexShape,
+    /// Pose of S1 in the working frame.
+    pub pose1: Isometry3,
+    /// The second shape S2.
+    pub s2: &'a dyn ConvexShape,
+    /// Pose of S2 in the working frame.
+    pub pose2: Isometry3,
+}
+
+impl MinkowskiDifference<'_> {
+    /// The support point of S2 − S1 in direction `dir` (non-zero, need not be unit length).
+    #[inline]
+    pub fn support(&self, dir: &Vector3) -> DiffPoint {
+        let p1 = self.s1.support_point(&self.pose1, &(-dir));
+        let p2 = self.s2.support_point(&self.pose2, dir);
+        DiffPoint { w: p2 - p1, p1, p2 }
+    }
+}
+
+/// Why GJK stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GjkOutcome {
+    /// The shapes are separated by more than the hand-over distance. `dist` is |v| (an upper
+    /// bound of ρ), `lower_bound` the best lower bound v̂ᵀw seen; `point1`, `point2` are the
+    /// witness points, `point2 − point1 = v`.
+    Separated {
+        /// |v|, the computed separation distance.
+        dist: f64,
+        /// A certified lower bound of the separation distance.
+        lower_bound: f64,
+        /// Witness point on S1.
+        point1: Point3,
+        /// Witness point on S2.
+        point2: Point3,
+    },
+    /// The origin lies within the hand-over distance of S (or inside S): the shapes touch,
+    /// penetrate, or nearly touch.
+    Close,
+}
+
+/// Tolerances of one GJK run, in the caller's length unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GjkTolerances {
+    /// Stop when |v| − v̂ᵀw is below this (absolute distance tolerance).
+    pub abs_tolerance: f64,
+    /// Report [`GjkOutcome::Close`] as soon as |v| is below this.
+    pub handover: f64,
+    /// Iteration cap.
+    pub max_iterations: u32,
+}
+
+/// Runs GJK on the Minkowski difference, starting in direction `initial_dir` (non-zero).
+pub fn gjk(
+    diff: &MinkowskiDifference<'_>,
+    initial_dir: &Vector3,
+    tol: &GjkTolerances,
+) -> GjkOutcome {
+    let first = diff.support(initial_dir);
+    let mut simplex = Simplex::single(first);
+    let mut v = first.w;
+    let mut lower_bound = f64::NEG_INFINITY;
+
+    for _ in 0..tol.max_iterations {
+        let v_norm = v.norm();
+        if !(v_norm > tol.handover) {
+            // Also catches a NaN norm, which only invalid shapes can produce.
+            return GjkOutcome::Close;
+        }
+        let w = diff.support(&(-v));
+        let lower = v.dot(&w.w) / v_norm;
+        lower_bound = lower_bound.max(lower);
+        if v_norm - lower_bound <= tol.abs_tolerance {
+            return simplex.separated(v_norm, lower_bound);
+        }
+        if simplex.contains(&w.w) {
+            // The new point is already a vertex: rounding limits further progress.
+            return simplex.separated(v_norm, lower_bound);
+        }
+        let mut next = simplex;
+        next.push(w);
+        match next.reduce() {
+            Reduced::ContainsOrigin => return GjkOutcome::Close,
+            Reduced::Closest(v_next) => {
+                if v_next.norm_squared() >= v_norm * v_norm {
+                    // No progress (rounding): keep the previous, consistent simplex.
+                    return simplex.separated(v_norm, lower_bound);
+                }
+                simplex = next;
+                v = v_next;
+            }
+        }
+    }
+    let v_norm = v.norm();
+    if v_norm > tol.handover {
+        simplex.separated(v_norm, lower_bound.min(v_norm))
+    } else {
+        GjkOutcome::Close
+    }
+}
+
+/// Result of reducing a simplex to the smallest face closest to the origin.
+enum Reduced {
+    Closest(Vector3),
+    ContainsOrigin,
+}
+
+/// At most four support points of S, with the barycentric weights of the current closest point.
+#[derive(Debug, Clone, Copy)]
+struct Simplex {
+    pts: [DiffPoint; 4],
+    bary: [f64; 4],
+    len: usize,
+}
+
+impl Simplex {
+    fn single(p: DiffPoint) -> Self {
+        Self {
+            pts: [p; 4],
+            bary: [1.0, 0.0, 0.0, 0.0],
+            len: 1,
+        }
+    }
+
+    fn contains(&self, w: &Vector3) -> bool {
+        self.pts[..self.len].iter().any(|p| p.w == *w)
+    }
+
+    fn push(&mut self, p: DiffPoint) {
+        debug_assert!(self.len < 4);
+        self.pts[self.len] = p;
+        self.len += 1;
+    }
+
+    fn separated(&self, dist: f64, lower_bound: f64) -> GjkOutcome {
+        let mut p1 = Vector3::zeros();
+        let mut p2 = Vector3::zeros();
+        for i in 0..self.len {
+            p1 += self.pts[i].p1.coords * self.bary[i];
+            p2 += self.pts[i].p2.coords * self.bary[i];
+        }
+        GjkOutcome::Separated {
+            dist,
+            lower_bound: lower_bound.min(dist),
+            point1: Point3::from(p1),
+            point2: Point3::from(p2),
+        }
+    }
+
+    /// Keeps only the vertices of the face closest to the origin, sets their weights, returns
+    /// the closest point.
+    fn reduce(&mut self) -> Reduced {
+        let sol = match self.len {
+            1 => Sub {
+                idx: [0, 0, 0, 0],
+                bary: [1.0, 0.0, 0.0, 0.0],
+                len: 1,
+            },
+            2 => segment([0, 1], &self.pts),
+            3 => triangle([0, 1, 2], &self.pts),
+            _ => match tetrahedron(&self.pts) {
+                Some(s) => s,
+                None => return Reduced::ContainsOrigin,
+            },
+        };
+        let old = self.pts;
+        let mut v = Vector3::zeros();
+        for k in 0..sol.len {
+            self.pts[k] = old[sol.idx[k]];
+            self.bary[k] = sol.bary[k];
+            v += old[sol.idx[k]].w * sol.bary[k];
+        }
+        self.len = sol.len;
+        Reduced::Closest(v)
+    }
+}
+
+/// A sub-simplex (indices into the parent) and the barycentric weights of its closest point.
+#[derive(Debug, Clone, Copy)]
+struct Sub {
+    idx: [usize; 4],
+    bary: [f64; 4],
+    len: usize,
+}
+
+impl Sub {
+    fn vertex(i: usize) -> Self {
+        Self {
+            idx: [i, 0, 0, 0],
+            bary: [1.0, 0.0, 0.0, 0.0],
+            len: 1,
+        }
+    }
+    fn edge(i: usize, j: usize, t: f64) -> Self {
+        Self {
+            idx: [i, j, 0, 0],
+            bary: [1.0 - t, t, 0.0, 0.0],
+            len: 2,
+        }
+    }
+    fn point(&self, pts: &[DiffPoint; 4]) -> Vector3 {
+        (0..self.len).fold(Vector3::zeros(), |acc, k| {
+            acc + pts[self.idx[k]].w * self.bary[k]
+        })
+    }
+}
+
+fn segment([i, j]: [usize; 2], pts: &[DiffPoint; 4]) -> Sub {
+    let a = pts[i].w;
+    let ab = pts[j].w - a;
+    let denom = ab.norm_squared();
+    let t = -a.dot(&ab);
+    if t <= 0.0 || denom <= 0.0 {
+        Sub::vertex(i)
+    } else if t >= denom {
+        Sub::vertex(j)
+    } else {
+        Sub::edge(i, j, t / denom)
+    }
+}
+
+/// Closest point of a triangle to the origin (Voronoi regions, after Ericson, "Real-Time
+/// Collision Detection", 5.1.5), with a fall-back to the edges when the triangle is flat.
+fn triangle([i, j, k]: [usize; 3], pts: &[DiffPoint; 4]) -> Sub {
+    let (a, b, c) = (pts[i].w, pts[j].w, pts[k].w);
+    let ab = b - a;
+    let ac = c - a;
+    let d1 = -ab.dot(&a);
+    let d2 = -ac.dot(&a);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return Sub::vertex(i);
+    }
+    let d3 = -ab.dot(&b);
+    let d4 = -ac.dot(&b);
+    if d3 >= 0.0 && d4 <= d3 {
+        return Sub::vertex(j);
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return Sub::edge(i, j, d1 / (d1 - d3));
+    }
+    let d5 = -ab.dot(&c);
+    let d6 = -ac.dot(&c);
+    if d6 >= 0.0 && d5 <= d6 {
+        return Sub::vertex(k);
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return Sub::edge(i, k, d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return Sub::edge(j, k, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let sum = va + vb + vc;
+    // A flat (collinear) triangle has sum ≈ 0: the closest point is then on an edge.
+    let area2 = ab.cross(&ac).norm_squared();
+    if !(sum > 0.0) || area2 <= f64::EPSILON * ab.norm_squared() * ac.norm_squared() {
+        return best_of(
+            &[
+                segment([i, j], pts),
+                segment([i, k], pts),
+                segment([j, k], pts),
+            ],
+            pts,
+        );
+    }
+    let v = vb / sum;
+    let w = vc / sum;
+    Sub {
+        idx: [i, j, k, 0],
+        bary: [1.0 - v - w, v, w, 0.0],
+        len: 3,
+    }
+}
+
+fn best_of(cands: &[Sub], pts: &[DiffPoint; 4]) -> Sub {
+    let mut best = cands[0];
+    let mut best_d = best.point(pts).norm_squared();
+    for c in &cands[1..] {
+        let d = c.point(pts).norm_squared();
+        if d < best_d {
+            best = *c;
+            best_d = d;
+        }
+    }
+    best
+}
+
+/// Closest point of a tetrahedron to the origin, or `None` if the origin is inside it.
+fn tetrahedron(pts: &[DiffPoint; 4]) -> Option<Sub> {
+    let (a, b, c, d) = (pts[0].w, pts[1].w, pts[2].w, pts[3].w);
+    let vol = (b - a).cross(&(c - a)).dot(&(d - a));
+    let scale = (b - a).norm().max((c - a).norm()).max((d - a).norm());
+    let flat = !(vol.abs() > 1e3 * f64::EPSILON * scale * scale * scale);
+    // Faces with the vertex opposite to each.
+    let faces: [([usize; 3], usize); 4] = [
+        ([0, 1, 2], 3),
+        ([0, 1, 3], 2),
+        ([0, 2, 3], 1),
+        ([1, 2, 3], 0),
+    ];
+    let mut best: Option<(Sub, f64)> = None;
+    for (f, opp) in faces {
+        let (p, q, r) = (pts[f[0]].w, pts[f[1]].w, pts[f[2]].w);
+        let n = (q - p).cross(&(r - p));
+        let side_origin = -n.dot(&p);
+        let side_opp = n.dot(&(pts[opp].w - p));
+        // The origin is outside this face if it lies on the other side from the opposite vertex.
+        if flat || side_origin * side_opp <= 0.0 {
+            let s = triangle(f, pts);
+            let dist = s.point(pts).norm_squared();
+            if best.is_none_or(|(_, bd)| dist < bd) {
+                best = Some((s, dist));
+            }
+        }
+    }
+    best.map(|(s, _)| s)
+}
