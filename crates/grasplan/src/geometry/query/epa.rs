@@ -27,6 +27,7 @@
 
 use super::gjk::MinkowskiDifference;
 use crate::geometry::{Point3, UnitVector3, Vector3};
+use std::collections::HashSet;
 
 /// Tolerances of one EPA run, in the caller's length unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,6 +114,7 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     ];
     let mut faces: Vec<Face> = oct.iter().filter_map(|v| make_face(&verts, *v)).collect();
     let mut horizon: Vec<(usize, usize)> = Vec::with_capacity(32);
+    let mut removed_edges: HashSet<(usize, usize)> = HashSet::with_capacity(64);
     let vis_eps = 1e-3 * tol.abs_tolerance;
 
     let mut best = faces[0];
@@ -138,22 +140,26 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
             w,
             source: Some((sp.p1, sp.p2)),
         });
-        horizon.clear();
+        // Remove every face that sees w; the horizon is the set of their edges whose
+        // reverse is not also an edge of a removed face.
+        removed_edges.clear();
         let mut kept: Vec<Face> = Vec::with_capacity(faces.len() + 8);
         for f in &faces {
-            let visible = f.n.dot(&(w - verts[f.v[0]].w)) > vis_eps;
-            if visible {
+            if f.n.dot(&(w - verts[f.v[0]].w)) > vis_eps {
                 for e in [(f.v[0], f.v[1]), (f.v[1], f.v[2]), (f.v[2], f.v[0])] {
-                    if let Some(pos) = horizon.iter().position(|&(a, b)| a == e.1 && b == e.0) {
-                        horizon.swap_remove(pos);
-                    } else {
-                        horizon.push(e);
-                    }
+                    removed_edges.insert(e);
                 }
             } else {
                 kept.push(*f);
             }
         }
+        horizon.clear();
+        horizon.extend(
+            removed_edges
+                .iter()
+                .filter(|&&(a, b)| !removed_edges.contains(&(b, a)))
+                .copied(),
+        );
         let mut ok = !horizon.is_empty();
         for &(a, b) in &horizon {
             match make_face(&verts, [a, b, new_index]) {
@@ -176,7 +182,7 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
 }
 
 /// Cap on the descent steps of [`polish`] (each costs one support call).
-const POLISH_MAX_STEPS: usize = 40;
+const POLISH_MAX_STEPS: usize = 200;
 /// [`polish`] stops when a step would turn the normal by less than this angle (rad).
 const POLISH_MIN_STEP: f64 = 1e-11;
 

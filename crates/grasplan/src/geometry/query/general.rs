@@ -74,7 +74,7 @@ impl DistanceSettings {
     /// Default GJK iteration cap (GJK typically needs 5–30 on curved pairs).
     pub const DEFAULT_MAX_GJK_ITERATIONS: u32 = 200;
     /// Default EPA iteration cap (support points added; curved deep penetrations need ~100).
-    pub const DEFAULT_MAX_EPA_ITERATIONS: u32 = 1000;
+    pub const DEFAULT_MAX_EPA_ITERATIONS: u32 = 128;
 
     /// Builds settings, checking every value.
     ///
