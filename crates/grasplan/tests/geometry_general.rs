@@ -580,7 +580,10 @@ fn support_formula_reproduces_the_analytic_ball_and_box_cases() {
         let p1 = at(x, 0.2, -0.3);
         let c = formula(&a, &p1, &b, &Isometry3::identity());
         assert_close(c.dist, expected, TOL_FORMULA, "formula ball–box face");
-        assert_normal(&c, Vector3::x(), 1e-6);
+        if x > 0.0 {
+            // (At x = 0 the faces ±x are equally near and either normal is right.)
+            assert_normal(&c, Vector3::x(), 1e-6);
+        }
     }
     let (a, b) = (Ball(0.5), Ball(1.0));
     let c = formula(&a, &at(1.0, 1.0, 1.0), &b, &Isometry3::identity());

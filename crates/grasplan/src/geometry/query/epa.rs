@@ -25,7 +25,7 @@
 // invalid shape down the safe branch instead of looping on it.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::gjk::MinkowskiDifference;
+use super::gjk::{DiffPoint, MinkowskiDifference};
 use crate::geometry::{Point3, UnitVector3, Vector3};
 use std::collections::HashSet;
 
@@ -119,6 +119,9 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
 
     let mut best = faces[0];
     let mut converged = false;
+    // (p_S(n), n) at every direction tried: the starts of the local refinement when EPA does
+    // not close its bracket.
+    let mut samples: Vec<(f64, Vector3)> = Vec::with_capacity(tol.max_iterations as usize);
     for _ in 0..tol.max_iterations {
         let Some(face) = faces
             .iter()
@@ -131,6 +134,7 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
         let sp = diff.support(&face.n);
         let w = sp.w + face.n * m;
         let gap = face.n.dot(&w) - face.dist;
+        samples.push((face.n.dot(&sp.w), face.n));
         if !(gap > tol.abs_tolerance) {
             converged = gap.is_finite();
             break;
@@ -178,69 +182,247 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
         faces = kept;
     }
     let result = finish(diff, &verts, &best, m, converged);
-    polish(diff, result, tol.abs_tolerance)
-}
-
-/// Cap on the descent steps of [`polish`] (each costs one support call).
-const POLISH_MAX_STEPS: usize = 200;
-/// [`polish`] stops when a step would turn the normal by less than this angle (rad).
-const POLISH_MIN_STEP: f64 = 1e-11;
-
-/// Refines the normal by descent on the unit sphere, accepting only steps that decrease
-/// p_S(ẑ) (so the result is never worse than EPA's). The tangential part of the support point
-/// of S in ẑ is the gradient of p_S on the sphere for smooth S (a subgradient otherwise); the
-/// step length is Barzilai–Borwein with halving. This recovers the accuracy of the normal
-/// (EPA alone gives it to about √(tolerance / radius of curvature)) and the value when the
-/// minimum is very flat (nearly concentric curved shapes, where EPA cannot close its bracket
-/// within its iteration cap).
-fn polish(diff: &MinkowskiDifference<'_>, start: EpaResult, abs_tolerance: f64) -> EpaResult {
-    let eval = |z: &Vector3| {
-        let sp = diff.support(z);
-        (z.dot(&sp.w), sp)
-    };
-    let tangent = |w: &Vector3, z: &Vector3| w - z * w.dot(z);
-    let mut z = start.normal.into_inner();
-    let (mut f, mut sp) = eval(&z);
-    let mut g = tangent(&sp.w, &z);
-    let mut eta = 1.0 / sp.w.norm().max(abs_tolerance);
-    let mut improved = false;
-    for _ in 0..POLISH_MAX_STEPS {
-        let g_norm = g.norm();
-        if !(eta * g_norm > POLISH_MIN_STEP) {
+    if converged {
+        // Certified value; only the normal may still be refined.
+        let c = descend(diff, &result.normal.into_inner(), tol.abs_tolerance);
+        return refined(result, &[c]);
+    }
+    // Not certified (curved shapes with a very flat minimum, e.g. nearly concentric, where EPA
+    // would need a vast number of faces): refine locally from the best few, mutually distant,
+    // directions sampled by EPA, by gradient descent and then by a derivative-free search
+    // that follows kinked valleys (the p_S of a capsule or a cylinder has a ridge of kinks).
+    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut starts: Vec<Vector3> = vec![result.normal.into_inner()];
+    for (_, n) in &samples {
+        if starts.len() >= REFINE_STARTS {
             break;
         }
-        let z_new = (z - g * eta).normalize();
-        let (f_new, sp_new) = eval(&z_new);
-        if f_new < f {
-            let g_new = tangent(&sp_new.w, &z_new);
-            let s = z_new - z;
-            let y = g_new - g;
-            let sy = s.dot(&y);
+        if starts
+            .iter()
+            .all(|s| s.dot(n) < REFINE_START_SEPARATION_COS)
+        {
+            starts.push(*n);
+        }
+    }
+    let candidates: Vec<Candidate> = starts
+        .iter()
+        .map(|z0| local_minimum(diff, z0, tol.abs_tolerance))
+        .collect();
+    refined(result, &candidates)
+}
+
+/// Restarts of the descent and gradient-sampling pair in [`local_minimum`].
+const LOCAL_RESTARTS: usize = 4;
+
+/// A local minimum of p_S on the sphere from `z0`: gradient descent (fast on smooth parts),
+/// then gradient sampling (follows ridges of kinks), restarted while the value improves (a
+/// restart resets the sampling radius, which helps on curved ridges).
+pub(crate) fn local_minimum(
+    diff: &MinkowskiDifference<'_>,
+    z0: &Vector3,
+    abs_tolerance: f64,
+) -> Candidate {
+    let mut best = evaluate(diff, z0);
+    for _ in 0..LOCAL_RESTARTS {
+        let c = gradient_sampling(diff, descend(diff, &best.z, abs_tolerance));
+        if !(c.f < best.f) {
+            break;
+        }
+        best = c;
+    }
+    best
+}
+
+/// Local refinements started when EPA does not converge (including EPA's own best face).
+const REFINE_STARTS: usize = 4;
+/// Cosine of the least angle between two starts of the local refinement (≈ 25°).
+const REFINE_START_SEPARATION_COS: f64 = 0.9;
+/// Cap on the descent steps of [`descend`] (each costs one support call).
+const DESCENT_MAX_STEPS: usize = 200;
+/// [`descend`] stops when a step would turn the normal by less than this angle (rad).
+const DESCENT_MIN_STEP: f64 = 1e-11;
+
+/// A direction, p_S there, and the support point that gives it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Candidate {
+    pub(crate) z: Vector3,
+    pub(crate) f: f64,
+    pub(crate) support: DiffPoint,
+}
+
+pub(crate) fn evaluate(diff: &MinkowskiDifference<'_>, z: &Vector3) -> Candidate {
+    let support = diff.support(z);
+    Candidate {
+        z: *z,
+        f: z.dot(&support.w),
+        support,
+    }
+}
+
+/// The best of `candidates` if it improves on EPA's `start` (every direction z gives a lower
+/// bound −p_S(z) ≤ ρ, so the largest is the closest to ρ).
+fn refined(start: EpaResult, candidates: &[Candidate]) -> EpaResult {
+    let Some(best) = candidates.iter().min_by(|a, b| a.f.total_cmp(&b.f)) else {
+        return start;
+    };
+    if !(-best.f > start.dist) {
+        return start;
+    }
+    EpaResult {
+        dist: -best.f,
+        upper_bound: start.upper_bound.max(-best.f),
+        normal: UnitVector3::new_unchecked(best.z),
+        point1: best.support.p1,
+        point2: best.support.p2,
+        converged: start.converged,
+    }
+}
+
+/// Descent on the unit sphere, accepting only steps that decrease p_S. The tangential part of
+/// the support point of S in z is the gradient of p_S on the sphere for smooth S (a
+/// subgradient otherwise); the step length is Barzilai–Borwein with quartering on failure.
+/// This recovers the accuracy of the normal (EPA alone gives it to about
+/// √(tolerance / radius of curvature)).
+pub(crate) fn descend(
+    diff: &MinkowskiDifference<'_>,
+    z0: &Vector3,
+    abs_tolerance: f64,
+) -> Candidate {
+    let tangent = |c: &Candidate| c.support.w - c.z * c.support.w.dot(&c.z);
+    let mut cur = evaluate(diff, z0);
+    let mut g = tangent(&cur);
+    let mut eta = 1.0 / cur.support.w.norm().max(abs_tolerance);
+    for _ in 0..DESCENT_MAX_STEPS {
+        if !(eta * g.norm() > DESCENT_MIN_STEP) {
+            break;
+        }
+        let next = evaluate(diff, &(cur.z - g * eta).normalize());
+        if next.f < cur.f {
+            let g_next = tangent(&next);
+            let s = next.z - cur.z;
+            let sy = s.dot(&(g_next - g));
             eta = if sy > 0.0 {
                 s.norm_squared() / sy
             } else {
                 2.0 * eta
             };
-            z = z_new;
-            f = f_new;
-            sp = sp_new;
-            g = g_new;
-            improved = true;
+            cur = next;
+            g = g_next;
         } else {
             eta *= 0.25;
         }
     }
-    if !improved || !(-f > start.dist) {
-        return start;
+    cur
+}
+
+/// An orthonormal tangent pair (u, v) at the unit vector `z`.
+fn tangent_pair(z: &Vector3) -> (Vector3, Vector3) {
+    let helper = if z.x.abs() < 0.6 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = z.cross(&helper).normalize();
+    (u, z.cross(&u))
+}
+
+/// The point of the convex hull of 2-D points closest to the origin (exact: vertices, edges,
+/// and the containment test over triangles; the sets here have at most 7 points).
+fn min_norm_2d(g: &[[f64; 2]]) -> [f64; 2] {
+    let norm2 = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+    let mut best = g[0];
+    for (i, &a) in g.iter().enumerate() {
+        if norm2(a) < norm2(best) {
+            best = a;
+        }
+        for &b in &g[i + 1..] {
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let len2 = norm2(ab);
+            if len2 > 0.0 {
+                let t = (-(a[0] * ab[0] + a[1] * ab[1]) / len2).clamp(0.0, 1.0);
+                let p = [a[0] + t * ab[0], a[1] + t * ab[1]];
+                if norm2(p) < norm2(best) {
+                    best = p;
+                }
+            }
+        }
     }
-    EpaResult {
-        dist: -f,
-        upper_bound: start.upper_bound.max(-f),
-        normal: UnitVector3::new_unchecked(z),
-        point1: sp.p1,
-        point2: sp.p2,
-        converged: start.converged,
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    for i in 0..g.len() {
+        for j in i + 1..g.len() {
+            for k in j + 1..g.len() {
+                let (a, b, c) = (g[i], g[j], g[k]);
+                let o = [0.0, 0.0];
+                let (d1, d2, d3) = (cross(a, b, o), cross(b, c, o), cross(c, a, o));
+                let has_neg = d1 < 0.0 || d2 < 0.0 || d3 < 0.0;
+                let has_pos = d1 > 0.0 || d2 > 0.0 || d3 > 0.0;
+                if !(has_neg && has_pos) {
+                    return [0.0, 0.0];
+                }
+            }
+        }
     }
+    best
+}
+
+/// Cap on the iterations of [`gradient_sampling`].
+const SAMPLING_MAX_ITERATIONS: usize = 400;
+/// Initial sampling radius of [`gradient_sampling`] (rad).
+const SAMPLING_INITIAL_RADIUS: f64 = 1e-2;
+/// [`gradient_sampling`] stops when its sampling radius falls below this (rad).
+const SAMPLING_MIN_RADIUS: f64 = 1e-11;
+
+/// Gradient sampling (Burke, Lewis and Overton) on the unit sphere, for p_S with kinks (the
+/// ridge of a cylinder's or a capsule's support function, where a gradient step stalls): the
+/// gradients (tangential support points) at z and at six points at radius ε around it are
+/// collected in the tangent plane at z, the step direction is minus the least-norm element of
+/// their convex hull (along the ridge when z sits on it), with a backtracking line search;
+/// ε shrinks ×0.1 whenever no sufficient decrease is found.
+pub(crate) fn gradient_sampling(diff: &MinkowskiDifference<'_>, start: Candidate) -> Candidate {
+    let mut cur = start;
+    let mut eps = SAMPLING_INITIAL_RADIUS;
+    let mut last_step: f64 = 0.0;
+    for _ in 0..SAMPLING_MAX_ITERATIONS {
+        if eps < SAMPLING_MIN_RADIUS {
+            break;
+        }
+        let (u, v) = tangent_pair(&cur.z);
+        let project = |c: &Candidate| [c.support.w.dot(&u), c.support.w.dot(&v)];
+        let mut grads = [[0.0; 2]; 7];
+        grads[0] = project(&cur);
+        for (k, g) in grads.iter_mut().enumerate().skip(1) {
+            let angle = (k as f64 - 1.0) * std::f64::consts::PI / 3.0 + 0.1;
+            let z = (cur.z + (u * angle.cos() + v * angle.sin()) * eps).normalize();
+            *g = project(&evaluate(diff, &z));
+        }
+        let d = min_norm_2d(&grads);
+        let d_norm = d[0].hypot(d[1]);
+        if !(d_norm > 0.0) {
+            eps *= 0.1;
+            continue;
+        }
+        let dir = -(u * d[0] + v * d[1]) / d_norm;
+        // Armijo backtracking from a few ε, or from twice the last accepted step (so steps
+        // along a ridge can grow beyond the sampling radius).
+        let mut t = (4.0 * eps).max(2.0 * last_step);
+        let mut moved = false;
+        while t > 1e-3 * eps {
+            let trial = evaluate(diff, &(cur.z + dir * t).normalize());
+            if trial.f < cur.f - 1e-4 * t * d_norm {
+                cur = trial;
+                moved = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        last_step = if moved { t } else { 0.0 };
+        if !moved {
+            eps *= 0.1;
+        }
+    }
+    cur
 }
 
 fn finish(

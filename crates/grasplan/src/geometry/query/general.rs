@@ -16,7 +16,7 @@
 //! shelf. With the default settings ρ is within about `1e-10 · scale` of the exact value for
 //! polyhedral and smooth shapes alike (both algorithms stop on a certified bracket of ρ).
 
-use super::epa::{epa, EpaTolerances};
+use super::epa::{epa, local_minimum, EpaTolerances};
 use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
 use crate::geometry::{Contact, ConvexShape, Isometry3, UnitVector3, Vector3};
 use thiserror::Error;
@@ -74,7 +74,7 @@ impl DistanceSettings {
     /// Default GJK iteration cap (GJK typically needs 5–30 on curved pairs).
     pub const DEFAULT_MAX_GJK_ITERATIONS: u32 = 200;
     /// Default EPA iteration cap (support points added; curved deep penetrations need ~100).
-    pub const DEFAULT_MAX_EPA_ITERATIONS: u32 = 128;
+    pub const DEFAULT_MAX_EPA_ITERATIONS: u32 = 512;
 
     /// Builds settings, checking every value.
     ///
@@ -201,17 +201,46 @@ pub fn signed_distance(
     let local = match outcome {
         GjkOutcome::Separated {
             dist,
+            lower_bound,
             point1,
             point2,
-            ..
         } => {
-            // v = point2 − point1 is the closest point of S2 − S1; ẑ = −v̂.
+            // v = point2 − point1 is the closest point of S2 − S1; ẑ = −v̂. The barycentric
+            // witnesses lie slightly inside curved shapes (chords of the simplex): move them
+            // along ẑ onto the supporting planes of Theorem 5, which makes
+            // dist = ẑᵀ(point1 − point2) = −p_S(ẑ), the certified lower end of GJK's bracket.
             let normal = UnitVector3::new_normalize(point1 - point2);
-            Contact {
-                dist,
+            let n = normal.into_inner();
+            let support1 = s1.support_point(&diff.pose1, &(-n));
+            let support2 = s2.support_point(&diff.pose2, &n);
+            let point1 = point1 + n * n.dot(&(support1 - point1));
+            let point2 = point2 + n * n.dot(&(support2 - point2));
+            let snapped = Contact {
+                dist: n.dot(&(support1 - support2)),
                 point1,
                 point2,
                 normal,
+            };
+            if snapped.dist >= dist.min(lower_bound.max(snapped.dist)) - abs_tol
+                && dist - lower_bound <= abs_tol
+            {
+                snapped
+            } else {
+                // GJK stopped on rounding (no progress) before closing its bracket, which
+                // happens on curved pairs that nearly touch: refine ẑ on the sphere directly.
+                // The minimum of p_S over the sphere is unique when the sets are separated, so
+                // the local refinement is global here.
+                let c = local_minimum(&diff, &n, abs_tol);
+                if -c.f > snapped.dist {
+                    Contact {
+                        dist: -c.f,
+                        point1: c.support.p1,
+                        point2: c.support.p2,
+                        normal: UnitVector3::new_normalize(c.z),
+                    }
+                } else {
+                    snapped
+                }
             }
         }
         GjkOutcome::Close => {

@@ -24,6 +24,11 @@
 
 use crate::geometry::{Contact, ConvexShape, Isometry3, UnitVector3, Vector3};
 
+/// Starts added to the local minima of the lattice: the best remaining, mutually distant samples.
+const EXTRA_STARTS: usize = 24;
+/// Chart tolerance (rad) of the runs from every start, before the best is refined.
+const COARSE_CHART_TOLERANCE: f64 = 1e-6;
+
 /// Sampling and refinement parameters of [`support_formula_distance`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SupportFormulaSettings {
@@ -43,10 +48,10 @@ impl Default for SupportFormulaSettings {
     fn default() -> Self {
         Self {
             samples: 2000,
-            starts: 4,
+            starts: 16,
             chart_tolerance: 1e-12,
             max_evaluations: 1500,
-            max_restarts: 8,
+            max_restarts: 24,
         }
     }
 }
@@ -71,7 +76,7 @@ pub fn support_formula_distance(
     // Stage 1: Fibonacci lattice.
     let n = settings.samples.max(12);
     let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-    let mut samples: Vec<(f64, Vector3)> = (0..n)
+    let samples: Vec<(f64, Vector3)> = (0..n)
         .map(|i| {
             let y = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
             let r = (1.0 - y * y).max(0.0).sqrt();
@@ -80,15 +85,48 @@ pub fn support_formula_distance(
             (f(&z), z)
         })
         .collect();
-    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Starts: the samples that are local minima among their lattice neighbours (on a
+    // Fibonacci lattice the nearest neighbours of point i are at i ± F_k, F_k the Fibonacci
+    // numbers), best first. Every basin that holds a sample gets its own start, which
+    // matters for deep penetration, where p_S has one local minimum per facet or ridge.
     let spacing = (4.0 * std::f64::consts::PI / n as f64).sqrt();
-    let min_separation = (3.0 * spacing).cos();
-    let mut starts: Vec<Vector3> = Vec::with_capacity(settings.starts);
-    for (_, z) in &samples {
-        if starts.len() >= settings.starts.max(1) {
+    let near = (2.5 * spacing).cos();
+    let mut offsets = vec![1usize, 2];
+    while let [.., a, b] = offsets[..] {
+        if a + b >= n {
             break;
         }
-        if starts.iter().all(|s| s.dot(z) < min_separation) {
+        offsets.push(a + b);
+    }
+    let mut minima: Vec<(f64, Vector3)> = (0..n)
+        .filter(|&i| {
+            let (fi, zi) = samples[i];
+            offsets.iter().all(|&o| {
+                [i.checked_sub(o), Some(i + o).filter(|&j| j < n)]
+                    .into_iter()
+                    .flatten()
+                    .all(|j| samples[j].1.dot(&zi) < near || samples[j].0 >= fi)
+            })
+        })
+        .map(|i| samples[i])
+        .collect();
+    minima.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut starts: Vec<Vector3> = minima
+        .iter()
+        .take(settings.starts.max(1))
+        .map(|(_, z)| *z)
+        .collect();
+    // Plus the best samples that are not near a start already: several tries in the best
+    // basins, since Nelder–Mead can stall on a ridge of kinks (polyhedral pairs).
+    let mut sorted = samples.clone();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let separation = (2.0 * spacing).cos();
+    let target = starts.len() + EXTRA_STARTS;
+    for (_, z) in &sorted {
+        if starts.len() >= target {
+            break;
+        }
+        if starts.iter().all(|s| s.dot(z) < separation) {
             starts.push(*z);
         }
     }
@@ -97,24 +135,35 @@ pub fn support_formula_distance(
     let mut best_z = starts[0];
     let mut best_f = f(&best_z);
     for z0 in &starts {
-        let (z, v) = nelder_mead_chart(&f, z0, spacing, settings);
+        // Coarse: enough to rank the basins; the best is refined below.
+        let coarse = SupportFormulaSettings {
+            chart_tolerance: settings.chart_tolerance.max(COARSE_CHART_TOLERANCE),
+            ..*settings
+        };
+        let (z, v) = nelder_mead_chart(&f, z0, spacing, 0.0, &coarse);
         if v < best_f {
             best_f = v;
             best_z = z;
         }
     }
-    let mut step = spacing * 1e-2;
-    for _ in 0..settings.max_restarts {
-        let (z, v) = nelder_mead_chart(&f, &best_z, step, settings);
-        let improved = v < best_f;
-        if improved {
+    // Restarts: a fresh simplex of the sample spacing around the best point for as long as
+    // that improves the value (this is what carries Nelder–Mead along the kinked valleys of
+    // polyhedral pairs), then ever smaller ones.
+    let mut step = spacing;
+    for restart in 0..settings.max_restarts {
+        // Each restart turns its initial simplex by the golden angle, so that a stall on a
+        // ridge is approached from new directions.
+        let turn = restart as f64 * golden;
+        let (z, v) = nelder_mead_chart(&f, &best_z, step, turn, settings);
+        if v < best_f {
             best_f = v;
             best_z = z;
+        } else {
+            step *= 1e-2;
+            if step < 1e-10 {
+                break;
+            }
         }
-        if !improved && step < 1e-9 {
-            break;
-        }
-        step = (step * 1e-2).max(1e3 * settings.chart_tolerance);
     }
 
     let a = s1.support_point(pose1, &(-best_z));
@@ -139,15 +188,20 @@ fn tangent_basis(z: &Vector3) -> (Vector3, Vector3) {
     (u, v)
 }
 
-/// Nelder–Mead on the gnomonic chart around `z0` with initial simplex size `step`; returns the
-/// best unit direction and its value.
+/// Nelder–Mead on the gnomonic chart around `z0` with initial simplex size `step`, its axes
+/// turned by `turn` (rad); returns the best unit direction and its value.
 fn nelder_mead_chart(
     f: &dyn Fn(&Vector3) -> f64,
     z0: &Vector3,
     step: f64,
+    turn: f64,
     settings: &SupportFormulaSettings,
 ) -> (Vector3, f64) {
-    let (u, v) = tangent_basis(z0);
+    let (u0, v0) = tangent_basis(z0);
+    let (u, v) = (
+        u0 * turn.cos() + v0 * turn.sin(),
+        v0 * turn.cos() - u0 * turn.sin(),
+    );
     let to_z = |p: [f64; 2]| (z0 + u * p[0] + v * p[1]).normalize();
     let eval = |p: [f64; 2]| f(&to_z(p));
     let mut simplex = [[0.0, 0.0], [step, 0.0], [0.0, step]];
