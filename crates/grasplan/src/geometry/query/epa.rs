@@ -18,8 +18,19 @@
 //! face that sees w is removed and the horizon is re-triangulated to w.
 //!
 //! The result is given for S itself: by eq. (10), ρ(S1, S2) = ρ_m + m, and the normal ẑ = n
-//! minimises p_S (Theorem 3); ρ is returned as −p_S(ẑ) with the exact support points of S1 in
-//! −ẑ and of S2 in ẑ, so `dist = ẑᵀ(point1 − point2)` holds to rounding.
+//! minimises p_S (Theorem 3); ρ is returned as −p_S(ẑ) with points on the supporting planes of
+//! S1 in −ẑ and of S2 in ẑ, so `dist = ẑᵀ(point1 − point2)` holds to rounding.
+//!
+//! # Refinement
+//!
+//! Every direction z gives a lower bound −p_S(z) ≤ ρ, so the normal can be improved after EPA
+//! without losing anything. When EPA has closed its bracket, one gradient descent on the
+//! sphere sharpens the normal (EPA alone gives it to about √(tolerance / curvature radius)).
+//! When it has not within its iteration cap — curved pairs whose p_S is nearly constant around
+//! the minimum, e.g. a ball nearly concentric with an ellipsoid, a cylinder or a capsule,
+//! where closing the bracket would need millions of faces — the best few directions EPA
+//! sampled each start a local minimisation: gradient descent, then gradient sampling, which
+//! follows the ridges of kinks that cylinders, capsules, frusta and boxes give p_S.
 
 // `!(x > t)` is used on purpose: it is true for NaN as well, which sends a value spoiled by an
 // invalid shape down the safe branch instead of looping on it.
@@ -189,8 +200,7 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     }
     // Not certified (curved shapes with a very flat minimum, e.g. nearly concentric, where EPA
     // would need a vast number of faces): refine locally from the best few, mutually distant,
-    // directions sampled by EPA, by gradient descent and then by a derivative-free search
-    // that follows kinked valleys (the p_S of a capsule or a cylinder has a ridge of kinks).
+    // directions sampled by EPA (see the module documentation).
     samples.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut starts: Vec<Vector3> = vec![result.normal.into_inner()];
     for (_, n) in &samples {

@@ -14,7 +14,19 @@
 //! Tolerances are relative to the size of the pair, `scale = r1 + r2` with r the shapes'
 //! [`ConvexShape::bounding_radius`], so the same settings serve a 5 mm fingertip and a 2 m
 //! shelf. With the default settings ρ is within about `1e-10 · scale` of the exact value for
-//! polyhedral and smooth shapes alike (both algorithms stop on a certified bracket of ρ).
+//! polyhedral and smooth shapes alike: GJK stops on a certified bracket of ρ, EPA too when it
+//! converges within its cap; otherwise (deep, nearly concentric curved pairs) a local
+//! refinement on the unit sphere finishes the job (see [`super::epa`]); the seeded property
+//! tests find agreement with the exact ball path and the support formula to 1e-7 · scale on
+//! 80,000 + 16,000 random pairs. The normal is accurate to about √(tolerance / curvature
+//! radius) for separated curved pairs (about 1e-5 rad by default) and better after EPA's
+//! refinement.
+//!
+//! # Cost
+//!
+//! Separated pairs: GJK, 5–30 iterations of two support calls each. Penetrating pairs: EPA
+//! (up to [`DistanceSettings::max_epa_iterations`] support calls, each O(faces)), then the
+//! refinement. See `benches/general_pairs.rs`.
 
 use super::epa::{epa, local_minimum, EpaTolerances};
 use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
