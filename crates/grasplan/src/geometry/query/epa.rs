@@ -444,8 +444,8 @@ fn finish(
 ) -> EpaResult {
     let n = face.n;
     let normal = UnitVector3::new_unchecked(n);
-    let s1 = diff.s1.support_point(&diff.pose1, &(-n));
-    let s2 = diff.s2.support_point(&diff.pose2, &n);
+    let s1 = diff.support1(&(-n));
+    let s2 = diff.support2(&n);
     let dist = n.dot(&(s1 - s2));
     let upper_bound = (m - face.dist).max(dist);
     // Witnesses: the barycentric combination on the nearest face of the projection of the

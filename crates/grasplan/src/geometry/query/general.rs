@@ -189,13 +189,8 @@ pub fn signed_distance(
     let abs_tol = settings.rel_tolerance * scale;
     let margin = settings.epa_margin * scale;
     // Work in the frame of S1: coordinates stay small when the pair is far from the origin.
-    let diff = MinkowskiDifference {
-        s1,
-        pose1: Isometry3::identity(),
-        s2,
-        pose2: pose1.inv_mul(pose2),
-    };
-    let centre_offset = diff.pose2.translation.vector;
+    let diff = MinkowskiDifference::new(s1, s2, &pose1.inv_mul(pose2));
+    let centre_offset = diff.centre_offset();
     let initial_dir = if centre_offset.norm_squared() > 0.0 {
         -centre_offset
     } else {
@@ -223,8 +218,8 @@ pub fn signed_distance(
             // dist = ẑᵀ(point1 − point2) = −p_S(ẑ), the certified lower end of GJK's bracket.
             let normal = UnitVector3::new_normalize(point1 - point2);
             let n = normal.into_inner();
-            let support1 = s1.support_point(&diff.pose1, &(-n));
-            let support2 = s2.support_point(&diff.pose2, &n);
+            let support1 = diff.support1(&(-n));
+            let support2 = diff.support2(&n);
             let point1 = point1 + n * n.dot(&(support1 - point1));
             let point2 = point2 + n * n.dot(&(support2 - point2));
             let snapped = Contact {

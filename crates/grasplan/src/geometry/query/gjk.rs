@@ -25,6 +25,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
+type Matrix3 = nalgebra::Matrix3<f64>;
 
 /// A support point of the Minkowski difference S = S2 − S1 and the two points that make it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,28 +38,55 @@ pub struct DiffPoint {
     pub p2: Point3,
 }
 
-/// The Minkowski difference S = S2 − S1 of two placed shapes, seen through its support map.
-///
-/// Both shapes are expressed in the frame `frame` (usually the pose of S1, which keeps the
-/// coordinates small when the pair is far from the world origin).
+/// The Minkowski difference S = S2 − S1 of two shapes, seen through its support map, in the
+/// local frame of S1 (S2 placed by `s2_in_s1`). Working in S1's frame keeps the coordinates
+/// small when the pair is far from the world origin and saves one transform per support call.
 #[derive(Debug, Clone, Copy)]
 pub struct MinkowskiDifference<'a> {
-    /// The first shape S1.
+    /// The first shape S1 (at the identity).
     pub s1: &'a dyn ConvexShape,
-    /// Pose of S1 in the working frame.
-    pub pose1: Isometry3,
     /// The second shape S2.
     pub s2: &'a dyn ConvexShape,
-    /// Pose of S2 in the working frame.
-    pub pose2: Isometry3,
+    /// Rotation of S2 in S1's frame, as a matrix (cheaper to apply than the quaternion).
+    rot2: Matrix3,
+    /// Translation of S2 in S1's frame.
+    t2: Vector3,
 }
 
-impl MinkowskiDifference<'_> {
+impl<'a> MinkowskiDifference<'a> {
+    /// The difference S2 − S1 with S2 placed at `s2_in_s1` in the frame of S1.
+    pub fn new(s1: &'a dyn ConvexShape, s2: &'a dyn ConvexShape, s2_in_s1: &Isometry3) -> Self {
+        Self {
+            s1,
+            s2,
+            rot2: s2_in_s1.rotation.to_rotation_matrix().into_inner(),
+            t2: s2_in_s1.translation.vector,
+        }
+    }
+
+    /// The position of S2's local origin in S1's frame.
+    pub fn centre_offset(&self) -> Vector3 {
+        self.t2
+    }
+
+    /// The support point of S1 in direction `dir` (S1's frame).
+    #[inline]
+    pub fn support1(&self, dir: &Vector3) -> Point3 {
+        self.s1.local_support_point(dir)
+    }
+
+    /// The support point of S2 in direction `dir` (S1's frame).
+    #[inline]
+    pub fn support2(&self, dir: &Vector3) -> Point3 {
+        let local = self.s2.local_support_point(&self.rot2.tr_mul(dir));
+        Point3::from(self.rot2 * local.coords + self.t2)
+    }
+
     /// The support point of S2 − S1 in direction `dir` (non-zero, need not be unit length).
     #[inline]
     pub fn support(&self, dir: &Vector3) -> DiffPoint {
-        let p1 = self.s1.support_point(&self.pose1, &(-dir));
-        let p2 = self.s2.support_point(&self.pose2, dir);
+        let p1 = self.support1(&(-dir));
+        let p2 = self.support2(dir);
         DiffPoint { w: p2 - p1, p1, p2 }
     }
 }
