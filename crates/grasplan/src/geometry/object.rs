@@ -76,6 +76,9 @@ pub struct ObjectContact {
 #[derive(Debug, Clone)]
 pub struct Object {
     parts: Vec<Part>,
+    /// Per part: its pose is the identity (the paper's objects), so queries skip the
+    /// frame changes.
+    identity_pose: Vec<bool>,
 }
 
 impl Object {
@@ -84,7 +87,14 @@ impl Object {
         if parts.is_empty() {
             return Err(GeometryError::EmptyObject);
         }
-        Ok(Self { parts })
+        let identity_pose = parts
+            .iter()
+            .map(|p| p.pose == Isometry3::identity())
+            .collect();
+        Ok(Self {
+            parts,
+            identity_pose,
+        })
     }
 
     /// The parts.
@@ -137,7 +147,12 @@ impl Object {
     #[inline]
     pub fn part_ball_contact(&self, index: usize, center: &Point3, radius: f64) -> Contact {
         let part = &self.parts[index];
-        let local = part.pose.inverse_transform_point(center);
+        let identity = self.identity_pose[index];
+        let local = if identity {
+            *center
+        } else {
+            part.pose.inverse_transform_point(center)
+        };
         let proj = match part.shape.local_point_signed_distance(&local) {
             Some(p) => p,
             None => {
@@ -150,10 +165,14 @@ impl Object {
                 }
             }
         };
-        let world = PointProjection {
-            dist: proj.dist,
-            point: part.pose * proj.point,
-            normal: part.pose.rotation * proj.normal,
+        let world = if identity {
+            proj
+        } else {
+            PointProjection {
+                dist: proj.dist,
+                point: part.pose * proj.point,
+                normal: part.pose.rotation * proj.normal,
+            }
         };
         contact_from_projection(&world, center, radius, part.rounding)
     }

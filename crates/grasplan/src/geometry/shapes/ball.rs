@@ -1,7 +1,9 @@
 //! The ball ‖x‖ ≤ r centred at the local origin.
 
 use super::{check_positive, unit_or};
-use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::geometry::{
+    ConvexShape, GeometryError, Point3, PointProjection, SupportMap, UnitVector3, Vector3,
+};
 
 /// A ball of radius `radius` (caller's length unit) centred at the local origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,9 +41,14 @@ impl ConvexShape for Ball {
     /// Exact: `‖p‖ − r`, closest point `r p/‖p‖`; at the centre the +x pole is reported.
     #[inline]
     fn local_point_signed_distance(&self, point: &Point3) -> Option<PointProjection> {
-        let n = unit_or(&point.coords, Vector3::x());
+        let len = point.coords.norm();
+        let n = if len > f64::MIN_POSITIVE {
+            UnitVector3::new_unchecked(point.coords / len)
+        } else {
+            UnitVector3::new_unchecked(Vector3::x())
+        };
         Some(PointProjection {
-            dist: point.coords.norm() - self.radius,
+            dist: len - self.radius,
             point: Point3::from(n.into_inner() * self.radius),
             normal: n,
         })

@@ -25,6 +25,9 @@ pub struct CappedEllipsoid {
     r_lo: f64,
     /// Cap radius at z_hi.
     r_hi: f64,
+    /// Outward unit normals (n_ρ, n_z) of the elliptic arc at the lower and upper rims.
+    rim_normal_lo: (f64, f64),
+    rim_normal_hi: (f64, f64),
 }
 
 impl CappedEllipsoid {
@@ -45,13 +48,21 @@ impl CappedEllipsoid {
             });
         }
         let cap = |z: f64| a * (1.0 - (z / b).powi(2)).max(0.0).sqrt();
+        let normal = |r: f64, z: f64| {
+            let (gr, gz) = (r / (a * a), z / (b * b));
+            let n = (gr * gr + gz * gz).sqrt();
+            (gr / n, gz / n)
+        };
+        let (r_lo, r_hi) = (cap(z_lo), cap(z_hi));
         Ok(Self {
             a,
             b,
             z_lo,
             z_hi,
-            r_lo: cap(z_lo),
-            r_hi: cap(z_hi),
+            r_lo,
+            r_hi,
+            rim_normal_lo: normal(r_lo, z_lo),
+            rim_normal_hi: normal(r_hi, z_hi),
         })
     }
 
@@ -109,7 +120,7 @@ impl CappedEllipsoid {
     #[inline]
     fn ellipse_normal(&self, rho: f64, z: f64) -> (f64, f64) {
         let (gr, gz) = (rho / (self.a * self.a), z / (self.b * self.b));
-        let n = gr.hypot(gz);
+        let n = (gr * gr + gz * gz).sqrt();
         if n > 0.0 {
             (gr / n, gz / n)
         } else {
@@ -125,7 +136,7 @@ impl CappedEllipsoid {
             // Inside: the nearest of the ellipse boundary and the two cut planes.
             let (cr, cz) = closest_point_on_ellipse(a, b, (q.rho, q.z));
             let mut best = MeridianProjection {
-                dist: -(q.rho - cr).hypot(q.z - cz),
+                dist: -((q.rho - cr).powi(2) + (q.z - cz).powi(2)).sqrt(),
                 point: Meridian { rho: cr, z: cz },
                 normal: self.ellipse_normal(cr, cz),
             };
@@ -153,8 +164,35 @@ impl CappedEllipsoid {
             }
             return best;
         }
-        // Outside: the nearest of the ellipse arc (where the ellipse's own projection falls in
-        // the slab) and the two cap discs (rims included).
+        // Outside. Shortcuts first: above a cap disc, or in the normal cone of a rim (between
+        // the cap normal and the arc normal there), the answer needs no root.
+        for (z, r, nz, rim_n) in [
+            (self.z_hi, self.r_hi, 1.0, self.rim_normal_hi),
+            (self.z_lo, self.r_lo, -1.0, self.rim_normal_lo),
+        ] {
+            let above = (q.z - z) * nz;
+            if above >= 0.0 {
+                if q.rho <= r {
+                    return MeridianProjection {
+                        dist: above,
+                        point: Meridian { rho: q.rho, z },
+                        normal: (0.0, nz),
+                    };
+                }
+                // v = q − rim is in the cone spanned by (0, nz) and the arc normal.
+                let (vr, vz) = (q.rho - r, q.z - z);
+                if (rim_n.0 * vz - rim_n.1 * vr) * nz >= 0.0 {
+                    let dist = (vr * vr + vz * vz).sqrt();
+                    return MeridianProjection {
+                        dist,
+                        point: Meridian { rho: r, z },
+                        normal: (vr / dist, vz / dist),
+                    };
+                }
+            }
+        }
+        // The general case: the nearest of the ellipse arc (where the ellipse's own projection
+        // falls in the slab) and the two cap discs (rims included).
         let qq = (q.rho, q.z);
         let mut best: ((f64, f64), f64, (f64, f64)) = ((0.0, 0.0), f64::INFINITY, (1.0, 0.0));
         if level > 1.0 {

@@ -7,11 +7,10 @@
 //! point is xᵢ = eᵢ² yᵢ / (t + eᵢ²), where t is the unique root on t > −e_min² of
 //! F(t) = Σ (eᵢ yᵢ / (t + eᵢ²))² − 1 (t > 0 outside, t < 0 inside); this holds for interior
 //! points too. The root is solved in the shifted variable u = t + e_min² > 0 (no cancellation
-//! next to the pole) by Newton's method started from the lower bound
-//! u₀ = maxᵢ (eᵢ yᵢ − (eᵢ² − e_min²)), where F ≥ 0. F is convex and decreasing, so the iterates
-//! increase monotonically to the root; they stop when they no longer move in floating point
-//! (machine precision), and a bisection on the bracket [u, ‖e∘y‖] finishes the job if Newton
-//! ever runs out of iterations. When the query has a zero coordinate along the smallest axis
+//! next to the pole), bracketed by u₀ = maxᵢ (eᵢ yᵢ − (eᵢ² − e_min²)) (where F ≥ 0) and
+//! ‖e∘y‖, by a monotone Newton iteration from u₀ (see `closest_by_root`) to machine
+//! precision, with a bisection on the bracket as a safeguard if Newton ever runs out of
+//! iterations. When the query has a zero coordinate along the smallest axis
 //! the root may sit at the pole, and Eberly's closed forms for that case are used.
 
 use super::{check_positive, unit_or};
@@ -20,6 +19,8 @@ use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, Suppo
 /// Newton iterations before the root finder falls back to bisection (never reached in
 /// practice: Newton converges in under 10 steps from the bound it starts at).
 const MAX_NEWTON_ITERATIONS: usize = 64;
+/// A Newton step this small relative to u ends the iteration (the next error is ~ its square).
+const ROOT_RELATIVE_STEP: f64 = 1e-9;
 /// Bisection steps of the fallback: enough to exhaust the bracket's bits.
 const MAX_BISECTION_ITERATIONS: usize = 200;
 
@@ -47,6 +48,13 @@ impl Ellipsoid {
 
 /// Solves F(u) = Σ (eyᵢ / (u + dᵢ))² − 1 = 0 on u > 0 and returns the closest point
 /// xᵢ = eᵢ² yᵢ / (u + dᵢ). Requires yᵢ ≥ 0 and y > 0 on an axis with dᵢ = 0.
+///
+/// Newton's method runs on K(u) = (F(u) + 1)^(−1/2) − 1 rather than on F: K has the same root,
+/// is concave and increasing (a power mean of the linear functions (u + dᵢ)/eyᵢ), so Newton
+/// from the lower bound increases monotonically to the root, and K is exactly linear for a
+/// sphere and nearly so otherwise (about 4 evaluations on the paper's ellipses, against 5–6
+/// on F). The iteration stops once a step is below [`ROOT_RELATIVE_STEP`] of u: with
+/// quadratic convergence the remaining error is then far below one ulp.
 #[inline]
 fn closest_by_root<const N: usize>(e: &[f64; N], y: &[f64; N]) -> [f64; N] {
     let emin2 = e.iter().fold(f64::INFINITY, |m, &v| m.min(v * v));
@@ -61,29 +69,36 @@ fn closest_by_root<const N: usize>(e: &[f64; N], y: &[f64; N]) -> [f64; N] {
         hi2 += ey[i] * ey[i];
     }
     let hi = hi2.sqrt().max(lo);
+    // S(u) = F(u) + 1 and its derivative.
     let eval = |u: f64| {
-        let (mut f, mut fp) = (-1.0, 0.0);
+        let (mut s, mut sp) = (0.0, 0.0);
         for i in 0..N {
-            let r = ey[i] / (u + d[i]);
-            f += r * r;
-            fp -= 2.0 * r * r / (u + d[i]);
+            let inv = 1.0 / (u + d[i]);
+            let r = ey[i] * inv;
+            s += r * r;
+            sp -= 2.0 * r * r * inv;
         }
-        (f, fp)
+        (s, sp)
     };
     let mut u = lo;
     let mut converged = false;
     for _ in 0..MAX_NEWTON_ITERATIONS {
-        let (f, fp) = eval(u);
-        if f <= 0.0 || fp >= 0.0 {
+        let (s, sp) = eval(u);
+        if s <= 1.0 || sp >= 0.0 {
             converged = true;
             break;
         }
-        let next = (u - f / fp).min(hi);
+        let step = 2.0 * s * (1.0 - s.sqrt()) / sp;
+        let next = (u + step).min(hi);
         if next <= u {
             converged = true;
             break;
         }
         u = next;
+        if step <= ROOT_RELATIVE_STEP * u {
+            converged = true;
+            break;
+        }
     }
     if !converged {
         let (mut a, mut b) = (u, hi);
@@ -92,7 +107,7 @@ fn closest_by_root<const N: usize>(e: &[f64; N], y: &[f64; N]) -> [f64; N] {
             if m <= a || m >= b {
                 break;
             }
-            if eval(m).0 > 0.0 {
+            if eval(m).0 > 1.0 {
                 a = m;
             } else {
                 b = m;

@@ -99,7 +99,8 @@ pub(crate) fn unit_or(v: &Vector3, fallback: Vector3) -> UnitVector3 {
 /// The horizontal unit direction (cos θ, sin θ) of a vector, (1, 0) on the z axis.
 #[inline]
 pub(crate) fn radial_dir(x: f64, y: f64) -> (f64, f64, f64) {
-    let rho = x.hypot(y);
+    // Not `hypot`: it is several times slower and the sizes here cannot overflow.
+    let rho = (x * x + y * y).sqrt();
     if rho > f64::MIN_POSITIVE {
         (x / rho, y / rho, rho)
     } else {

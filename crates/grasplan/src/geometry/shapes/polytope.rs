@@ -36,11 +36,24 @@ pub struct ConvexPolytope {
     faces: Vec<PolytopeFace>,
     /// Vertex indices of every face, counter-clockwise seen from outside, face after face.
     face_vertices: Vec<usize>,
-    /// For the face-vertex slot k of a face, the in-plane outward unit normal of the edge from
-    /// that vertex to the next one.
-    edge_normals: Vec<Vector3>,
+    /// For the face-vertex slot k of a face, the edge from that vertex to the next one (the
+    /// query's hot data, stored contiguously).
+    edge_slots: Vec<EdgeSlot>,
     edges: Vec<[usize; 2]>,
     bounding_radius: f64,
+}
+
+/// One directed edge of a face polygon.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct EdgeSlot {
+    /// The edge's first vertex.
+    start: Point3,
+    /// Next vertex − `start`.
+    dir: Vector3,
+    /// 1 / ‖dir‖².
+    inv_len2: f64,
+    /// The in-plane outward unit normal of the edge.
+    normal: Vector3,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -344,14 +357,19 @@ impl ConvexPolytope {
         if faces.len() < 4 {
             return Err(degenerate("hull has fewer than 4 faces"));
         }
-        let mut edge_normals = Vec::with_capacity(face_vertices.len());
+        let mut edge_slots = Vec::with_capacity(face_vertices.len());
         let mut edge_set = HashSet::new();
         for f in &faces {
             let ids = &face_vertices[f.start..f.start + f.len];
             for k in 0..f.len {
                 let (a, b) = (ids[k], ids[(k + 1) % f.len]);
                 let e = vertices[b] - vertices[a];
-                edge_normals.push(e.cross(&f.normal).normalize());
+                edge_slots.push(EdgeSlot {
+                    start: vertices[a],
+                    dir: e,
+                    inv_len2: 1.0 / e.norm_squared(),
+                    normal: e.cross(&f.normal).normalize(),
+                });
                 edge_set.insert([a.min(b), a.max(b)]);
             }
         }
@@ -362,7 +380,7 @@ impl ConvexPolytope {
             vertices,
             faces,
             face_vertices,
-            edge_normals,
+            edge_slots,
             edges,
             bounding_radius,
         })
@@ -390,28 +408,32 @@ impl ConvexPolytope {
         &self.edges
     }
 
-    /// The closest point of face `fi`'s polygon to `q`, with the squared distance.
+    /// The closest point of face `fi`'s polygon to `q` (at signed distance `plane_dist` from
+    /// its plane), with the squared distance, and whether it is the projection on the plane.
     #[inline]
-    fn closest_on_face(&self, fi: usize, q: &Point3, plane_dist: f64) -> (Point3, f64) {
+    fn closest_on_face(&self, fi: usize, q: &Point3, plane_dist: f64) -> (Point3, f64, bool) {
         let f = &self.faces[fi];
-        let in_plane = q - f.normal.into_inner() * plane_dist;
-        let ids = &self.face_vertices[f.start..f.start + f.len];
-        let ens = &self.edge_normals[f.start..f.start + f.len];
         let mut best: Option<(Point3, f64)> = None;
-        for k in 0..f.len {
-            let a = &self.vertices[ids[k]];
-            if ens[k].dot(&(in_plane - a)) > 0.0 {
-                let b = &self.vertices[ids[(k + 1) % f.len]];
-                let e = b - a;
-                let t = ((q - a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
-                let c = a + e * t;
-                let d2 = (q - c).norm_squared();
+        for slot in &self.edge_slots[f.start..f.start + f.len] {
+            // The edge normal is orthogonal to the face normal, so testing q is testing its
+            // projection on the face plane.
+            let w = q - slot.start;
+            if slot.normal.dot(&w) > 0.0 {
+                let t = (w.dot(&slot.dir) * slot.inv_len2).clamp(0.0, 1.0);
+                let d2 = (w - slot.dir * t).norm_squared();
                 if best.is_none_or(|(_, bd)| d2 < bd) {
-                    best = Some((c, d2));
+                    best = Some((slot.start + slot.dir * t, d2));
                 }
             }
         }
-        best.unwrap_or((in_plane, plane_dist * plane_dist))
+        match best {
+            Some((c, d2)) => (c, d2, false),
+            None => (
+                q - f.normal.into_inner() * plane_dist,
+                plane_dist * plane_dist,
+                true,
+            ),
+        }
     }
 }
 
@@ -452,13 +474,31 @@ impl ConvexShape for ConvexPolytope {
                 normal: n,
             });
         }
-        let mut best = (*q, f64::INFINITY);
+        // The closest point lies on a face that sees q. If q projects into such a face, that
+        // projection is the answer (q − it is along the face normal, which is in the normal
+        // cone at every point of the face); the face that sees q most is tried first.
+        let first = self.closest_on_face(max_f, q, max_s);
+        if first.2 {
+            return Some(PointProjection {
+                dist: max_s,
+                point: first.0,
+                normal: self.faces[max_f].normal,
+            });
+        }
+        let mut best = (first.0, first.1);
         for (fi, f) in self.faces.iter().enumerate() {
             let s = f.normal.dot(&q.coords) - f.offset;
-            if s > 0.0 {
+            if s > 0.0 && fi != max_f {
                 let c = self.closest_on_face(fi, q, s);
+                if c.2 {
+                    return Some(PointProjection {
+                        dist: s,
+                        point: c.0,
+                        normal: f.normal,
+                    });
+                }
                 if c.1 < best.1 {
-                    best = c;
+                    best = (c.0, c.1);
                 }
             }
         }

@@ -1,0 +1,147 @@
+//! A fingertip ball against each part of the paper's objects: the kernel the grasp search
+//! runs millions of times (target ≤ 0.1 µs median per query).
+//!
+//! Two measurements: the usual wall time, and the benchmark thread's CPU time
+//! (`CLOCK_THREAD_CPUTIME_ID`), which does not count the time the thread waits for a core and
+//! so stays meaningful on a machine shared with other jobs. Cache effects of other jobs still
+//! show in both.
+//!
+//! Each iteration answers one query from a fixed, seeded set of 1024 centres around the
+//! object (outside, touching and inside), so branch prediction cannot memorise one case.
+
+use std::hint::black_box;
+
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use grasplan::geometry::paper_objects::{bottle, bulb};
+use grasplan::geometry::{Object, Point3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const CENTRES: usize = 1024;
+const FINGERTIP_RADIUS: f64 = 5.0;
+
+fn centres(object: &Object, seed: u64) -> Vec<Point3> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let r = object.bounding_radius() * 1.2;
+    (0..CENTRES)
+        .map(|_| {
+            Point3::new(
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+                rng.random_range(-r..r),
+            )
+        })
+        .collect()
+}
+
+/// CPU time of the calling thread, in nanoseconds.
+struct ThreadCpuTime;
+
+fn thread_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec and the clock id is a constant the kernel
+    // supports on every Linux since 2.6.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+struct NanosFormatter;
+
+impl ValueFormatter for NanosFormatter {
+    fn scale_values(&self, _typical: f64, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let per = match *throughput {
+            Throughput::Elements(n) | Throughput::ElementsAndBytes { elements: n, .. } => n,
+            Throughput::Bytes(n) | Throughput::BytesDecimal(n) | Throughput::Bits(n) => n,
+        } as f64;
+        for v in values {
+            *v = per * 1e3 / *v;
+        }
+        "Melem/s (CPU)"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &NanosFormatter
+    }
+}
+
+fn bench_object<M: Measurement>(
+    c: &mut Criterion<M>,
+    clock: &str,
+    name: &str,
+    object: &Object,
+    seed: u64,
+) {
+    let pts = centres(object, seed);
+    let mut group = c.benchmark_group(format!("ball_vs_{name}/{clock}"));
+    group.throughput(Throughput::Elements(1));
+    for (index, part) in object.parts().iter().enumerate() {
+        let mut k = 0;
+        group.bench_function(part.name.as_str(), |b| {
+            b.iter(|| {
+                k = (k + 1) % CENTRES;
+                black_box(object.part_ball_contact(index, black_box(&pts[k]), FINGERTIP_RADIUS))
+            })
+        });
+    }
+    let mut k = 0;
+    group.bench_function("whole object (eq. 12)", |b| {
+        b.iter(|| {
+            k = (k + 1) % CENTRES;
+            black_box(object.ball_contact(black_box(&pts[k]), FINGERTIP_RADIUS))
+        })
+    });
+    group.finish();
+}
+
+fn ball_queries_wall(c: &mut Criterion) {
+    bench_object(c, "wall", "bulb", &bulb(), 1);
+    bench_object(c, "wall", "bottle", &bottle(), 2);
+}
+
+fn ball_queries_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    bench_object(c, "cpu", "bulb", &bulb(), 1);
+    bench_object(c, "cpu", "bottle", &bottle(), 2);
+}
+
+criterion_group!(wall, ball_queries_wall);
+criterion_group! {
+    name = cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = ball_queries_cpu
+}
+criterion_main!(wall, cpu);
