@@ -128,7 +128,13 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     let mut removed_edges: HashSet<(usize, usize)> = HashSet::with_capacity(64);
     let vis_eps = 1e-3 * tol.abs_tolerance;
 
-    let mut best = faces[0];
+    // The octahedron always has its 8 faces for a positive, normal margin; a margin that
+    // underflows leaves none, and then the +x face stands in (never panic).
+    let mut best = faces.first().copied().unwrap_or(Face {
+        v: [0, 2, 4],
+        n: Vector3::x(),
+        dist: 0.0,
+    });
     let mut converged = false;
     // (p_S(n), n) at every direction tried: the starts of the local refinement when EPA does
     // not close its bracket.
