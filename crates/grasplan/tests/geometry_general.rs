@@ -730,3 +730,38 @@ fn settings_reject_non_positive_or_non_finite_tolerances_and_zero_caps() {
         })
     ));
 }
+
+#[test]
+fn signed_distance_scales_with_the_length_unit_from_millimetres_to_kilometres() {
+    let base = general(
+        &Ellipsoid(Vector3::new(1.0, 0.5, 0.3)),
+        &posed(Vector3::new(0.9, 0.2, 0.1), Vector3::new(0.2, 0.5, -0.4)),
+        &Cuboid(Vector3::new(0.4, 0.6, 0.2)),
+        &Isometry3::identity(),
+    );
+    let deep = general(
+        &Ellipsoid(Vector3::new(1.0, 0.5, 0.3)),
+        &posed(Vector3::new(0.3, 0.1, 0.0), Vector3::new(0.2, 0.5, -0.4)),
+        &Cuboid(Vector3::new(0.4, 0.6, 0.2)),
+        &Isometry3::identity(),
+    );
+    for unit in [1e-3, 1e3] {
+        for (reference, t) in [
+            (base, Vector3::new(0.9, 0.2, 0.1)),
+            (deep, Vector3::new(0.3, 0.1, 0.0)),
+        ] {
+            let c = general(
+                &Ellipsoid(Vector3::new(1.0, 0.5, 0.3) * unit),
+                &posed(t * unit, Vector3::new(0.2, 0.5, -0.4)),
+                &Cuboid(Vector3::new(0.4, 0.6, 0.2) * unit),
+                &Isometry3::identity(),
+            );
+            assert_close(
+                c.dist / unit,
+                reference.dist,
+                TOL,
+                &format!("ρ in units of {unit}"),
+            );
+        }
+    }
+}
