@@ -273,8 +273,7 @@ fn general_path_agrees_with_the_support_formula_for_each_primitive_against_the_o
             worst.record((g.dist - f.dist).abs() / scale, || {
                 format!("{kind:?} vs {other:?} #{i}: general {g:?} formula {f:?} s1 {s1:?} {pose1:?} s2 {s2:?} {pose2:?}")
             });
-            // The formula's value is an upper bound of −ρ... i.e. ρ_formula ≤ ρ (it minimises
-            // over directions); the general path must not be below it by more than AGREE.
+            // Never NaN, whatever the pair.
             assert!(g.dist.is_finite() && g.normal.into_inner().norm().is_finite());
         }
         worst.check(AGREE);
