@@ -34,6 +34,11 @@ pub use contact::{Contact, PointProjection};
 pub use error::GeometryError;
 pub use minkowski::MinkowskiSum;
 pub use object::{Object, ObjectContact, Part};
+pub use query::general::{
+    round_contact, signed_distance, signed_distance_rounded, DistanceSettings,
+    DistanceSettingsError,
+};
+pub use query::support_formula::{support_formula_distance, SupportFormulaSettings};
 pub use rounded::Rounded;
 pub use shapes::{
     Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,

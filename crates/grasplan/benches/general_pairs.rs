@@ -1,0 +1,193 @@
+//! The general signed-distance path (GJK + EPA) on general convex pairs.
+//!
+//! Run with `cargo bench -p grasplan --bench general_pairs`. Target: ≤ 1 µs median for a
+//! separated pair (issue 2). Each pair is measured twice: wall time, and the calling thread's
+//! CPU time (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, the measurement of `ball_queries.rs`),
+//! which is robust to a shared, loaded machine.
+
+use std::hint::black_box;
+
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use grasplan::geometry::{
+    signed_distance, ConvexPolytope, ConvexShape, Cuboid, DistanceSettings, Ellipsoid, Isometry3,
+    Point3, Vector3,
+};
+use nalgebra::{Translation3, UnitQuaternion};
+
+fn pose(t: [f64; 3], axis_angle: [f64; 3]) -> Isometry3 {
+    Isometry3::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        UnitQuaternion::from_scaled_axis(Vector3::from(axis_angle)),
+    )
+}
+
+/// A 12-vertex polytope (an irregular icosahedron-like hull) of size ~1.
+fn polytope() -> ConvexPolytope {
+    let phi = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut pts = Vec::new();
+    for (a, b) in [(1.0, phi), (1.0, -phi), (-1.0, phi), (-1.0, -phi)] {
+        pts.push(Point3::new(0.0, a, b) * 0.5);
+        pts.push(Point3::new(a * 1.1, b, 0.0) * 0.5);
+        pts.push(Point3::new(b, 0.0, a * 0.9) * 0.5);
+    }
+    ConvexPolytope::from_points(&pts).expect("valid hull")
+}
+
+fn bench_pair<M: Measurement + 'static>(
+    c: &mut Criterion<M>,
+    clock: &str,
+    name: &str,
+    s1: &dyn ConvexShape,
+    p1: &Isometry3,
+    s2: &dyn ConvexShape,
+    p2: &Isometry3,
+) {
+    let settings = DistanceSettings::default();
+    let contact = signed_distance(s1, p1, s2, p2, &settings);
+    eprintln!("{name}: ρ = {:.9}", contact.dist);
+    c.bench_function(&format!("{name}/{clock}"), |b| {
+        b.iter(|| {
+            signed_distance(
+                black_box(s1),
+                black_box(p1),
+                black_box(s2),
+                black_box(p2),
+                &settings,
+            )
+        })
+    });
+}
+
+fn general_pairs<M: Measurement + 'static>(c: &mut Criterion<M>, clock: &str) {
+    let cuboid = Cuboid::new(Vector3::new(1.0, 0.6, 0.4)).unwrap();
+    let ellipsoid = Ellipsoid::new(Vector3::new(1.2, 0.7, 0.5)).unwrap();
+    let poly = polytope();
+    let p_box = pose([0.0, 0.0, 0.0], [0.1, 0.2, 0.3]);
+
+    bench_pair(
+        c,
+        clock,
+        "box_ellipsoid_separated",
+        &cuboid,
+        &p_box,
+        &ellipsoid,
+        &pose([2.6, 0.5, 0.3], [0.4, -0.2, 0.9]),
+    );
+    bench_pair(
+        c,
+        clock,
+        "box_ellipsoid_penetrating",
+        &cuboid,
+        &p_box,
+        &ellipsoid,
+        &pose([1.4, 0.3, 0.2], [0.4, -0.2, 0.9]),
+    );
+    bench_pair(
+        c,
+        clock,
+        "polytope_polytope_separated",
+        &poly,
+        &p_box,
+        &poly,
+        &pose([2.2, 0.6, -0.4], [0.7, 0.1, -0.5]),
+    );
+    bench_pair(
+        c,
+        clock,
+        "polytope_polytope_penetrating",
+        &poly,
+        &p_box,
+        &poly,
+        &pose([1.2, 0.4, -0.2], [0.7, 0.1, -0.5]),
+    );
+    bench_pair(
+        c,
+        clock,
+        "ellipsoid_ellipsoid_penetrating",
+        &ellipsoid,
+        &p_box,
+        &ellipsoid,
+        &pose([1.1, 0.3, 0.1], [0.7, 0.1, -0.5]),
+    );
+}
+
+fn general_pairs_wall(c: &mut Criterion) {
+    general_pairs(c, "wall");
+}
+
+fn general_pairs_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    general_pairs(c, "cpu");
+}
+
+/// CPU time of the calling thread, in nanoseconds.
+struct ThreadCpuTime;
+
+fn thread_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec and the clock id is a constant the kernel
+    // supports on every Linux since 2.6.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+struct NanosFormatter;
+
+impl ValueFormatter for NanosFormatter {
+    fn scale_values(&self, _typical: f64, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let per = match *throughput {
+            Throughput::Elements(n) | Throughput::ElementsAndBytes { elements: n, .. } => n,
+            Throughput::Bytes(n) | Throughput::BytesDecimal(n) | Throughput::Bits(n) => n,
+        } as f64;
+        for v in values {
+            *v = per * 1e3 / *v;
+        }
+        "Melem/s (CPU)"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &NanosFormatter
+    }
+}
+
+criterion_group!(wall, general_pairs_wall);
+criterion_group! {
+    name = cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = general_pairs_cpu
+}
+criterion_main!(wall, cpu);
