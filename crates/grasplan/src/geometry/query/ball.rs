@@ -16,6 +16,8 @@ const FALLBACK_SAMPLES: usize = 128;
 const FALLBACK_STARTS: usize = 4;
 /// Directions tried around the current one in each round of the pattern search.
 const FALLBACK_PATTERN: usize = 12;
+/// Rounds at one step size before it is halved anyway (bounds the work of a long slide).
+const FALLBACK_MOVES_PER_STEP: usize = 16;
 /// Initial angular step (radians) of the fallback's pattern search; larger than the sample
 /// spacing so that the search can leave the sampled basin's cell.
 const FALLBACK_INITIAL_STEP: f64 = 0.3;
@@ -165,6 +167,7 @@ fn pattern_search(g: &impl Fn(&Vector3) -> f64, mut best: f64, mut z: Vector3) -
     let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
     let mut step = FALLBACK_INITIAL_STEP;
     let mut phase = 0.0_f64;
+    let mut moves = 0;
     while step > FALLBACK_FINAL_STEP {
         let t1 = if z.x.abs() < 0.9 {
             Vector3::x().cross(&z).normalize()
@@ -184,8 +187,10 @@ fn pattern_search(g: &impl Fn(&Vector3) -> f64, mut best: f64, mut z: Vector3) -
             }
         }
         phase += golden;
-        if !moved {
+        moves += 1;
+        if !moved || moves > FALLBACK_MOVES_PER_STEP {
             step *= 0.5;
+            moves = 0;
         }
     }
     (best, z)
