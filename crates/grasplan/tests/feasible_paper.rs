@@ -213,3 +213,39 @@ fn bottle_disc_centre_placements_are_recognised_as_identical() {
     // φ = 0: all 16 ψ give the same pose for each θ → 128 placements, 8 distinct.
     assert_eq!(result.stats.distinct_poses, 640 - 128 + 8);
 }
+
+/// Example 2 prints Ĝᵃ at φ = 4, ψ = π, θ = π/2 with β̂ = 0.0614π for all three fingers. In
+/// the model as specified (H rounded by + r0 = 2 mm) the fingers stop at β1 = 0.0659π and
+/// β2 = β3 = 0.0744π, all on the hexahedron H; the grasp is feasible only for a coupling
+/// tolerance above |β1 − β2| = 0.0085π = 0.027 rad (see REPRODUCTION.md).
+#[test]
+fn bottle_printed_grasp_a_is_not_coupled_in_the_model() {
+    let set = PlacementSet {
+        name: "printed".into(),
+        patch: Patch::Disc {
+            center: Point3::new(0.0, 0.0, 10.0),
+            u: Vector3::x(),
+            v: Vector3::y(),
+            o: Vector3::y(),
+            t: Vector3::x(),
+            n: -Vector3::z(),
+            phi: Grid::Values(vec![4.0]),
+            psi: Grid::Values(vec![PI]),
+        },
+        theta: Grid::Values(vec![PI / 2.0]),
+    };
+    assert!(run(&bottle(), &set, 0.02).grasps.is_empty());
+    let result = run(&bottle(), &set, 0.03);
+    assert_eq!(result.grasps.len(), 1);
+    let g = &result.grasps[0];
+    let beta: Vec<f64> = g.fingers.iter().map(|f| f.s / PI).collect();
+    assert!((beta[0] - 0.06589).abs() < 1e-5, "{beta:?}");
+    assert!((beta[1] - 0.07438).abs() < 1e-5, "{beta:?}");
+    assert!((beta[2] - 0.07438).abs() < 1e-5, "{beta:?}");
+    assert!(
+        g.fingers.iter().all(|f| f.part == 1),
+        "all on the hexahedron H"
+    );
+    // r1 printed [11.326 0 −18.576]; ours lies 2 mm further out (the rounding r0).
+    assert!((g.fingers[0].position - Point3::new(13.359, 0.0, -18.196)).norm() < 1e-3);
+}

@@ -1,5 +1,5 @@
 //! Reproduction of Examples 1 and 2 (paper Section 5) with the printed optimal contacts, and
-//! the alternative readings examined in `REPRODUCTION_quality.md`. Values are pinned to
+//! the alternative readings examined in `REPRODUCTION.md` (section 2). Values are pinned to
 //! 5e-6 absolute (they are LP optima, reproducible to ~1e-12; the slack covers rounding of
 //! the printed digits in the table only).
 
