@@ -1304,3 +1304,35 @@ fn zero_and_non_finite_queries_do_not_panic() {
     let _ = bulb().ball_contact(&Point3::new(f64::NAN, 0.0, 0.0), 1.0);
     let _ = bottle().ball_contact(&Point3::new(0.0, f64::INFINITY, 0.0), f64::NAN);
 }
+
+#[test]
+fn support_map_only_parts_fall_back_to_the_support_search() {
+    // A box ⊕ ball has no exact point distance as a Minkowski sum; as a rounded box it does.
+    // Object::ball_contact answers the sum through the support-function search (the seam of
+    // the general path). This stand-in stalls where the optimum is on a kink of the support
+    // function (here the box's faces and edges): the two agree only to 1e-2 of the size, and
+    // the search never beats the exact value (it is a lower bound).
+    let h = Vector3::new(1.0, 2.0, 3.0);
+    let sum = MinkowskiSum::new(Cuboid::new(h).unwrap(), Ball::new(0.5).unwrap());
+    let pose = Isometry3::translation(1.0, -1.0, 0.5);
+    let as_sum = Object::new(vec![Part::new("sum", Arc::new(sum), pose, 0.0).unwrap()]).unwrap();
+    let cube = Arc::new(Cuboid::new(h).unwrap());
+    let as_rounded = Object::new(vec![Part::new("rounded", cube, pose, 0.5).unwrap()]).unwrap();
+    let mut r = rng(20);
+    for _ in 0..300 {
+        let q = random_point(&mut r, 6.0);
+        let a = as_sum.ball_contact(&q, 0.25).contact;
+        let b = as_rounded.ball_contact(&q, 0.25).contact;
+        assert_close(a.dist, b.dist, 1e-2 * 4.0, "fallback vs exact");
+        assert!(
+            a.dist <= b.dist + 1e-12 * 4.0,
+            "the search is a lower bound"
+        );
+        assert_close(
+            a.dist,
+            a.normal.dot(&(a.point1 - a.point2)),
+            1e-9,
+            "dist = nᵀ(p1 − p2)",
+        );
+    }
+}

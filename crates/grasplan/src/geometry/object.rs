@@ -124,7 +124,7 @@ impl Object {
     ///
     /// `center` is in the object frame, `radius` ≥ 0 in the object's length unit. Parts whose
     /// core has no exact point distance are answered by
-    /// [`ball_vs_support_map`](super::query::ball::ball_vs_support_map). Ties go to the
+    /// [`ball_vs_support_map`]. Ties go to the
     /// lower part index. No allocation.
     pub fn ball_contact(&self, center: &Point3, radius: f64) -> ObjectContact {
         let mut best = ObjectContact {

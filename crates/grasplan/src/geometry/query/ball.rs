@@ -11,18 +11,18 @@ use crate::geometry::{
 };
 
 /// Golden-spiral directions sampled by the fallback before its local refinement.
-const FALLBACK_SAMPLES: usize = 128;
+pub const FALLBACK_SAMPLES: usize = 128;
 /// Sampled directions from which independent local searches start.
-const FALLBACK_STARTS: usize = 4;
+pub const FALLBACK_STARTS: usize = 4;
 /// Directions tried around the current one in each round of the pattern search.
-const FALLBACK_PATTERN: usize = 12;
+pub const FALLBACK_PATTERN: usize = 12;
 /// Rounds at one step size before it is halved anyway (bounds the work of a long slide).
-const FALLBACK_MOVES_PER_STEP: usize = 16;
+pub const FALLBACK_MOVES_PER_STEP: usize = 16;
 /// Initial angular step (radians) of the fallback's pattern search; larger than the sample
 /// spacing so that the search can leave the sampled basin's cell.
-const FALLBACK_INITIAL_STEP: f64 = 0.3;
+pub const FALLBACK_INITIAL_STEP: f64 = 0.3;
 /// Angular step (radians) at which the fallback's pattern search stops.
-const FALLBACK_FINAL_STEP: f64 = 1e-10;
+pub const FALLBACK_FINAL_STEP: f64 = 1e-10;
 
 /// ρ between two balls B(c1, r1) (S1) and B(c2, r2) (S2): ‖c1 − c2‖ − r1 − r2, normal from c2
 /// to c1 (+x if the centres coincide).
@@ -86,9 +86,12 @@ pub fn ball_vs_shape(
 /// path replaces. It maximises g(z) = zᵀc − p_S(z) over unit z (c the centre in the shape
 /// frame), whose maximum is the signed distance of c to S (Theorem 3 with S1 = {c}): a sweep
 /// of [`FALLBACK_SAMPLES`] directions, then a pattern search down to an angular step of
-/// [`FALLBACK_FINAL_STEP`]. Accurate to ~1e-9 of the shape size on smooth shapes; for
-/// interior points of shapes with many near-equal local minima of p it finds the sampled
-/// basin's optimum.
+/// [`FALLBACK_FINAL_STEP`]. Its value is always a lower bound of the true signed distance
+/// (any unit z gives one). Accurate to ~1e-9 of the shape size where the support function
+/// is smooth (strictly convex shapes); where the optimum sits on a kink of p (flat faces and
+/// edges, also of rounded shapes) only to ~1e-3 (the search stalls on the kink); for
+/// interior points with many near-equal local optima it returns the best
+/// of the sampled basins. Hence the seam: the general path replaces it.
 pub fn ball_vs_support_map(
     shape: &dyn ConvexShape,
     pose: &Isometry3,
