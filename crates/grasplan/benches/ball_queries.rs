@@ -6,6 +6,19 @@
 //! so stays meaningful on a machine shared with other jobs. Cache effects of other jobs still
 //! show in both.
 //!
+//! Recorded with `cargo bench -p grasplan --bench ball_queries` (release, 2-core AMD EPYC
+//! VM at 2.6 GHz shared with other builds; radius-5 ball, 1024 seeded centres in the object's
+//! bounding cube × 1.2), criterion medians in ns per query:
+//!
+//! | query | wall | thread CPU |
+//! |---|---|---|
+//! | bulb: sphere S | 19.3 | 19.5 |
+//! | bulb: cone C (frustum) | 51.8 | 40.2 |
+//! | bulb: whole object, eq. (12) | 64.3 | 60.4 |
+//! | bottle: capped ellipsoid E | 48.9 | 47.3 |
+//! | bottle: rounded hexahedron H | 76.8 | 77.0 |
+//! | bottle: whole object, eq. (12) | 155.7 | 126.7 |
+//!
 //! Each iteration answers one query from a fixed, seeded set of 1024 centres around the
 //! object (outside, touching and inside), so branch prediction cannot memorise one case.
 

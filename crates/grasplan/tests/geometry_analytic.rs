@@ -1336,3 +1336,41 @@ fn support_map_only_parts_fall_back_to_the_support_search() {
         );
     }
 }
+
+#[test]
+fn polytope_hull_of_a_grid_with_coplanar_and_collinear_points_is_its_box() {
+    // 5 × 5 × 5 lattice points: most are on faces or edges, or inside.
+    let mut pts = Vec::new();
+    for i in 0..5 {
+        for j in 0..5 {
+            for k in 0..5 {
+                pts.push(Point3::new(
+                    i as f64 * 0.5 - 1.0,
+                    j as f64 - 2.0,
+                    k as f64 * 1.5 - 3.0,
+                ));
+            }
+        }
+    }
+    let mut r = rng(21);
+    // Shuffled, so the initial tetrahedron and insertion order are not the lattice order.
+    for i in (1..pts.len()).rev() {
+        pts.swap(i, r.random_range(0..=i));
+    }
+    let hull = ConvexPolytope::from_points(&pts).unwrap();
+    assert_eq!(
+        (
+            hull.vertices().len(),
+            hull.faces().len(),
+            hull.edges().len()
+        ),
+        (8, 6, 12)
+    );
+    let cube = Cuboid::new(Vector3::new(1.0, 2.0, 3.0)).unwrap();
+    for _ in 0..1000 {
+        let q = random_point(&mut r, 5.0);
+        let a = hull.local_point_signed_distance(&q).unwrap();
+        let b = cube.local_point_signed_distance(&q).unwrap();
+        assert_close(a.dist, b.dist, EXACT * 10.0, "grid hull vs box");
+    }
+}
