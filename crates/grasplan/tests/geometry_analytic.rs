@@ -1374,3 +1374,43 @@ fn polytope_hull_of_a_grid_with_coplanar_and_collinear_points_is_its_box() {
         assert_close(a.dist, b.dist, EXACT * 10.0, "grid hull vs box");
     }
 }
+
+#[test]
+fn polytope_hull_of_many_points_on_a_sphere_keeps_every_point_and_its_support_function() {
+    // Every point is a hull vertex: a stress case for the incremental hull.
+    let mut r = rng(22);
+    for n in [50, 500] {
+        let pts: Vec<Point3> = (0..n)
+            .map(|_| Point3::from(random_unit(&mut r) * 3.0))
+            .collect();
+        let hull = ConvexPolytope::from_points(&pts).unwrap();
+        assert_eq!(hull.vertices().len(), n);
+        let (v, e, f) = (
+            hull.vertices().len(),
+            hull.edges().len(),
+            hull.faces().len(),
+        );
+        assert_eq!(v + f, e + 2, "Euler's formula");
+        for face in hull.faces() {
+            for p in &pts {
+                assert!(face.normal.dot(&p.coords) <= face.offset + CERT * 3.0);
+            }
+        }
+        for _ in 0..200 {
+            let z = random_unit(&mut r);
+            let direct = pts
+                .iter()
+                .map(|p| z.dot(&p.coords))
+                .fold(f64::MIN, f64::max);
+            assert_close(
+                hull.local_support_function(&z),
+                direct,
+                EXACT * 3.0,
+                "support",
+            );
+            let q = Point3::from(random_unit(&mut r) * r.random_range(0.0..5.0));
+            let p = hull.local_point_signed_distance(&q).unwrap();
+            assert_certificate(&hull, &q, &p, 3.0);
+        }
+    }
+}
