@@ -1304,3 +1304,113 @@ fn zero_and_non_finite_queries_do_not_panic() {
     let _ = bulb().ball_contact(&Point3::new(f64::NAN, 0.0, 0.0), 1.0);
     let _ = bottle().ball_contact(&Point3::new(0.0, f64::INFINITY, 0.0), f64::NAN);
 }
+
+#[test]
+fn support_map_only_parts_fall_back_to_the_support_search() {
+    // A box ⊕ ball has no exact point distance as a Minkowski sum; as a rounded box it does.
+    // Object::ball_contact answers the sum through the support-function search (the seam of
+    // the general path). This stand-in stalls where the optimum is on a kink of the support
+    // function (here the box's faces and edges): the two agree only to 1e-2 of the size, and
+    // the search never beats the exact value (it is a lower bound).
+    let h = Vector3::new(1.0, 2.0, 3.0);
+    let sum = MinkowskiSum::new(Cuboid::new(h).unwrap(), Ball::new(0.5).unwrap());
+    let pose = Isometry3::translation(1.0, -1.0, 0.5);
+    let as_sum = Object::new(vec![Part::new("sum", Arc::new(sum), pose, 0.0).unwrap()]).unwrap();
+    let cube = Arc::new(Cuboid::new(h).unwrap());
+    let as_rounded = Object::new(vec![Part::new("rounded", cube, pose, 0.5).unwrap()]).unwrap();
+    let mut r = rng(20);
+    for _ in 0..300 {
+        let q = random_point(&mut r, 6.0);
+        let a = as_sum.ball_contact(&q, 0.25).contact;
+        let b = as_rounded.ball_contact(&q, 0.25).contact;
+        assert_close(a.dist, b.dist, 1e-2 * 4.0, "fallback vs exact");
+        assert!(
+            a.dist <= b.dist + 1e-12 * 4.0,
+            "the search is a lower bound"
+        );
+        assert_close(
+            a.dist,
+            a.normal.dot(&(a.point1 - a.point2)),
+            1e-9,
+            "dist = nᵀ(p1 − p2)",
+        );
+    }
+}
+
+#[test]
+fn polytope_hull_of_a_grid_with_coplanar_and_collinear_points_is_its_box() {
+    // 5 × 5 × 5 lattice points: most are on faces or edges, or inside.
+    let mut pts = Vec::new();
+    for i in 0..5 {
+        for j in 0..5 {
+            for k in 0..5 {
+                pts.push(Point3::new(
+                    i as f64 * 0.5 - 1.0,
+                    j as f64 - 2.0,
+                    k as f64 * 1.5 - 3.0,
+                ));
+            }
+        }
+    }
+    let mut r = rng(21);
+    // Shuffled, so the initial tetrahedron and insertion order are not the lattice order.
+    for i in (1..pts.len()).rev() {
+        pts.swap(i, r.random_range(0..=i));
+    }
+    let hull = ConvexPolytope::from_points(&pts).unwrap();
+    assert_eq!(
+        (
+            hull.vertices().len(),
+            hull.faces().len(),
+            hull.edges().len()
+        ),
+        (8, 6, 12)
+    );
+    let cube = Cuboid::new(Vector3::new(1.0, 2.0, 3.0)).unwrap();
+    for _ in 0..1000 {
+        let q = random_point(&mut r, 5.0);
+        let a = hull.local_point_signed_distance(&q).unwrap();
+        let b = cube.local_point_signed_distance(&q).unwrap();
+        assert_close(a.dist, b.dist, EXACT * 10.0, "grid hull vs box");
+    }
+}
+
+#[test]
+fn polytope_hull_of_many_points_on_a_sphere_keeps_every_point_and_its_support_function() {
+    // Every point is a hull vertex: a stress case for the incremental hull.
+    let mut r = rng(22);
+    for n in [50, 500] {
+        let pts: Vec<Point3> = (0..n)
+            .map(|_| Point3::from(random_unit(&mut r) * 3.0))
+            .collect();
+        let hull = ConvexPolytope::from_points(&pts).unwrap();
+        assert_eq!(hull.vertices().len(), n);
+        let (v, e, f) = (
+            hull.vertices().len(),
+            hull.edges().len(),
+            hull.faces().len(),
+        );
+        assert_eq!(v + f, e + 2, "Euler's formula");
+        for face in hull.faces() {
+            for p in &pts {
+                assert!(face.normal.dot(&p.coords) <= face.offset + CERT * 3.0);
+            }
+        }
+        for _ in 0..200 {
+            let z = random_unit(&mut r);
+            let direct = pts
+                .iter()
+                .map(|p| z.dot(&p.coords))
+                .fold(f64::MIN, f64::max);
+            assert_close(
+                hull.local_support_function(&z),
+                direct,
+                EXACT * 3.0,
+                "support",
+            );
+            let q = Point3::from(random_unit(&mut r) * r.random_range(0.0..5.0));
+            let p = hull.local_point_signed_distance(&q).unwrap();
+            assert_certificate(&hull, &q, &p, 3.0);
+        }
+    }
+}
