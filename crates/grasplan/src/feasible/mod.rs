@@ -18,7 +18,8 @@
 //! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
 //! roots too.
 
-use crate::geometry::object::Object;
+use crate::geometry::object::{Object, ObjectContact};
+use crate::geometry::query::general::DistanceSettings;
 use crate::geometry::{Point3, UnitVector3, Vector3};
 use crate::hand::placement::{identical_poses, Placement};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel};
@@ -125,14 +126,6 @@ pub enum FeasibleError {
         /// The smallest ρ seen over the search.
         closest: f64,
     },
-    /// A fingertip kind the search cannot query yet.
-    #[error("finger `{finger}`: {reason}")]
-    UnsupportedFingertip {
-        /// The finger's name.
-        finger: String,
-        /// Why.
-        reason: String,
-    },
 }
 
 /// One fingertip contact of a feasible grasp.
@@ -219,17 +212,24 @@ struct FingerOutcome {
     evaluations: u64,
 }
 
-/// ρ(F_i(s), O) for a ball fingertip: the object contact of the ball at closing value s.
-fn ball_rho(
+/// ρ(F_i(s), O) and its witnesses: the exact ball path for ball fingertips, the general
+/// path (GJK/EPA) for any other convex fingertip.
+fn tip_contact(
     object: &Object,
     finger: &Finger,
     placement: &Placement,
-    center: &Point3,
-    radius: f64,
     s: f64,
-) -> crate::geometry::object::ObjectContact {
-    let world_center = placement.object_from_hand * (finger.link_pose(s) * center);
-    object.ball_contact(&world_center, radius)
+    distance: &DistanceSettings,
+) -> ObjectContact {
+    let object_from_link = placement.object_from_hand * finger.link_pose(s);
+    match finger.tip() {
+        Fingertip::Ball { center, radius } => {
+            object.ball_contact(&(object_from_link * center), *radius)
+        }
+        Fingertip::Shape { shape, pose } => {
+            object.shape_contact(&**shape, &(object_from_link * pose), distance)
+        }
+    }
 }
 
 fn brent(
@@ -308,20 +308,12 @@ fn finger_roots(
     placement: &Placement,
     settings: &FeasibleSettings,
 ) -> Result<FingerOutcome, FeasibleError> {
-    let (center, radius) = match finger.tip() {
-        Fingertip::Ball { center, radius } => (*center, *radius),
-        Fingertip::Shape { .. } => {
-            return Err(FeasibleError::UnsupportedFingertip {
-                finger: finger.name().to_string(),
-                reason: "only ball fingertips are searched so far".into(),
-            })
-        }
-    };
+    let distance = DistanceSettings::default();
     let mut evaluations = 0u64;
     let mut min_rho = f64::INFINITY;
     let mut rho = |s: f64| {
         evaluations += 1;
-        let d = ball_rho(object, finger, placement, &center, radius, s)
+        let d = tip_contact(object, finger, placement, s, &distance)
             .contact
             .dist;
         if d < min_rho {
@@ -392,7 +384,7 @@ fn finger_roots(
 
     let mut roots = Vec::with_capacity(roots_s.len());
     for s in roots_s {
-        let oc = ball_rho(object, finger, placement, &center, radius, s);
+        let oc = tip_contact(object, finger, placement, s, &distance);
         let z_hat = oc.contact.normal;
         let d_world = placement.object_from_hand.rotation * finger.tip_direction(s);
         if z_hat.dot(&d_world) < 0.0 {

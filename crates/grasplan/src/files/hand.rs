@@ -23,7 +23,13 @@
 //! ball = { center = [0, 0, 60], radius = 5 }   # last joint's frame
 //! direction = [-0.8660254037844386, 0, 0.5]    # d: the side that may touch
 //! ```
+//!
+//! Instead of `ball`, a fingertip may be any convex shape of the object file format,
+//! `shape = { kind = "capsule", radius = 5, half_height = 3 }`, placed by `pose = { xyz, rpy }`
+//! in the last joint's frame; it is then searched on the general (GJK/EPA) path. A
+//! `polytope` tip whose points are not all vertices of their hull is rejected as non-convex.
 
+use super::object::{PoseFile, ShapeFile};
 use super::{read, FileError, LengthUnit, Units};
 use crate::geometry::{Isometry3, Point3, Vector3};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Palm};
@@ -96,7 +102,10 @@ fn one() -> f64 {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TipFile {
-    ball: BallTipFile,
+    ball: Option<BallTipFile>,
+    shape: Option<ShapeFile>,
+    #[serde(default)]
+    pose: PoseFile,
     direction: [f64; 3],
 }
 
@@ -184,9 +193,52 @@ pub fn parse_hand(
                 offset: j.offset * limit_scale,
             });
         }
-        let tip = Fingertip::Ball {
-            center: Point3::from(v3(f.tip.ball.center, k)),
-            radius: f.tip.ball.radius * k,
+        let tip_field = format!("finger[{fi}].tip");
+        let tip = match (&f.tip.ball, &f.tip.shape) {
+            (Some(ball), None) => Fingertip::Ball {
+                center: Point3::from(v3(ball.center, k)),
+                radius: ball.radius * k,
+            },
+            (None, Some(shape)) => {
+                let built = shape.build(k).map_err(|e| {
+                    FileError::field(path, format!("{tip_field}.shape"), format!("fingertip {e}"))
+                })?;
+                if let ShapeFile::Polytope { points } = shape {
+                    let hull = crate::geometry::shapes::ConvexPolytope::from_points(
+                        &points
+                            .iter()
+                            .map(|p| Point3::from(v3(*p, k)))
+                            .collect::<Vec<_>>(),
+                    )
+                    .map_err(|e| {
+                        FileError::field(path, format!("{tip_field}.shape"), e.to_string())
+                    })?;
+                    if hull.vertices().len() < points.len() {
+                        return Err(FileError::field(
+                            path,
+                            format!("{tip_field}.shape.points"),
+                            format!(
+                                "the fingertip must be convex: {} of its {} points are not vertices \
+                                 of their convex hull (a non-convex tip must be split into fingers \
+                                 or given as its hull)",
+                                points.len() - hull.vertices().len(),
+                                points.len()
+                            ),
+                        ));
+                    }
+                }
+                Fingertip::Shape {
+                    shape: built,
+                    pose: f.tip.pose.to_isometry(k, a),
+                }
+            }
+            _ => {
+                return Err(FileError::field(
+                    path,
+                    tip_field,
+                    "give exactly one of `ball = { center, radius }` and `shape = { kind = ... }`",
+                ))
+            }
         };
         let finger = Finger::new(f.name.clone(), joints, tip, Vector3::from(f.tip.direction))
             .map_err(|e| FileError::field(path, format!("finger[{fi}]"), e.to_string()))?;

@@ -143,6 +143,36 @@ impl Object {
         best
     }
 
+    /// ρ(S1, O) for any convex shape S1 placed at `pose` (object frame), by eq. (12) on the
+    /// general path (GJK/EPA, [`signed_distance_rounded`](super::query::general::signed_distance_rounded)):
+    /// min over parts of ρ(S1, core) − rounding. Ties go to the lower part index.
+    pub fn shape_contact(
+        &self,
+        shape: &dyn ConvexShape,
+        pose: &Isometry3,
+        settings: &super::query::general::DistanceSettings,
+    ) -> ObjectContact {
+        let mut best: Option<ObjectContact> = None;
+        for (i, part) in self.parts.iter().enumerate() {
+            let c = super::query::general::signed_distance_rounded(
+                shape,
+                pose,
+                0.0,
+                &*part.shape,
+                &part.pose,
+                part.rounding,
+                settings,
+            );
+            if best.as_ref().is_none_or(|b| c.dist < b.contact.dist) {
+                best = Some(ObjectContact {
+                    part: i,
+                    contact: c,
+                });
+            }
+        }
+        best.expect("an object has at least one part")
+    }
+
     /// ρ(ball, part `index`), see [`Self::ball_contact`]. Panics if `index` is out of range.
     #[inline]
     pub fn part_ball_contact(&self, index: usize, center: &Point3, radius: f64) -> Contact {

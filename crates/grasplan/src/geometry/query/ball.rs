@@ -80,34 +80,53 @@ pub fn ball_vs_shape(
     }
 }
 
-/// ρ(ball, S2) from support points alone, for shapes without an exact point distance.
-///
-/// THE SEAM FOR THE GENERAL PATH: this is a simple, robust but slow stand-in that the GJK/EPA
-/// path replaces. It maximises g(z) = zᵀc − p_S(z) over unit z (c the centre in the shape
-/// frame), whose maximum is the signed distance of c to S (Theorem 3 with S1 = {c}): a sweep
-/// of [`FALLBACK_SAMPLES`] directions, then a pattern search down to an angular step of
-/// [`FALLBACK_FINAL_STEP`]. Its value is always a lower bound of the true signed distance
-/// (any unit z gives one). Accurate to ~1e-9 of the shape size where the support function
-/// is smooth (strictly convex shapes); where the optimum sits on a kink of p (flat faces and
-/// edges, also of rounded shapes) only to ~1e-3 (the search stalls on the kink); for
-/// interior points with many near-equal local optima it returns the best
-/// of the sampled basins. Hence the seam: the general path replaces it.
+/// ρ(ball, S2) from support points alone, for shapes without an exact point distance: the
+/// general path ([`signed_distance_rounded`](super::general::signed_distance_rounded): GJK,
+/// then EPA when the centre is inside) between the ball's centre, as a point rounded by
+/// `radius`, and the shape at `pose` (eq. 10).
 pub fn ball_vs_support_map(
     shape: &dyn ConvexShape,
     pose: &Isometry3,
     center: &Point3,
     radius: f64,
 ) -> Contact {
-    let local = pose.inverse_transform_point(center);
-    let p = point_signed_distance_by_support(shape, &local);
-    let world = PointProjection {
-        dist: p.dist,
-        point: pose * p.point,
-        normal: pose.rotation * p.normal,
-    };
-    contact_from_projection(&world, center, radius, 0.0)
+    super::general::signed_distance_rounded(
+        &PointCore,
+        &Isometry3::translation(center.x, center.y, center.z),
+        radius,
+        shape,
+        pose,
+        0.0,
+        &super::general::DistanceSettings::default(),
+    )
 }
 
+/// A single point at the local origin: the core of a ball for the general path.
+#[derive(Debug, Clone, Copy)]
+struct PointCore;
+
+impl crate::geometry::SupportMap for PointCore {
+    fn local_support_point(&self, _dir: &Vector3) -> Point3 {
+        Point3::origin()
+    }
+}
+
+impl ConvexShape for PointCore {
+    fn kind(&self) -> &'static str {
+        "point"
+    }
+
+    fn bounding_radius(&self) -> f64 {
+        0.0
+    }
+}
+
+/// An independent, slow cross-check used by the tests (not by any query): the signed
+/// distance of `q` to a support-map shape by maximising g(z) = zᵀq − p_S(z) over unit z
+/// (a sampled sweep, then a pattern search). It is a lower bound on the true distance,
+/// accurate to ~1e-9 of the size on strictly convex shapes but only ~1e-3 where the optimum
+/// lies on a flat face or an edge.
+///
 /// The signed distance of `q` (local frame) to a support-map shape, by maximising
 /// g(z) = zᵀq − p_S(z) over unit z; see [`ball_vs_support_map`]. The boundary point reported is
 /// q − g·z (the support point s_S(z) when outside).

@@ -2,7 +2,7 @@
 //! per algorithm or pair.
 //!
 //! - [`ball`]: the exact fast path for a ball against a shape with an exact point signed
-//!   distance (eq. 10), and its documented fallback for support-map-only shapes.
+//!   distance (eq. 10), and the general path for support-map-only shapes.
 //! - [`general`]: any two convex shapes (GJK in [`gjk`], EPA in [`epa`]) and the rounding
 //!   rule of eq. (10).
 //! - [`support_formula`]: the paper's formula (eq. 13, 16) by direct minimisation over the unit
