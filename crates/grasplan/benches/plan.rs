@@ -9,7 +9,10 @@ use grasplan::quality::{optimal_grasp, QualitySettings};
 use std::path::Path;
 
 fn bench(c: &mut Criterion) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let bulb = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
     let bottle = load_scene(&examples.join("bottle.toml"), &SceneOverrides::default()).unwrap();
@@ -27,9 +30,10 @@ fn bench(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("algorithm_3_bulb_one_thread");
     for task in &bulb.tasks {
-        group.bench_function(format!("task_{}_{}_grasps", task.name(), candidates.len()), |b| {
-            b.iter(|| pool.install(|| optimal_grasp(&candidates, &settings, task).unwrap()))
-        });
+        group.bench_function(
+            format!("task_{}_{}_grasps", task.name(), candidates.len()),
+            |b| b.iter(|| pool.install(|| optimal_grasp(&candidates, &settings, task).unwrap())),
+        );
     }
     group.finish();
 
