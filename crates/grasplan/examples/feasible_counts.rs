@@ -5,72 +5,14 @@
 
 use grasplan::feasible::{search, FeasibleSettings};
 use grasplan::geometry::paper_objects::{bottle, bulb};
-use grasplan::geometry::{Point3, Vector3};
-use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::hand::placement::{paper_bottle_placements, paper_bulb_placements};
 use grasplan::hand::HandModel;
-use std::f64::consts::PI;
 
 fn main() {
     let hand = HandModel::paper_hand();
-    let theta = Grid::Range {
-        start: 0.0,
-        stop: 2.0 * PI / 3.0,
-        step: PI / 12.0,
-        include_stop: false,
-    };
     let sets = [
-        (
-            "bulb",
-            bulb(),
-            PlacementSet {
-                name: "sphere S".into(),
-                patch: Patch::Sphere {
-                    center: Point3::origin(),
-                    radius: 20.0,
-                    phi: Grid::Range {
-                        start: 0.0,
-                        stop: PI / 2.0,
-                        step: PI / 8.0,
-                        include_stop: true,
-                    },
-                    psi: Grid::Range {
-                        start: 0.0,
-                        stop: 2.0 * PI,
-                        step: PI / 4.0,
-                        include_stop: false,
-                    },
-                },
-                theta: theta.clone(),
-            },
-        ),
-        (
-            "bottle",
-            bottle(),
-            PlacementSet {
-                name: "upper face of E".into(),
-                patch: Patch::Disc {
-                    center: Point3::new(0.0, 0.0, 10.0),
-                    u: Vector3::x(),
-                    v: Vector3::y(),
-                    o: Vector3::y(),
-                    t: Vector3::x(),
-                    n: -Vector3::z(),
-                    phi: Grid::Range {
-                        start: 0.0,
-                        stop: 8.0,
-                        step: 2.0,
-                        include_stop: true,
-                    },
-                    psi: Grid::Range {
-                        start: 0.0,
-                        stop: 2.0 * PI,
-                        step: PI / 8.0,
-                        include_stop: false,
-                    },
-                },
-                theta,
-            },
-        ),
+        ("bulb", bulb(), paper_bulb_placements()),
+        ("bottle", bottle(), paper_bottle_placements()),
     ];
     println!("| object | tolerance [rad] | placements | distinct poses | all fingers touch | grasps | grasps on distinct poses |");
     println!("|---|---|---|---|---|---|---|");

@@ -6,38 +6,13 @@ use grasplan::files::LengthUnit;
 use grasplan::geometry::paper_objects::bulb;
 use grasplan::geometry::shapes::Ball;
 use grasplan::geometry::{Isometry3, Point3};
-use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::hand::placement::{paper_bulb_placements, Grid, Patch, PlacementSet};
 use grasplan::hand::{Finger, Fingertip, HandModel};
-use std::f64::consts::PI;
 use std::path::Path;
 use std::sync::Arc;
 
 fn bulb_set() -> PlacementSet {
-    PlacementSet {
-        name: "sphere S".into(),
-        patch: Patch::Sphere {
-            center: Point3::origin(),
-            radius: 20.0,
-            phi: Grid::Range {
-                start: 0.0,
-                stop: PI / 2.0,
-                step: PI / 8.0,
-                include_stop: true,
-            },
-            psi: Grid::Range {
-                start: 0.0,
-                stop: 2.0 * PI,
-                step: PI / 4.0,
-                include_stop: false,
-            },
-        },
-        theta: Grid::Range {
-            start: 0.0,
-            stop: 2.0 * PI / 3.0,
-            step: PI / 12.0,
-            include_stop: false,
-        },
-    }
+    paper_bulb_placements()
 }
 
 fn run(

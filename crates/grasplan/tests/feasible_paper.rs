@@ -4,67 +4,18 @@
 use grasplan::feasible::{search, FeasibleGrasp, FeasibleSettings, SearchResult};
 use grasplan::geometry::paper_objects::{bottle, bulb};
 use grasplan::geometry::{Point3, Vector3};
-use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::hand::placement::{
+    paper_bottle_placements, paper_bulb_placements, Grid, Patch, PlacementSet,
+};
 use grasplan::hand::HandModel;
 use std::f64::consts::PI;
 
-fn theta_grid() -> Grid {
-    Grid::Range {
-        start: 0.0,
-        stop: 2.0 * PI / 3.0,
-        step: PI / 12.0,
-        include_stop: false,
-    }
-}
-
 fn bulb_placements() -> PlacementSet {
-    PlacementSet {
-        name: "sphere S".into(),
-        patch: Patch::Sphere {
-            center: Point3::origin(),
-            radius: 20.0,
-            phi: Grid::Range {
-                start: 0.0,
-                stop: PI / 2.0,
-                step: PI / 8.0,
-                include_stop: true,
-            },
-            psi: Grid::Range {
-                start: 0.0,
-                stop: 2.0 * PI,
-                step: PI / 4.0,
-                include_stop: false,
-            },
-        },
-        theta: theta_grid(),
-    }
+    paper_bulb_placements()
 }
 
 fn bottle_placements() -> PlacementSet {
-    PlacementSet {
-        name: "upper face of E".into(),
-        patch: Patch::Disc {
-            center: Point3::new(0.0, 0.0, 10.0),
-            u: Vector3::x(),
-            v: Vector3::y(),
-            o: Vector3::y(),
-            t: Vector3::x(),
-            n: -Vector3::z(),
-            phi: Grid::Range {
-                start: 0.0,
-                stop: 8.0,
-                step: 2.0,
-                include_stop: true,
-            },
-            psi: Grid::Range {
-                start: 0.0,
-                stop: 2.0 * PI,
-                step: PI / 8.0,
-                include_stop: false,
-            },
-        },
-        theta: theta_grid(),
-    }
+    paper_bottle_placements()
 }
 
 fn run(object: &grasplan::geometry::object::Object, set: &PlacementSet, tol: f64) -> SearchResult {

@@ -372,37 +372,82 @@ pub fn identical_poses(placements: &[Placement], position_tolerance: f64) -> Vec
         .collect()
 }
 
+/// θ ∈ [0, 2π/3) in steps of π/12, the roll grid of both case studies (Section 5).
+fn paper_theta() -> Grid {
+    Grid::Range {
+        start: 0.0,
+        stop: 2.0 * std::f64::consts::PI / 3.0,
+        step: std::f64::consts::PI / 12.0,
+        include_stop: false,
+    }
+}
+
+/// Example 1's placements (mm): the palm on the bulb's sphere S (R0 = 20), φ ∈ [0, π/2] in
+/// steps of π/8, ψ ∈ [0, 2π) in steps of π/4, θ ∈ [0, 2π/3) in steps of π/12: 320 placements.
+/// `examples/bulb.toml` describes the same set.
+pub fn paper_bulb_placements() -> PlacementSet {
+    use std::f64::consts::PI;
+    PlacementSet {
+        name: "sphere S".into(),
+        patch: Patch::Sphere {
+            center: Point3::origin(),
+            radius: 20.0,
+            phi: Grid::Range {
+                start: 0.0,
+                stop: PI / 2.0,
+                step: PI / 8.0,
+                include_stop: true,
+            },
+            psi: Grid::Range {
+                start: 0.0,
+                stop: 2.0 * PI,
+                step: PI / 4.0,
+                include_stop: false,
+            },
+        },
+        theta: paper_theta(),
+    }
+}
+
+/// Example 2's placements (mm): the palm on the bottle's upper face z = 10, r_p =
+/// [φ cos ψ, φ sin ψ, 10], φ ∈ [0, 8] in steps of 2, ψ ∈ [0, 2π) in steps of π/8, with the
+/// printed frame n_p = [0 0 −1], o_p = [0 1 0], t_p = [1 0 0]: 640 placements.
+/// `examples/bottle.toml` describes the same set.
+pub fn paper_bottle_placements() -> PlacementSet {
+    use std::f64::consts::PI;
+    PlacementSet {
+        name: "upper face of E".into(),
+        patch: Patch::Disc {
+            center: Point3::new(0.0, 0.0, 10.0),
+            u: Vector3::x(),
+            v: Vector3::y(),
+            o: Vector3::y(),
+            t: Vector3::x(),
+            n: -Vector3::z(),
+            phi: Grid::Range {
+                start: 0.0,
+                stop: 8.0,
+                step: 2.0,
+                include_stop: true,
+            },
+            psi: Grid::Range {
+                start: 0.0,
+                stop: 2.0 * PI,
+                step: PI / 8.0,
+                include_stop: false,
+            },
+        },
+        theta: paper_theta(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
 
     fn bulb_set() -> PlacementSet {
-        PlacementSet {
-            name: "sphere".into(),
-            patch: Patch::Sphere {
-                center: Point3::origin(),
-                radius: 20.0,
-                phi: Grid::Range {
-                    start: 0.0,
-                    stop: PI / 2.0,
-                    step: PI / 8.0,
-                    include_stop: true,
-                },
-                psi: Grid::Range {
-                    start: 0.0,
-                    stop: 2.0 * PI,
-                    step: PI / 4.0,
-                    include_stop: false,
-                },
-            },
-            theta: Grid::Range {
-                start: 0.0,
-                stop: 2.0 * PI / 3.0,
-                step: PI / 12.0,
-                include_stop: false,
-            },
-        }
+        paper_bulb_placements()
     }
 
     #[test]
