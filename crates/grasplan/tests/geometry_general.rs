@@ -323,6 +323,58 @@ fn box_box_face_contact_separated_touching_and_penetrating() {
     }
 }
 
+/// Regression: on a face–face contact the witnesses were a vertex of one face (a support
+/// point), which can lie outside the other face. They must be a corresponding pair in the
+/// overlap of the two faces (Theorem 5: the contact set is Ŝ1 ∩ Ŝ2 up to the translation
+/// ρ·ẑ).
+#[test]
+fn box_on_box_face_contact_witnesses_lie_in_the_overlap_of_the_two_faces() {
+    let (a, b) = (
+        Cuboid(Vector3::new(1.0, 0.5, 0.25)),
+        Cuboid(Vector3::new(2.0, 1.0, 1.0)),
+    );
+    let p2 = Isometry3::identity();
+    let mut cases = 0;
+    // S1 yawed about z and offset so that its bottom face overhangs the top face of S2 by
+    // various amounts; separated, touching and penetrating (by less than any overlap, so the
+    // depth is along z).
+    for yaw in [0.0, 0.3, FRAC_PI_4, 1.2] {
+        for (x, y) in [
+            (0.3, 0.2),
+            (1.6, 0.0),
+            (-1.7, 0.9),
+            (1.5, -0.8),
+            (0.0, 1.05),
+        ] {
+            for (gap, expected) in [(0.5, 0.5), (1e-9, 1e-9), (0.0, 0.0), (-0.05, -0.05)] {
+                let p1 = posed(Vector3::new(x, y, 1.25 + gap), Vector3::z() * yaw);
+                let c = general(&a, &p1, &b, &p2);
+                assert_close(c.dist, expected, TOL, "ρ face–face");
+                assert_normal(&c, Vector3::z(), 1e-9);
+                assert_consistent(&c, &a, &p1, &b, &p2);
+                assert!(
+                    (c.point1 - c.point2 - Vector3::z() * c.dist).norm() < TOL,
+                    "point1 − point2 ≠ ρ·ẑ: {c:?}"
+                );
+                for p in [c.point1, c.point2] {
+                    // In the bottom face of S1 (its own frame) and the top face of S2.
+                    let in_a = p1.inverse() * Point3::new(p.x, p.y, p1.translation.z - 0.25);
+                    assert!(
+                        in_a.x.abs() <= 1.0 + TOL && in_a.y.abs() <= 0.5 + TOL,
+                        "witness {p} outside the face of S1 (yaw {yaw}, at {x}, {y}): {c:?}"
+                    );
+                    assert!(
+                        p.x.abs() <= 2.0 + TOL && p.y.abs() <= 1.0 + TOL,
+                        "witness {p} outside the face of S2 (yaw {yaw}, at {x}, {y}): {c:?}"
+                    );
+                }
+                cases += 1;
+            }
+        }
+    }
+    assert_eq!(cases, 80);
+}
+
 #[test]
 fn box_box_edge_to_face_rotated_by_45_degrees() {
     // S1 rotated 45° about x: its lowest edge is √2·0.5 below its centre.

@@ -245,6 +245,91 @@ fn ball_against_each_primitive_fast_general_and_formula_paths_agree() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Witness points: the general path's pair is the exact path's pair (Theorem 5).
+
+/// Agreement of witness points between the general and the exact path, relative to the pair's
+/// scale.
+const WITNESS_AGREE: f64 = 1e-6;
+/// Random pairs per primitive kind for the witness comparison.
+const PAIRS_WITNESS: usize = 2_400;
+/// Gaps (relative to the pair's scale) at which the ball is placed along the outward normal of
+/// a boundary point of the primitive: separated, near touching, touching, penetrating. `None`:
+/// a random relative pose, from coincident centres to well separated.
+const WITNESS_GAPS: [Option<f64>; 8] = [
+    None,
+    Some(0.3),
+    Some(1e-3),
+    Some(1e-9),
+    Some(0.0),
+    Some(-1e-9),
+    Some(-1e-3),
+    Some(-0.05),
+];
+
+/// Regression: when the supporting set of S2 was flat (a face, a cone's or cylinder's
+/// generator) and the pair touched or penetrated, point2 was a vertex of that set (a support
+/// point) instead of the contact. For a ball S1 the witnesses are exact: point1 = c − r·ẑ and
+/// point2 the projection of the centre on the primitive (`ball_vs_shape`). The boundary points
+/// are projections of random points within twice the bounding radius, so faces, edges,
+/// vertices, rims and curved parts all occur.
+#[test]
+fn ball_witnesses_on_the_general_path_equal_the_exact_projection_for_each_primitive() {
+    let settings = DistanceSettings::default();
+    for (k, kind) in KINDS.into_iter().enumerate() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7000 + k as u64);
+        let mut point2 = Worst::new("general point2 vs exact projection");
+        let mut point1 = Worst::new("general point1 vs c − r·ẑ");
+        for i in 0..PAIRS_WITNESS {
+            let shape = random_shape(&mut rng, kind);
+            let pose2 = random_pose(&mut rng, 3.0);
+            let radius = rng.random_range(0.02..1.2);
+            let ball = Ball::new(radius).unwrap();
+            let scale = pair_scale(&ball, &*shape);
+            let gap = WITNESS_GAPS[i % WITNESS_GAPS.len()];
+            let pose1 = match gap {
+                None => random_relative_pose(&mut rng, &pose2, radius, shape.bounding_radius()),
+                Some(gap) => {
+                    let q = Point3::from(
+                        pose2.translation.vector
+                            + unit_vector(&mut rng)
+                                * rng.random_range(0.0..2.0)
+                                * shape.bounding_radius(),
+                    );
+                    let foot = ball_vs_shape(&*shape, &pose2, &q, 0.0);
+                    let centre = foot.point2 + foot.normal.into_inner() * (radius + gap * scale);
+                    Isometry3::from_parts(
+                        Translation3::from(centre.coords),
+                        random_rotation(&mut rng),
+                    )
+                }
+            };
+            let centre = Point3::from(pose1.translation.vector);
+            let exact = ball_vs_shape(&*shape, &pose2, &centre, radius);
+            let general = signed_distance(&ball, &pose1, &*shape, &pose2, &settings);
+            let case = || {
+                format!("{kind:?} #{i} gap {gap:?}: exact {exact:?} general {general:?} shape {shape:?} pose {pose2:?} centre {centre} r {radius}")
+            };
+            point2.record((general.point2 - exact.point2).norm() / scale, case);
+            let on_ball = centre - general.normal.into_inner() * radius;
+            point1.record((general.point1 - on_ball).norm() / scale, case);
+            assert!(
+                (general.point1 - general.point2 - general.normal.into_inner() * general.dist)
+                    .norm()
+                    <= 1e-12 * scale,
+                "point1 − point2 ≠ ρ·ẑ: {}",
+                case()
+            );
+        }
+        eprintln!(
+            "{kind:?}: worst point2 {:.1e}, point1 {:.1e} (relative to the scale)",
+            point2.rel, point1.rel
+        );
+        point2.check(WITNESS_AGREE);
+        point1.check(WITNESS_AGREE);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // General path vs support formula: each primitive against other primitives.
 
 #[test]

@@ -24,8 +24,10 @@
 //! # Refinement
 //!
 //! Every direction z gives a lower bound −p_S(z) ≤ ρ, so the normal can be improved after EPA
-//! without losing anything. When EPA has closed its bracket, one gradient descent on the
-//! sphere sharpens the normal (EPA alone gives it to about √(tolerance / curvature radius)).
+//! without losing anything. When EPA has closed its bracket, a local minimisation on the
+//! sphere (gradient descent, then gradient sampling for the kinks) sharpens the normal (EPA
+//! alone gives it to about √(tolerance / curvature radius)); the witness points then follow
+//! from it (see [`super::witness`]).
 //! When it has not within its iteration cap — curved pairs whose p_S is nearly constant around
 //! the minimum, e.g. a ball nearly concentric with an ellipsoid, a cylinder or a capsule,
 //! where closing the bracket would need millions of faces — the best few directions EPA
@@ -60,9 +62,10 @@ pub struct EpaResult {
     pub upper_bound: f64,
     /// ẑ, the minimising direction of p_S (from S2 towards S1).
     pub normal: UnitVector3,
-    /// Witness on S1: on the supporting plane of S1 in −ẑ.
+    /// A point of S1 on its supporting plane in −ẑ. Not necessarily the contact when that
+    /// supporting set is flat; [`super::witness::contact_witnesses`] finds the pair.
     pub point1: Point3,
-    /// Witness on S2: on the supporting plane of S2 in ẑ.
+    /// A point of S2 on its supporting plane in ẑ (same caveat as `point1`).
     pub point2: Point3,
     /// Whether the gap fell below the tolerance (else an iteration cap or a degenerate
     /// expansion stopped it, and the best face found is returned).
@@ -201,7 +204,7 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     let result = finish(diff, &verts, &best, m, converged);
     if converged {
         // Certified value; only the normal may still be refined.
-        let c = descend(diff, &result.normal.into_inner(), tol.abs_tolerance);
+        let c = local_minimum(diff, &result.normal.into_inner(), tol.abs_tolerance);
         return refined(result, &[c]);
     }
     // Not certified (curved shapes with a very flat minimum, e.g. nearly concentric, where EPA
@@ -240,7 +243,11 @@ pub(crate) fn local_minimum(
 ) -> Candidate {
     let mut best = evaluate(diff, z0);
     for _ in 0..LOCAL_RESTARTS {
-        let c = gradient_sampling(diff, descend(diff, &best.z, abs_tolerance));
+        let c = gradient_sampling(
+            diff,
+            descend(diff, &best.z, abs_tolerance),
+            SAMPLING_INITIAL_RADIUS,
+        );
         if !(c.f < best.f) {
             break;
         }
@@ -386,7 +393,7 @@ fn min_norm_2d(g: &[[f64; 2]]) -> [f64; 2] {
 /// Cap on the iterations of [`gradient_sampling`].
 const SAMPLING_MAX_ITERATIONS: usize = 400;
 /// Initial sampling radius of [`gradient_sampling`] (rad).
-const SAMPLING_INITIAL_RADIUS: f64 = 1e-2;
+pub(crate) const SAMPLING_INITIAL_RADIUS: f64 = 1e-2;
 /// [`gradient_sampling`] stops when its sampling radius falls below this (rad).
 const SAMPLING_MIN_RADIUS: f64 = 1e-11;
 
@@ -396,9 +403,13 @@ const SAMPLING_MIN_RADIUS: f64 = 1e-11;
 /// collected in the tangent plane at z, the step direction is minus the least-norm element of
 /// their convex hull (along the ridge when z sits on it), with a backtracking line search;
 /// ε shrinks ×0.1 whenever no sufficient decrease is found.
-pub(crate) fn gradient_sampling(diff: &MinkowskiDifference<'_>, start: Candidate) -> Candidate {
+pub(crate) fn gradient_sampling(
+    diff: &MinkowskiDifference<'_>,
+    start: Candidate,
+    initial_radius: f64,
+) -> Candidate {
     let mut cur = start;
-    let mut eps = SAMPLING_INITIAL_RADIUS;
+    let mut eps = initial_radius;
     let mut last_step: f64 = 0.0;
     for _ in 0..SAMPLING_MAX_ITERATIONS {
         if eps < SAMPLING_MIN_RADIUS {

@@ -18,18 +18,28 @@
 //! converges within its cap; otherwise (deep, nearly concentric curved pairs) a local
 //! refinement on the unit sphere finishes the job (see [`super::epa`]); the seeded property
 //! tests find agreement with the exact ball path and the support formula to 1e-7 · scale on
-//! 80,000 + 16,000 random pairs. The normal is accurate to about √(tolerance / curvature
-//! radius) for separated curved pairs (about 1e-5 rad by default) and better after EPA's
-//! refinement.
+//! 80,000 + 16,000 random pairs. GJK and EPA alone give the normal to about
+//! √(tolerance / curvature radius) on curved pairs (1e-5 rad by default), so in every regime
+//! it is then refined on the unit sphere (gradient descent, then gradient sampling for the
+//! kinks of p_S), to about 1e-7 rad.
+//!
+//! The witnesses are a corresponding pair of the supporting sets, found from the final normal
+//! and ρ (see [`super::witness`]), not merely support points: on a flat supporting set (a
+//! face, a cone's generator) the contact, not a vertex. For a ball against each primitive
+//! they agree with the exact projection to 1e-6 · scale (seeded property tests).
 //!
 //! # Cost
 //!
-//! Separated pairs: GJK, 5–30 iterations of two support calls each. Penetrating pairs: EPA
-//! (up to [`DistanceSettings::max_epa_iterations`] support calls, each O(faces)), then the
-//! refinement. See `benches/general_pairs.rs`.
+//! Separated pairs: GJK, 5–30 iterations of two support calls each, then the normal
+//! refinement and the witness GJK. Penetrating pairs: EPA (up to
+//! [`DistanceSettings::max_epa_iterations`] support calls, each O(faces)), then the same
+//! refinement and witness GJK. See `benches/general_pairs.rs`.
 
-use super::epa::{epa, local_minimum, EpaTolerances};
+use super::epa::{
+    descend, epa, gradient_sampling, local_minimum, EpaTolerances, SAMPLING_INITIAL_RADIUS,
+};
 use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
+use super::witness::contact_witnesses;
 use crate::geometry::{Contact, ConvexShape, Isometry3, UnitVector3, Vector3};
 use thiserror::Error;
 
@@ -159,6 +169,11 @@ fn check_range(
     }
 }
 
+/// The first sampling radius of the refinement of a separated pair's normal, in multiples of
+/// GJK's angular accuracy √(2·tolerance / ρ) (dimensionless): large enough to see the kinks
+/// of p_S around GJK's direction, small enough to skip the coarse rounds.
+const SEPARATED_SAMPLING_FACTOR: f64 = 10.0;
+
 /// The length scale of a pair, `r1 + r2` from the bounding radii (never zero).
 pub fn pair_scale(s1: &dyn ConvexShape, s2: &dyn ConvexShape) -> f64 {
     let s = s1.bounding_radius() + s2.bounding_radius();
@@ -174,10 +189,11 @@ pub fn pair_scale(s1: &dyn ConvexShape, s2: &dyn ConvexShape) -> f64 {
 /// conventions and accuracy).
 ///
 /// GJK runs first on S = S2 − S1. If the shapes are separated by more than a quarter of the
-/// EPA margin, its result (a bracket of ρ narrower than the tolerance) is returned. Otherwise
+/// EPA margin, its result (a bracket of ρ narrower than the tolerance) is kept. Otherwise
 /// (near touching, touching, penetrating) EPA runs on S inflated by the margin, which gives
-/// the depth, the normal and ρ of either sign. Works for any shapes, including flat or
-/// degenerate ones (a segment, a disc); never panics.
+/// the depth, the normal and ρ of either sign. In both cases the normal is then refined on the
+/// unit sphere and the witnesses are found from it (see the module documentation). Works for
+/// any shapes, including flat or degenerate ones (a segment, a disc); never panics.
 pub fn signed_distance(
     s1: &dyn ConvexShape,
     pose1: &Isometry3,
@@ -212,42 +228,36 @@ pub fn signed_distance(
             point1,
             point2,
         } => {
-            // v = point2 − point1 is the closest point of S2 − S1; ẑ = −v̂. The barycentric
-            // witnesses lie slightly inside curved shapes (chords of the simplex): move them
-            // along ẑ onto the supporting planes of Theorem 5, which makes
-            // dist = ẑᵀ(point1 − point2) = −p_S(ẑ), the certified lower end of GJK's bracket.
-            let normal = UnitVector3::new_normalize(point1 - point2);
-            let n = normal.into_inner();
-            let support1 = diff.support1(&(-n));
-            let support2 = diff.support2(&n);
-            let point1 = point1 + n * n.dot(&(support1 - point1));
-            let point2 = point2 + n * n.dot(&(support2 - point2));
-            let snapped = Contact {
-                dist: n.dot(&(support1 - support2)),
+            // v = point2 − point1 is the closest point of S2 − S1 and ẑ = −v̂, to about
+            // √(2·bracket / curvature radius) on curved pairs (GJK stops on the distance
+            // bracket, which is quadratic in the angle there). The refinement on the sphere
+            // sharpens ẑ: every direction z gives a lower bound −p_S(z) ≤ ρ, the minimum of p_S
+            // over the sphere is unique when the sets are separated, and it starts from GJK's
+            // direction, so ρ only improves.
+            let n = (point1 - point2).normalize();
+            let closed = dist - lower_bound <= abs_tol;
+            let c = if closed {
+                // Gradient descent, then gradient sampling for the kinks of p_S (flat faces,
+                // edges), from a sampling radius a few times GJK's angular accuracy.
+                let radius = SEPARATED_SAMPLING_FACTOR * (2.0 * abs_tol / dist.max(abs_tol)).sqrt();
+                gradient_sampling(
+                    &diff,
+                    descend(&diff, &n, abs_tol),
+                    radius.min(SAMPLING_INITIAL_RADIUS),
+                )
+            } else {
+                // GJK stopped on rounding (no progress) or its cap before closing its bracket,
+                // which happens on curved pairs that nearly touch: the full local refinement.
+                local_minimum(&diff, &n, abs_tol)
+            };
+            let normal = UnitVector3::new_normalize(c.z);
+            let (point1, point2) =
+                contact_witnesses(&diff, &normal, -c.f, scale, settings.max_gjk_iterations);
+            Contact {
+                dist: -c.f,
                 point1,
                 point2,
                 normal,
-            };
-            if snapped.dist >= dist.min(lower_bound.max(snapped.dist)) - abs_tol
-                && dist - lower_bound <= abs_tol
-            {
-                snapped
-            } else {
-                // GJK stopped on rounding (no progress) before closing its bracket, which
-                // happens on curved pairs that nearly touch: refine ẑ on the sphere directly.
-                // The minimum of p_S over the sphere is unique when the sets are separated, so
-                // the local refinement is global here.
-                let c = local_minimum(&diff, &n, abs_tol);
-                if -c.f > snapped.dist {
-                    Contact {
-                        dist: -c.f,
-                        point1: c.support.p1,
-                        point2: c.support.p2,
-                        normal: UnitVector3::new_normalize(c.z),
-                    }
-                } else {
-                    snapped
-                }
             }
         }
         GjkOutcome::Close => {
@@ -259,10 +269,14 @@ pub fn signed_distance(
                     max_iterations: settings.max_epa_iterations,
                 },
             );
+            // EPA's witnesses are support points at ẑ, a vertex of a flat supporting set
+            // rather than the contact: find the corresponding pair (Theorem 5).
+            let (point1, point2) =
+                contact_witnesses(&diff, &r.normal, r.dist, scale, settings.max_gjk_iterations);
             Contact {
                 dist: r.dist,
-                point1: r.point1,
-                point2: r.point2,
+                point1,
+                point2,
                 normal: r.normal,
             }
         }

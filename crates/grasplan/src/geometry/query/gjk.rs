@@ -69,6 +69,14 @@ impl<'a> MinkowskiDifference<'a> {
         self.t2
     }
 
+    /// The same difference with S2 translated by `offset` (S1's frame).
+    pub fn with_offset(&self, offset: &Vector3) -> Self {
+        Self {
+            t2: self.t2 + offset,
+            ..*self
+        }
+    }
+
     /// The support point of S1 in direction `dir` (S1's frame).
     #[inline]
     pub fn support1(&self, dir: &Vector3) -> Point3 {
