@@ -29,7 +29,7 @@ const AGREE: f64 = 1e-7;
 /// Random pairs per primitive kind for the fast-vs-general comparison.
 const PAIRS_FAST_VS_GENERAL: usize = 10_000;
 /// Random pairs per primitive kind on which the (slow) support formula also runs.
-const PAIRS_WITH_FORMULA: usize = 2_000;
+const PAIRS_WITH_FORMULA: usize = 10_000;
 /// Random pairs per kind for the law tests.
 const PAIRS_LAWS: usize = 1_000;
 
