@@ -204,7 +204,12 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     let result = finish(diff, &verts, &best, m, converged);
     if converged {
         // Certified value; only the normal may still be refined.
-        let c = local_minimum(diff, &result.normal.into_inner(), tol.abs_tolerance);
+        let c = gradient_sampling(
+            diff,
+            descend(diff, &result.normal.into_inner(), tol.abs_tolerance),
+            SAMPLING_INITIAL_RADIUS,
+            REFINED_NORMAL_RADIUS,
+        );
         return refined(result, &[c]);
     }
     // Not certified (curved shapes with a very flat minimum, e.g. nearly concentric, where EPA
@@ -247,6 +252,7 @@ pub(crate) fn local_minimum(
             diff,
             descend(diff, &best.z, abs_tolerance),
             SAMPLING_INITIAL_RADIUS,
+            SAMPLING_MIN_RADIUS,
         );
         if !(c.f < best.f) {
             break;
@@ -394,6 +400,10 @@ fn min_norm_2d(g: &[[f64; 2]]) -> [f64; 2] {
 const SAMPLING_MAX_ITERATIONS: usize = 400;
 /// Initial sampling radius of [`gradient_sampling`] (rad).
 pub(crate) const SAMPLING_INITIAL_RADIUS: f64 = 1e-2;
+/// Final sampling radius (rad) when only the normal of a certified ρ is refined (after EPA
+/// converged, or GJK closed its bracket): the normal is then accurate to about this angle,
+/// well below what the witness points need (see [`super::witness`]).
+pub(crate) const REFINED_NORMAL_RADIUS: f64 = 1e-8;
 /// [`gradient_sampling`] stops when its sampling radius falls below this (rad).
 const SAMPLING_MIN_RADIUS: f64 = 1e-11;
 
@@ -402,17 +412,19 @@ const SAMPLING_MIN_RADIUS: f64 = 1e-11;
 /// gradients (tangential support points) at z and at six points at radius ε around it are
 /// collected in the tangent plane at z, the step direction is minus the least-norm element of
 /// their convex hull (along the ridge when z sits on it), with a backtracking line search;
-/// ε shrinks ×0.1 whenever no sufficient decrease is found.
+/// ε shrinks ×0.1 whenever no sufficient decrease is found, from `initial_radius` until it
+/// falls below `final_radius` (rad).
 pub(crate) fn gradient_sampling(
     diff: &MinkowskiDifference<'_>,
     start: Candidate,
     initial_radius: f64,
+    final_radius: f64,
 ) -> Candidate {
     let mut cur = start;
     let mut eps = initial_radius;
     let mut last_step: f64 = 0.0;
     for _ in 0..SAMPLING_MAX_ITERATIONS {
-        if eps < SAMPLING_MIN_RADIUS {
+        if eps < final_radius {
             break;
         }
         let (u, v) = tangent_pair(&cur.z);

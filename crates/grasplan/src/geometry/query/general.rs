@@ -21,7 +21,7 @@
 //! 80,000 + 16,000 random pairs. GJK and EPA alone give the normal to about
 //! √(tolerance / curvature radius) on curved pairs (1e-5 rad by default), so in every regime
 //! it is then refined on the unit sphere (gradient descent, then gradient sampling for the
-//! kinks of p_S), to about 1e-7 rad.
+//! kinks of p_S), to about 1e-8 rad.
 //!
 //! The witnesses are a corresponding pair of the supporting sets, found from the final normal
 //! and ρ (see [`super::witness`]), not merely support points: on a flat supporting set (a
@@ -36,7 +36,8 @@
 //! refinement and witness GJK. See `benches/general_pairs.rs`.
 
 use super::epa::{
-    descend, epa, gradient_sampling, local_minimum, EpaTolerances, SAMPLING_INITIAL_RADIUS,
+    descend, epa, gradient_sampling, local_minimum, EpaTolerances, REFINED_NORMAL_RADIUS,
+    SAMPLING_INITIAL_RADIUS,
 };
 use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
 use super::witness::contact_witnesses;
@@ -169,10 +170,14 @@ fn check_range(
     }
 }
 
+/// Angular accuracy (rad) of GJK's normal, √(2·bracket / ρ), below which a separated pair's
+/// normal is not refined (GJK on polytopes finishes exactly, to rounding).
+const SEPARATED_NORMAL_ACCURACY: f64 = 1e-7;
+
 /// The first sampling radius of the refinement of a separated pair's normal, in multiples of
 /// GJK's angular accuracy √(2·tolerance / ρ) (dimensionless): large enough to see the kinks
 /// of p_S around GJK's direction, small enough to skip the coarse rounds.
-const SEPARATED_SAMPLING_FACTOR: f64 = 10.0;
+const SEPARATED_SAMPLING_FACTOR: f64 = 2.0;
 
 /// The length scale of a pair, `r1 + r2` from the bounding radii (never zero).
 pub fn pair_scale(s1: &dyn ConvexShape, s2: &dyn ConvexShape) -> f64 {
@@ -235,29 +240,48 @@ pub fn signed_distance(
             // over the sphere is unique when the sets are separated, and it starts from GJK's
             // direction, so ρ only improves.
             let n = (point1 - point2).normalize();
-            let closed = dist - lower_bound <= abs_tol;
-            let c = if closed {
-                // Gradient descent, then gradient sampling for the kinks of p_S (flat faces,
-                // edges), from a sampling radius a few times GJK's angular accuracy.
-                let radius = SEPARATED_SAMPLING_FACTOR * (2.0 * abs_tol / dist.max(abs_tol)).sqrt();
-                gradient_sampling(
-                    &diff,
-                    descend(&diff, &n, abs_tol),
-                    radius.min(SAMPLING_INITIAL_RADIUS),
-                )
+            let bracket = dist - lower_bound;
+            if 2.0 * bracket <= SEPARATED_NORMAL_ACCURACY.powi(2) * dist {
+                // GJK finished (nearly) exactly, as on polytopes: its normal and barycentric
+                // witnesses are already accurate. Put the witnesses on the supporting planes.
+                let normal = UnitVector3::new_unchecked(n);
+                let s1 = diff.support1(&(-n));
+                let s2 = diff.support2(&n);
+                let point1 = point1 + n * n.dot(&(s1 - point1));
+                let point2 = point2 + n * n.dot(&(s2 - point2));
+                Contact {
+                    dist: n.dot(&(s1 - s2)),
+                    point1,
+                    point2,
+                    normal,
+                }
             } else {
-                // GJK stopped on rounding (no progress) or its cap before closing its bracket,
-                // which happens on curved pairs that nearly touch: the full local refinement.
-                local_minimum(&diff, &n, abs_tol)
-            };
-            let normal = UnitVector3::new_normalize(c.z);
-            let (point1, point2) =
-                contact_witnesses(&diff, &normal, -c.f, scale, settings.max_gjk_iterations);
-            Contact {
-                dist: -c.f,
-                point1,
-                point2,
-                normal,
+                let c = if bracket <= abs_tol {
+                    // Gradient descent, then gradient sampling for the kinks of p_S (flat
+                    // faces, edges), from a sampling radius a few times GJK's angular accuracy.
+                    let radius =
+                        SEPARATED_SAMPLING_FACTOR * (2.0 * abs_tol / dist.max(abs_tol)).sqrt();
+                    gradient_sampling(
+                        &diff,
+                        descend(&diff, &n, abs_tol),
+                        radius.min(SAMPLING_INITIAL_RADIUS),
+                        REFINED_NORMAL_RADIUS,
+                    )
+                } else {
+                    // GJK stopped on rounding (no progress) or its cap before closing its
+                    // bracket, which happens on curved pairs that nearly touch: the full local
+                    // refinement.
+                    local_minimum(&diff, &n, abs_tol)
+                };
+                let normal = UnitVector3::new_normalize(c.z);
+                let (point1, point2) =
+                    contact_witnesses(&diff, &normal, -c.f, scale, settings.max_gjk_iterations);
+                Contact {
+                    dist: -c.f,
+                    point1,
+                    point2,
+                    normal,
+                }
             }
         }
         GjkOutcome::Close => {
