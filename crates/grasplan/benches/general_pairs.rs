@@ -4,6 +4,15 @@
 //! separated pair (issue 2). Each pair is measured twice: wall time, and the calling thread's
 //! CPU time (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, the measurement of `ball_queries.rs`),
 //! which is robust to a shared, loaded machine.
+//!
+//! Medians (CPU clock, `cargo bench -p grasplan --bench general_pairs`, shared 2-core machine),
+//! before (4cc6760, with `-- --warm-up-time 1 --measurement-time 3`) → after the witness fix
+//! (normal refined in every regime, witnesses by a second GJK on the pair translated along the
+//! normal): box–ellipsoid separated 1.92 → 4.15 µs,
+//! box–ellipsoid penetrating 14.2 → 17.5 µs, polytope–polytope separated 0.40 → 0.38 µs,
+//! polytope–polytope penetrating 10.0 → 14.2 µs, ellipsoid–ellipsoid penetrating
+//! 75.3 → 76.9 µs. The separated target is not met on curved pairs: the refinement of the
+//! normal (gradient sampling on the sphere) is most of the time.
 
 use std::hint::black_box;
 
