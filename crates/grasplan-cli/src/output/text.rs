@@ -15,7 +15,7 @@ fn ms(s: f64) -> String {
 
 /// A placement in the scene's units: `sphere S: φ = 0°, ψ = 180°, θ = 0°`.
 pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
-    use grasplan::plan::report::serde_json_like::Value;
+    use grasplan::plan::report::ParamValue as Value;
     let set = match g.placement.get("set") {
         Some(Value::Text(s)) => s.clone(),
         _ => String::new(),

@@ -82,7 +82,7 @@ pub struct GraspReport {
     /// Its id (index in `grasps`).
     pub id: usize,
     /// The placement: its set's name and parameters by name.
-    pub placement: BTreeMap<String, serde_json_like::Value>,
+    pub placement: BTreeMap<String, ParamValue>,
     /// The first earlier placement with the same hand pose, if any (index of placement).
     pub same_pose_as_placement: Option<usize>,
     /// Joint values per finger [rad or length].
@@ -184,18 +184,14 @@ pub struct Report {
     pub timing: TimingReport,
 }
 
-/// A tiny JSON-like value for placement parameters (a name or a number).
-pub mod serde_json_like {
-    use serde::Serialize;
-    /// A string or a number.
-    #[derive(Debug, Clone, Serialize, PartialEq)]
-    #[serde(untagged)]
-    pub enum Value {
-        /// A number.
-        Number(f64),
-        /// A string.
-        Text(String),
-    }
+/// A placement parameter in the report: the set's name, or a number.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum ParamValue {
+    /// A number (an angle in radians or a length).
+    Number(f64),
+    /// A name.
+    Text(String),
 }
 
 fn model_name(m: &ContactModel) -> (&'static str, Option<usize>) {
@@ -244,10 +240,10 @@ pub fn grasp_report(
     let mut placement = BTreeMap::new();
     placement.insert(
         "set".to_string(),
-        serde_json_like::Value::Text(scene.placement_sets[pl.set].name.clone()),
+        ParamValue::Text(scene.placement_sets[pl.set].name.clone()),
     );
     for (name, v) in pl.params {
-        placement.insert(name.to_string(), serde_json_like::Value::Number(v));
+        placement.insert(name.to_string(), ParamValue::Number(v));
     }
     let mut contacts: Vec<ContactReport> = g
         .fingers
