@@ -7,12 +7,17 @@
 //! Figures (criterion medians; 2-core machine shared with other builds at load average
 //! 4–8, default x86-64 target without AVX; ranges over runs):
 //!
-//! | bench                      | median        | target   |
-//! |----------------------------|---------------|----------|
-//! | `lp/warm_zero_pivot`       | 42–73 ns      | ≤ 0.1 µs |
-//! | `lp/warm_along_trajectory` | 62–105 ns     |          |
-//! | `lp/cold`                  | 2.9–4.8 µs    | ≤ 3 µs   |
-//! | `lp/q_over_500_warm`       | 29–62 µs      | ≤ 30 µs  |
+//! | bench                      | median        | target   | before → after `perf-lp` |
+//! |----------------------------|---------------|----------|--------------------------|
+//! | `lp/warm_zero_pivot`       | 42–73 ns      | ≤ 0.1 µs | 30.1 → 24.8 ns           |
+//! | `lp/warm_along_trajectory` | 62–105 ns     |          | 44.6 → 38.6 ns           |
+//! | `lp/cold`                  | 2.9–4.8 µs    | ≤ 3 µs   | 2.40 → 2.61 µs (noise)   |
+//! | `lp/q_over_500_warm`       | 29–62 µs      | ≤ 30 µs  | 24.2 → 18.5 µs           |
+//!
+//! The last column: three alternating base/new runs back to back at load 2.7–2.8, median of
+//! the criterion medians. CPU time (task-clock, best of five) of a cold solve is unchanged
+//! within noise (2.54 → 2.60 µs over all 500 samples; 2.64 → 2.55 µs on sample 179); of a
+//! zero-pivot warm solve 26.4 → 20.0 ns.
 //!
 //! Trajectory statistics (printed by the bench): Q = 0.884322 for this tetrahedral grasp,
 //! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots.

@@ -6,6 +6,13 @@
 //! average 4–8, so they spread by 2×; 2026-12-12):
 //! - `q_bulb_k500_warm`: 52–108 µs per Q over K = 500 (1 cold + 499 warm solves, 460 of
 //!   them with zero pivots, 46 pivots in all); target ≤ 30 µs. 78 µs at load 8.4.
+//!   Before/after the `perf-lp` changes (pairwise β dot product, inlined b loading,
+//!   one-pass residual, cheaper refactorisation), run back to back at load 2.3–3.2 (three
+//!   alternating runs, medians of the criterion medians): 36.7 → 30.7 µs (ranges 32.7–37.7
+//!   → 26.8–31.5 µs). CPU time per Q (task-clock, best of five, same load): 29.8–30.9 →
+//!   26.5 µs. Of a Q, the 460 zero-pivot steps took ~12 µs (now ~9 µs), the 39 one-pivot
+//!   warm steps ~12 µs, the cold start at k = 0 ~2.5 µs, one periodic refactorisation the
+//!   rest.
 //! - `q_bulb_k500` (evaluator built per call): 54–129 µs.
 //! - `sigma_cold_bulb`: 4.6–12 µs per cold σ_min (m = 4, l = 10); 7.1 µs at load 8.4.
 //! - `algorithm3/bulb_176_w_a`: 1.6–4.5 ms (27 evaluations started, 25 stopped early,

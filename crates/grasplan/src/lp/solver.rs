@@ -99,6 +99,8 @@ pub struct SigmaSolver {
     cols: usize,
     /// Scaled generator columns D a_j / c_j.
     a: Vec<[f64; WRENCH_DIM]>,
+    /// The same matrix by rows: `a_rows[i * n + j]` = `a[j][i]` (for loops over columns).
+    a_rows: Vec<f64>,
     group: Vec<usize>,
     weight: Vec<f64>,
     /// Row scaling D.
@@ -160,6 +162,7 @@ impl SigmaSolver {
             rows: 0,
             cols: 0,
             a: Vec::new(),
+            a_rows: Vec::new(),
             group: Vec::new(),
             weight: Vec::new(),
             row_scale: [1.0; WRENCH_DIM],
@@ -230,6 +233,9 @@ impl SigmaSolver {
                 *c *= d;
             }
         }
+        self.a_rows.clear();
+        self.a_rows
+            .extend((0..WRENCH_DIM).flat_map(|i| self.a.iter().map(move |col| col[i])));
         self.group.clear();
         self.group.extend_from_slice(problem.groups());
         self.weight.clear();
@@ -397,6 +403,7 @@ impl SigmaSolver {
     }
 
     /// Validates, scales and normalises b.
+    #[inline]
     fn load_rhs(&mut self, b: &Wrench) -> Result<(), LpError> {
         let mut norm = 0.0f64;
         for i in 0..WRENCH_DIM {
@@ -427,12 +434,7 @@ impl SigmaSolver {
         // The artificial columns are the last six of each row.
         for (beta, row) in self.beta.iter_mut().zip(self.t.chunks_exact(cols)) {
             let art: &[f64; WRENCH_DIM] = row[cols - WRENCH_DIM..].try_into().unwrap();
-            *beta = art[0] * b[0]
-                + art[1] * b[1]
-                + art[2] * b[2]
-                + art[3] * b[3]
-                + art[4] * b[4]
-                + art[5] * b[5];
+            *beta = dot6(art, &b);
         }
     }
 
@@ -451,12 +453,7 @@ impl SigmaSolver {
             .zip(&self.basis)
         {
             let art: &[f64; WRENCH_DIM] = row[cols - WRENCH_DIM..].try_into().unwrap();
-            let x = art[0] * b[0]
-                + art[1] * b[1]
-                + art[2] * b[2]
-                + art[3] * b[3]
-                + art[4] * b[4]
-                + art[5] * b[5];
+            let x = dot6(art, &b);
             *beta = x;
             let infeas = if j >= art0 { x.abs() } else { -x };
             feasible &= infeas <= tol;
@@ -559,12 +556,28 @@ impl SigmaSolver {
         let r = self.rows;
         self.stats.refactorisations += 1;
         self.pivots_since_refactor = 0;
-        for i in 0..r {
-            for k in 0..r {
-                self.bmat[i * r + k] = self.a_entry(i, self.basis[k]);
-                self.binv[i * r + k] = if i == k { 1.0 } else { 0.0 };
+        // B column by column (see the layout table at the top), and I.
+        let (n, m) = (self.n, self.m);
+        self.bmat[..r * r].fill(0.0);
+        self.binv[..r * r].fill(0.0);
+        for (k, &j) in self.basis.iter().enumerate() {
+            self.binv[k * r + k] = 1.0;
+            if j < n {
+                for (i, &v) in self.a[j].iter().enumerate() {
+                    self.bmat[i * r + k] = v;
+                }
+                self.bmat[(WRENCH_DIM + self.group[j]) * r + k] = 1.0;
+            } else if j == n {
+                for i in WRENCH_DIM..r {
+                    self.bmat[i * r + k] = -1.0;
+                }
+            } else if j < n + 1 + m {
+                self.bmat[(WRENCH_DIM + j - n - 1) * r + k] = 1.0;
+            } else {
+                self.bmat[(j - n - 1 - m) * r + k] = 1.0;
             }
         }
+        debug_assert!((0..r * r).all(|e| self.bmat[e] == self.a_entry(e / r, self.basis[e % r])));
         // Gauss–Jordan with partial pivoting on [B | I].
         let (bm, bi) = (&mut self.bmat, &mut self.binv);
         for c in 0..r {
@@ -588,9 +601,12 @@ impl SigmaSolver {
                     bi.swap(c * r + k, best * r + k);
                 }
             }
+            // Columns of B left of c are eliminated and never read again: skip them.
             let inv = 1.0 / bm[c * r + c];
-            for k in 0..r {
+            for k in c..r {
                 bm[c * r + k] *= inv;
+            }
+            for k in 0..r {
                 bi[c * r + k] *= inv;
             }
             for i in 0..r {
@@ -599,25 +615,29 @@ impl SigmaSolver {
                 }
                 let f = bm[i * r + c];
                 if f != 0.0 {
-                    for k in 0..r {
+                    for k in c..r {
                         bm[i * r + k] -= f * bm[c * r + k];
+                    }
+                    for k in 0..r {
                         bi[i * r + k] -= f * bi[c * r + k];
                     }
                 }
             }
         }
         // Tableau = B⁻¹ A.
-        let (n, m, cols) = (self.n, self.m, self.cols);
+        let cols = self.cols;
         for i in 0..r {
             let brow = &self.binv[i * r..(i + 1) * r];
             let trow = &mut self.t[i * cols..(i + 1) * cols];
-            for j in 0..n {
-                let a = &self.a[j];
-                let mut s = brow[WRENCH_DIM + self.group[j]];
-                for k in 0..WRENCH_DIM {
-                    s += brow[k] * a[k];
+            // trow_j = brow_{g(j)} + Σ_k brow_k a_kj, summed in k order, column-vectorised.
+            for (tj, &g) in trow[..n].iter_mut().zip(&self.group) {
+                *tj = brow[WRENCH_DIM + g];
+            }
+            for (k, &bk) in brow[..WRENCH_DIM].iter().enumerate() {
+                let a_row = &self.a_rows[k * n..(k + 1) * n];
+                for (tj, a) in trow[..n].iter_mut().zip(a_row) {
+                    *tj += bk * a;
                 }
-                trow[j] = s;
             }
             let mut sum_groups = 0.0;
             for g in 0..m {
@@ -639,44 +659,31 @@ impl SigmaSolver {
         true
     }
 
-    /// ‖B β − b‖∞ on the scaled problem.
-    fn residual(&self) -> f64 {
-        let mut res = self.b.map(|v| -v);
-        let mut worst = 0.0f64;
-        // Equality rows.
-        for (r, &j) in self.basis.iter().enumerate() {
-            let x = self.beta[r];
-            if j < self.n {
-                for (i, v) in res.iter_mut().enumerate() {
-                    *v += self.a[j][i] * x;
+    /// ‖B β − b‖∞ on the scaled problem, in one pass over the basis (the group-row sums
+    /// go to `scratch_d`, free between iterations).
+    fn residual(&mut self) -> f64 {
+        let (n, m, art0) = (self.n, self.m, self.art_col(0));
+        let mut eq = self.b.map(|v| -v);
+        // Group rows: Σ_{j∈g} μ_j − σ + s_g = 0; σ is subtracted at the end.
+        let groups = &mut self.scratch_d[..m];
+        groups.fill(0.0);
+        let mut sigma = 0.0;
+        for (&j, &x) in self.basis.iter().zip(&self.beta) {
+            if j < n {
+                for (v, a) in eq.iter_mut().zip(&self.a[j]) {
+                    *v += a * x;
                 }
-            } else if self.is_art(j) {
-                res[j - self.art_col(0)] += x;
-            }
-        }
-        for v in res {
-            worst = worst.max(v.abs());
-        }
-        // Group rows: Σ_{j∈g} μ_j − σ + s_g = 0.
-        let sigma = {
-            let rs = self.pos[self.sigma_col()];
-            if rs == NONBASIC {
-                0.0
+                groups[self.group[j]] += x;
+            } else if j == n {
+                sigma = x;
+            } else if j < art0 {
+                groups[j - n - 1] += x;
             } else {
-                self.beta[rs]
+                eq[j - art0] += x;
             }
-        };
-        for g in 0..self.m {
-            let rg = self.pos[self.slack_col(g)];
-            let mut s = if rg == NONBASIC { 0.0 } else { self.beta[rg] } - sigma;
-            for (r, &j) in self.basis.iter().enumerate() {
-                if j < self.n && self.group[j] == g {
-                    s += self.beta[r];
-                }
-            }
-            worst = worst.max(s.abs());
         }
-        worst
+        let worst = eq.iter().fold(0.0f64, |w, v| w.max(v.abs()));
+        groups.iter().fold(worst, |w, s| w.max((s - sigma).abs()))
     }
 
     /// Runs the dual simplex from the loaded basis and records the outcome; restarts cold
@@ -888,6 +895,16 @@ impl SigmaSolver {
         self.pos[q] = r;
         self.pivots_since_refactor += 1;
     }
+}
+
+/// aᵀb summed pairwise, ((a₀b₀ + a₂b₂) + a₄b₄) + ((a₁b₁ + a₃b₃) + a₅b₅): two SIMD lanes
+/// and a short dependency chain. The one formula for β, so that every path computes the
+/// same bits.
+#[inline(always)]
+fn dot6(a: &[f64; WRENCH_DIM], b: &[f64; WRENCH_DIM]) -> f64 {
+    let even = a[0] * b[0] + a[2] * b[2] + a[4] * b[4];
+    let odd = a[1] * b[1] + a[3] * b[3] + a[5] * b[5];
+    even + odd
 }
 
 fn resize(v: &mut Vec<f64>, len: usize) {
