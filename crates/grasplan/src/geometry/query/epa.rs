@@ -344,6 +344,56 @@ pub(crate) fn descend(
     cur
 }
 
+/// The tangential part of the support point of a candidate: the gradient of p_S on the sphere
+/// where p_S is smooth, and what certifies a separated pair's normal (see
+/// `general::certified_separated`).
+pub(crate) fn tangential_support(c: &Candidate) -> Vector3 {
+    c.support.w - c.z * c.support.w.dot(&c.z)
+}
+
+/// Drives the tangential support point towards zero from `start`: the steps of [`descend`]
+/// (Barzilai–Borwein, quartered on failure), but accepting those that shorten the tangential
+/// part rather than those that lower p_S, since near the minimum p_S changes by the square of
+/// the tangential part and stops resolving it at about √ε of the scale. Stops once that part
+/// is no longer than `stop_gradient` (same unit as the shapes) or after `max_steps` support
+/// calls, and returns the candidate with the shortest one.
+pub(crate) fn zero_tangential_support(
+    diff: &MinkowskiDifference<'_>,
+    start: Candidate,
+    stop_gradient: f64,
+    max_steps: usize,
+) -> Candidate {
+    let mut cur = start;
+    let mut g = tangential_support(&cur);
+    let mut g_norm2 = g.norm_squared();
+    let mut eta = 1.0 / cur.support.w.norm().max(f64::MIN_POSITIVE);
+    for _ in 0..max_steps {
+        if !(g_norm2 > stop_gradient * stop_gradient)
+            || !(eta * eta * g_norm2 > DESCENT_MIN_STEP * DESCENT_MIN_STEP)
+        {
+            break;
+        }
+        let next = evaluate(diff, &(cur.z - g * eta).normalize());
+        let g_next = tangential_support(&next);
+        let g_next_norm2 = g_next.norm_squared();
+        if g_next_norm2 < g_norm2 {
+            let s = next.z - cur.z;
+            let sy = s.dot(&(g_next - g));
+            eta = if sy > 0.0 {
+                s.norm_squared() / sy
+            } else {
+                2.0 * eta
+            };
+            cur = next;
+            g = g_next;
+            g_norm2 = g_next_norm2;
+        } else {
+            eta *= 0.25;
+        }
+    }
+    cur
+}
+
 /// An orthonormal tangent pair (u, v) at the unit vector `z`.
 fn tangent_pair(z: &Vector3) -> (Vector3, Vector3) {
     let helper = if z.x.abs() < 0.6 {

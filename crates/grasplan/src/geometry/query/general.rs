@@ -19,9 +19,12 @@
 //! refinement on the unit sphere finishes the job (see [`super::epa`]); the seeded property
 //! tests find agreement with the exact ball path and the support formula to 1e-7 · scale on
 //! 80,000 + 16,000 random pairs. GJK and EPA alone give the normal to about
-//! √(tolerance / curvature radius) on curved pairs (1e-5 rad by default), so in every regime
-//! it is then refined on the unit sphere (gradient descent, then gradient sampling for the
-//! kinks of p_S), to about 1e-8 rad.
+//! √(tolerance / curvature radius) on curved pairs (1e-5 rad by default), so it is then
+//! refined on the unit sphere. For separated pairs a descent that drives the tangential part
+//! of the support point to zero certifies the normal to 1e-9 rad and ρ to rounding (the bound
+//! is derived at [`certified_separated`]); where it cannot (a kink of p_S at the minimum), and
+//! in the other regimes, gradient descent then gradient sampling for the kinks of p_S refine
+//! it to about 1e-8 rad.
 //!
 //! The witnesses are a corresponding pair of the supporting sets, found from the final normal
 //! and ρ (see [`super::witness`]), not merely support points: on a flat supporting set (a
@@ -30,18 +33,21 @@
 //!
 //! # Cost
 //!
-//! Separated pairs: GJK, 5–30 iterations of two support calls each, then the normal
-//! refinement and the witness GJK. Penetrating pairs: EPA (up to
+//! Separated pairs: GJK to a relative bracket of [`GJK_HANDOFF_REL_TOLERANCE`] (5–15
+//! iterations of two support calls each on curved pairs, exact on polytopes), the certified
+//! descent (about ten support calls) and the witness GJK (one or two iterations); if the
+//! descent does not certify, GJK resumes to the full tolerance and the normal refinement
+//! follows. Penetrating pairs: EPA (up to
 //! [`DistanceSettings::max_epa_iterations`] support calls, each O(faces)), then the same
 //! refinement and witness GJK. See `benches/general_pairs.rs`.
 
 use super::epa::{
-    descend, epa, gradient_sampling, local_minimum, EpaTolerances, REFINED_NORMAL_RADIUS,
-    SAMPLING_INITIAL_RADIUS,
+    descend, epa, evaluate, gradient_sampling, local_minimum, tangential_support,
+    zero_tangential_support, EpaTolerances, REFINED_NORMAL_RADIUS, SAMPLING_INITIAL_RADIUS,
 };
-use super::gjk::{gjk, GjkOutcome, GjkTolerances, MinkowskiDifference};
+use super::gjk::{GjkOutcome, GjkRun, GjkTolerances, MinkowskiDifference};
 use super::witness::contact_witnesses;
-use crate::geometry::{Contact, ConvexShape, Isometry3, UnitVector3, Vector3};
+use crate::geometry::{Contact, ConvexShape, Isometry3, Point3, UnitVector3, Vector3};
 use thiserror::Error;
 
 /// Tolerances and iteration caps of [`signed_distance`]; built valid (see [`Self::new`]).
@@ -174,6 +180,24 @@ fn check_range(
 /// normal is not refined (GJK on polytopes finishes exactly, to rounding).
 const SEPARATED_NORMAL_ACCURACY: f64 = 1e-7;
 
+/// Certified angular accuracy (rad) of a separated pair's normal found by the descent on the
+/// sphere (see [`certified_separated`]): ten times below the refinement's final sampling
+/// radius; the witness step then moves the pair by at most 1e-9 times its offset
+/// |δ − ρ| (see [`super::witness`]). A decade costs about one descent step.
+const CERTIFIED_NORMAL_ACCURACY: f64 = 1e-9;
+
+/// Relative distance bracket (|v| − lower bound) / |v| at which GJK hands a separated pair to
+/// the certified descent (dimensionless): GJK's direction is then within about
+/// √(2·1e-6) ≈ 1.4e-3 rad, close enough for the descent to converge in a few steps, while
+/// GJK's slow linear tail on curved pairs (a factor ~2 per iteration) is skipped. Coarser
+/// hand-overs (1e-4, 1e-5) start the descent across nearby kinks of p_S (a box vertex that
+/// changes) on the bench's box–ellipsoid pair and lose more than they save.
+const GJK_HANDOFF_REL_TOLERANCE: f64 = 1e-6;
+
+/// Cap on the support calls of the certified descent before falling back to the full GJK and
+/// refinement (a kink at the minimum never certifies).
+const CERTIFIED_DESCENT_STEPS: usize = 24;
+
 /// The first sampling radius of the refinement of a separated pair's normal, in multiples of
 /// GJK's angular accuracy √(2·tolerance / ρ) (dimensionless): large enough to see the kinks
 /// of p_S around GJK's direction, small enough to skip the coarse rounds.
@@ -217,100 +241,228 @@ pub fn signed_distance(
     } else {
         Vector3::x()
     };
-    let outcome = gjk(
+    let gjk_tolerances = GjkTolerances {
+        abs_tolerance: abs_tol,
+        rel_tolerance: 0.0,
+        handover: 0.25 * margin,
+        max_iterations: settings.max_gjk_iterations,
+    };
+    let mut run = GjkRun::new(&diff, &initial_dir);
+    // A coarse GJK first: on curved pairs its last iterations converge linearly, while the
+    // descent on the sphere from its direction converges fast and certifies itself.
+    let coarse = run.run(
         &diff,
-        &initial_dir,
         &GjkTolerances {
-            abs_tolerance: abs_tol,
-            handover: 0.25 * margin,
-            max_iterations: settings.max_gjk_iterations,
+            rel_tolerance: GJK_HANDOFF_REL_TOLERANCE,
+            ..gjk_tolerances
         },
     );
-    let local = match outcome {
+    let separated = match coarse {
         GjkOutcome::Separated {
             dist,
             lower_bound,
             point1,
             point2,
-        } => {
-            // v = point2 − point1 is the closest point of S2 − S1 and ẑ = −v̂, to about
-            // √(2·bracket / curvature radius) on curved pairs (GJK stops on the distance
-            // bracket, which is quadratic in the angle there). The refinement on the sphere
-            // sharpens ẑ: every direction z gives a lower bound −p_S(z) ≤ ρ, the minimum of p_S
-            // over the sphere is unique when the sets are separated, and it starts from GJK's
-            // direction, so ρ only improves.
-            let n = (point1 - point2).normalize();
-            let bracket = dist - lower_bound;
-            if 2.0 * bracket <= SEPARATED_NORMAL_ACCURACY.powi(2) * dist {
-                // GJK finished (nearly) exactly, as on polytopes: its normal and barycentric
-                // witnesses are already accurate. Put the witnesses on the supporting planes.
-                let normal = UnitVector3::new_unchecked(n);
-                let s1 = diff.support1(&(-n));
-                let s2 = diff.support2(&n);
-                let point1 = point1 + n * n.dot(&(s1 - point1));
-                let point2 = point2 + n * n.dot(&(s2 - point2));
-                Contact {
-                    dist: n.dot(&(s1 - s2)),
-                    point1,
-                    point2,
-                    normal,
-                }
-            } else {
-                let c = if bracket <= abs_tol {
-                    // Gradient descent, then gradient sampling for the kinks of p_S (flat
-                    // faces, edges), from a sampling radius a few times GJK's angular accuracy.
-                    let radius =
-                        SEPARATED_SAMPLING_FACTOR * (2.0 * abs_tol / dist.max(abs_tol)).sqrt();
-                    gradient_sampling(
-                        &diff,
-                        descend(&diff, &n, abs_tol),
-                        radius.min(SAMPLING_INITIAL_RADIUS),
-                        REFINED_NORMAL_RADIUS,
-                    )
+        } => certified_separated(&diff, dist, lower_bound, &point1, &point2)
+            .map(|(c, exact)| {
+                if exact {
+                    c
                 } else {
-                    // GJK stopped on rounding (no progress) or its cap before closing its
-                    // bracket, which happens on curved pairs that nearly touch: the full local
-                    // refinement.
-                    local_minimum(&diff, &n, abs_tol)
-                };
-                let normal = UnitVector3::new_normalize(c.z);
-                let (point1, point2) =
-                    contact_witnesses(&diff, &normal, -c.f, scale, settings.max_gjk_iterations);
-                Contact {
-                    dist: -c.f,
-                    point1,
-                    point2,
-                    normal,
+                    with_witnesses(&diff, &c.normal, c.dist, scale, settings)
                 }
-            }
-        }
-        GjkOutcome::Close => {
-            let r = epa(
-                &diff,
-                &EpaTolerances {
-                    abs_tolerance: abs_tol,
-                    margin,
-                    max_iterations: settings.max_epa_iterations,
-                },
-            );
-            // EPA's witnesses are support points at ẑ, a vertex of a flat supporting set
-            // rather than the contact: find the corresponding pair (Theorem 5).
-            let (point1, point2) =
-                contact_witnesses(&diff, &r.normal, r.dist, scale, settings.max_gjk_iterations);
-            Contact {
-                dist: r.dist,
-                point1,
-                point2,
-                normal: r.normal,
-            }
-        }
+            })
+            .or_else(|| {
+                // Not certified (a kink of p_S at the minimum: an edge, a rim): GJK to the
+                // full tolerance, then the refinement by gradient sampling.
+                match run.run(&diff, &gjk_tolerances) {
+                    GjkOutcome::Separated {
+                        dist,
+                        lower_bound,
+                        point1,
+                        point2,
+                    } => Some(refined_separated(
+                        &diff,
+                        dist,
+                        lower_bound,
+                        &point1,
+                        &point2,
+                        abs_tol,
+                        scale,
+                        settings,
+                    )),
+                    GjkOutcome::Close => None,
+                }
+            }),
+        GjkOutcome::Close => None,
     };
+    let local = separated.unwrap_or_else(|| {
+        let r = epa(
+            &diff,
+            &EpaTolerances {
+                abs_tolerance: abs_tol,
+                margin,
+                max_iterations: settings.max_epa_iterations,
+            },
+        );
+        // EPA's witnesses are support points at ẑ, a vertex of a flat supporting set rather
+        // than the contact: find the corresponding pair (Theorem 5).
+        with_witnesses(&diff, &r.normal, r.dist, scale, settings)
+    });
     Contact {
         dist: local.dist,
         point1: pose1 * local.point1,
         point2: pose1 * local.point2,
         normal: pose1.rotation * local.normal,
     }
+}
+
+/// The contact of normal `normal` (S1's frame) and signed distance `dist`, with the witness
+/// pair of [`contact_witnesses`].
+fn with_witnesses(
+    diff: &MinkowskiDifference<'_>,
+    normal: &UnitVector3,
+    dist: f64,
+    scale: f64,
+    settings: &DistanceSettings,
+) -> Contact {
+    let (point1, point2) =
+        contact_witnesses(diff, normal, dist, scale, settings.max_gjk_iterations);
+    Contact {
+        dist,
+        point1,
+        point2,
+        normal: *normal,
+    }
+}
+
+/// A separated pair's contact when a certificate proves ρ and ẑ accurate, from a (possibly
+/// coarse) GJK result: v = `point2 − point1` ∈ S, |v| = `dist`, `lower_bound` ≤ ρ. `Some((c,
+/// true))` with the witnesses already final when GJK finished exactly; `Some((c, false))`
+/// with ρ and ẑ only when the descent certified them; `None` otherwise.
+///
+/// # The bounds
+///
+/// Let x* be the point of S = S2 − S1 closest to the origin, ρ = |x*| and ẑ* = −x*/ρ. For any
+/// x ∈ S, (x − x*)ᵀx* ≥ 0 (x* is the projection of the origin), hence
+/// |x|² ≥ ρ² + |x − x*|², i.e. |x − x*|² ≤ |x|² − ρ².
+///
+/// * GJK: with x = v and ρ ≥ L (its lower bound), |v − x*|² ≤ |v|² − L² ≤ 2|v|·(|v| − L), so
+///   the angle between −v̂ and ẑ* is at most asin(√(2|v|·(|v| − L)) / L) ≈ √(2·bracket/ρ):
+///   accepted as it stands below [`SEPARATED_NORMAL_ACCURACY`].
+/// * Descent: at a unit z with support point w = s_S(z), f = zᵀw < 0 and tangential part
+///   g = w − f·z, −f ≤ ρ ≤ |w| and, with x = w, |w − x*|² ≤ |w|² − ρ² ≤ |w|² − f² = |g|².
+///   The part of ẑ* orthogonal to z is that of −(w − (w − x*))/ρ, of length at most 2|g|/ρ,
+///   and zᵀẑ* ≥ (−f − |g|)/ρ > 0 when |g| < −f; so sin∠(z, ẑ*) ≤ 2|g|/ρ ≤ 2|g|/(−f). The
+///   value is within ρ − (−f) ≤ |w| + f = |g|² / (|w| − f) ≤ |g|² / (−2f) of ρ. Both need no
+///   curvature assumption: the descent is accepted when 2|g| ≤ [`CERTIFIED_NORMAL_ACCURACY`]
+///   · (−f), which puts ẑ within that angle and ρ within 1e-16·ρ. Where p_S has a kink at
+///   its minimum (an edge or a rim against a face) g does not vanish and the certificate
+///   fails; the caller then falls back to the full refinement.
+fn certified_separated(
+    diff: &MinkowskiDifference<'_>,
+    dist: f64,
+    lower_bound: f64,
+    point1: &Point3,
+    point2: &Point3,
+) -> Option<(Contact, bool)> {
+    if let Some(c) = exact_separated(diff, dist, lower_bound, point1, point2) {
+        return Some((c, true));
+    }
+    let start = evaluate(diff, &((point1 - point2) / dist));
+    // Stop once the certificate holds for the best lower bound known (ρ ≥ L, so |g| ≤
+    // θ·L/2 implies |g| ≤ θ·(−f)/2 once −f ≥ L, checked below).
+    let stop_gradient = 0.5 * CERTIFIED_NORMAL_ACCURACY * lower_bound.max(0.0);
+    let c = zero_tangential_support(diff, start, stop_gradient, CERTIFIED_DESCENT_STEPS);
+    let f = c.f;
+    let g = tangential_support(&c).norm();
+    if f < 0.0 && 2.0 * g <= CERTIFIED_NORMAL_ACCURACY * -f {
+        Some((
+            Contact {
+                dist: -f,
+                point1: c.support.p1,
+                point2: c.support.p2,
+                normal: UnitVector3::new_normalize(c.z),
+            },
+            false,
+        ))
+    } else {
+        None
+    }
+}
+
+/// The contact of a separated GJK result that is exact to [`SEPARATED_NORMAL_ACCURACY`] (see
+/// [`certified_separated`]), as on polytopes, with GJK's barycentric witnesses put on the
+/// supporting planes; `None` if the bracket is too wide for that.
+fn exact_separated(
+    diff: &MinkowskiDifference<'_>,
+    dist: f64,
+    lower_bound: f64,
+    point1: &Point3,
+    point2: &Point3,
+) -> Option<Contact> {
+    let bracket = dist - lower_bound;
+    // Written so that a NaN bracket is not taken as exact.
+    let exact = 2.0 * bracket <= SEPARATED_NORMAL_ACCURACY.powi(2) * dist;
+    if !exact {
+        return None;
+    }
+    let n = (point1 - point2) / dist;
+    let s1 = diff.support1(&(-n));
+    let s2 = diff.support2(&n);
+    Some(Contact {
+        dist: n.dot(&(s1 - s2)),
+        point1: point1 + n * n.dot(&(s1 - point1)),
+        point2: point2 + n * n.dot(&(s2 - point2)),
+        normal: UnitVector3::new_unchecked(n),
+    })
+}
+
+/// A separated pair's contact from GJK closed to the full tolerance, by the refinement of the
+/// normal on the sphere (for pairs the descent alone does not certify).
+#[allow(clippy::too_many_arguments)] // The pieces of one GJK outcome and the pair's settings.
+fn refined_separated(
+    diff: &MinkowskiDifference<'_>,
+    dist: f64,
+    lower_bound: f64,
+    point1: &Point3,
+    point2: &Point3,
+    abs_tol: f64,
+    scale: f64,
+    settings: &DistanceSettings,
+) -> Contact {
+    if let Some(c) = exact_separated(diff, dist, lower_bound, point1, point2) {
+        return c;
+    }
+    // v = point2 − point1 is the closest point of S2 − S1 and ẑ = −v̂, to about
+    // √(2·bracket / curvature radius) on curved pairs (GJK stops on the distance bracket,
+    // which is quadratic in the angle there). The refinement on the sphere sharpens ẑ: every
+    // direction z gives a lower bound −p_S(z) ≤ ρ, the minimum of p_S over the sphere is
+    // unique when the sets are separated, and it starts from GJK's direction, so ρ only
+    // improves.
+    let n = (point1 - point2).normalize();
+    let bracket = dist - lower_bound;
+    let c = if bracket <= abs_tol {
+        // Gradient descent, then gradient sampling for the kinks of p_S (flat faces, edges),
+        // from a sampling radius a few times GJK's angular accuracy.
+        let radius = SEPARATED_SAMPLING_FACTOR * (2.0 * abs_tol / dist.max(abs_tol)).sqrt();
+        gradient_sampling(
+            diff,
+            descend(diff, &n, abs_tol),
+            radius.min(SAMPLING_INITIAL_RADIUS),
+            REFINED_NORMAL_RADIUS,
+        )
+    } else {
+        // GJK stopped on rounding (no progress) or its cap before closing its bracket, which
+        // happens on curved pairs that nearly touch: the full local refinement.
+        local_minimum(diff, &n, abs_tol)
+    };
+    with_witnesses(
+        diff,
+        &UnitVector3::new_normalize(c.z),
+        -c.f,
+        scale,
+        settings,
+    )
 }
 
 /// Applies the rounding rule, eq. (10): from the contact of the cores S1, S2, the contact of

@@ -12,7 +12,7 @@
 //! After every support call the distance is bracketed (Theorem 3):
 //! v̂ᵀw ≤ ρ(S1, S2) ≤ |v| (the upper bound because v ∈ S, the lower bound because
 //! −p_S(−v̂) = v̂ᵀw). The loop stops as soon as the bracket is narrower than the absolute
-//! tolerance, when |v| falls below the hand-over distance (the origin is then within that
+//! tolerance (or a given fraction of |v|, for a coarse run; [`GjkRun`] resumes it), when |v| falls below the hand-over distance (the origin is then within that
 //! distance of S: penetration, touching or near touching, which EPA resolves), when a
 //! tetrahedron contains the origin, or when no progress is made (the bracket is then limited
 //! by rounding).
@@ -125,9 +125,12 @@ pub enum GjkOutcome {
 pub struct GjkTolerances {
     /// Stop when |v| − v̂ᵀw is below this (absolute distance tolerance).
     pub abs_tolerance: f64,
+    /// Stop as well when |v| − v̂ᵀw is below this fraction of |v| (dimensionless; 0 to rely on
+    /// `abs_tolerance` alone). A coarse run that another method finishes sets it.
+    pub rel_tolerance: f64,
     /// Report [`GjkOutcome::Close`] as soon as |v| is below this.
     pub handover: f64,
-    /// Iteration cap.
+    /// Iteration cap (over the whole run, resumed or not).
     pub max_iterations: u32,
 }
 
@@ -137,53 +140,75 @@ pub fn gjk(
     initial_dir: &Vector3,
     tol: &GjkTolerances,
 ) -> GjkOutcome {
-    let first = diff.support(initial_dir);
-    let mut simplex = Simplex::single(first);
-    let mut v = first.w;
-    let mut lower_bound = f64::NEG_INFINITY;
-
-    for _ in 0..tol.max_iterations {
-        let v_norm = v.norm();
-        if !(v_norm > tol.handover) {
-            // Also catches a NaN norm, which only invalid shapes can produce.
-            return GjkOutcome::Close;
-        }
-        let w = diff.support(&(-v));
-        let lower = v.dot(&w.w) / v_norm;
-        lower_bound = lower_bound.max(lower);
-        if v_norm - lower_bound <= tol.abs_tolerance {
-            return simplex.separated(v_norm, lower_bound);
-        }
-        if simplex.contains(&w.w) {
-            // The new point is already a vertex: rounding limits further progress.
-            return simplex.separated(v_norm, lower_bound);
-        }
-        let mut next = simplex;
-        next.push(w);
-        match next.reduce() {
-            Reduced::ContainsOrigin => return GjkOutcome::Close,
-            Reduced::Closest(v_next) => {
-                if v_next.norm_squared() >= v_norm * v_norm {
-                    // No progress (rounding): keep the previous, consistent simplex.
-                    return simplex.separated(v_norm, lower_bound);
-                }
-                simplex = next;
-                v = v_next;
-            }
-        }
-    }
-    let v_norm = v.norm();
-    if v_norm > tol.handover {
-        simplex.separated(v_norm, lower_bound.min(v_norm))
-    } else {
-        GjkOutcome::Close
-    }
+    GjkRun::new(diff, initial_dir).run(diff, tol)
 }
 
-/// Result of reducing a simplex to the smallest face closest to the origin.
-enum Reduced {
-    Closest(Vector3),
-    ContainsOrigin,
+/// The state of a GJK run, which can be resumed with tighter tolerances: a coarse run
+/// followed by a fine one costs the same support calls as the fine run alone.
+#[derive(Debug, Clone, Copy)]
+pub struct GjkRun {
+    simplex: Simplex,
+    v: Vector3,
+    lower_bound: f64,
+    iterations: u32,
+}
+
+impl GjkRun {
+    /// A run whose first support point is that of the difference in `initial_dir` (non-zero).
+    pub fn new(diff: &MinkowskiDifference<'_>, initial_dir: &Vector3) -> Self {
+        let first = diff.support(initial_dir);
+        Self {
+            simplex: Simplex::single(first),
+            v: first.w,
+            lower_bound: f64::NEG_INFINITY,
+            iterations: 0,
+        }
+    }
+
+    /// Iterates until one of the stopping rules of the module documentation holds for `tol`,
+    /// from wherever the run stands.
+    pub fn run(&mut self, diff: &MinkowskiDifference<'_>, tol: &GjkTolerances) -> GjkOutcome {
+        while self.iterations < tol.max_iterations {
+            let v_norm = self.v.norm();
+            if !(v_norm > tol.handover) {
+                // Also catches a NaN norm, which only invalid shapes can produce.
+                return GjkOutcome::Close;
+            }
+            let bracket_tolerance = tol.abs_tolerance.max(tol.rel_tolerance * v_norm);
+            if v_norm - self.lower_bound <= bracket_tolerance {
+                // Already closed by an earlier, coarser pass over the same support points.
+                return self.simplex.separated(v_norm, self.lower_bound);
+            }
+            self.iterations += 1;
+            let w = diff.support(&(-self.v));
+            let lower = self.v.dot(&w.w) / v_norm;
+            self.lower_bound = self.lower_bound.max(lower);
+            if v_norm - self.lower_bound <= bracket_tolerance {
+                return self.simplex.separated(v_norm, self.lower_bound);
+            }
+            if self.simplex.contains(&w.w) {
+                // The new point is already a vertex: rounding limits further progress.
+                return self.simplex.separated(v_norm, self.lower_bound);
+            }
+            match self.simplex.closest_with(w) {
+                None => return GjkOutcome::Close,
+                Some((sub, v_next)) => {
+                    if v_next.norm_squared() >= v_norm * v_norm {
+                        // No progress (rounding): keep the previous, consistent simplex.
+                        return self.simplex.separated(v_norm, self.lower_bound);
+                    }
+                    self.simplex.keep(&sub);
+                    self.v = v_next;
+                }
+            }
+        }
+        let v_norm = self.v.norm();
+        if v_norm > tol.handover {
+            self.simplex.separated(v_norm, self.lower_bound.min(v_norm))
+        } else {
+            GjkOutcome::Close
+        }
+    }
 }
 
 /// At most four support points of S, with the barycentric weights of the current closest point.
@@ -207,12 +232,6 @@ impl Simplex {
         self.pts[..self.len].iter().any(|p| p.w == *w)
     }
 
-    fn push(&mut self, p: DiffPoint) {
-        debug_assert!(self.len < 4);
-        self.pts[self.len] = p;
-        self.len += 1;
-    }
-
     fn separated(&self, dist: f64, lower_bound: f64) -> GjkOutcome {
         let mut p1 = Vector3::zeros();
         let mut p2 = Vector3::zeros();
@@ -228,31 +247,32 @@ impl Simplex {
         }
     }
 
-    /// Keeps only the vertices of the face closest to the origin, sets their weights, returns
-    /// the closest point.
-    fn reduce(&mut self) -> Reduced {
-        let sol = match self.len {
-            1 => Sub {
-                idx: [0, 0, 0, 0],
-                bary: [1.0, 0.0, 0.0, 0.0],
-                len: 1,
-            },
-            2 => segment([0, 1], &self.pts),
-            3 => triangle([0, 1, 2], &self.pts),
-            _ => match tetrahedron(&self.pts) {
-                Some(s) => s,
-                None => return Reduced::ContainsOrigin,
-            },
+    /// The face closest to the origin of the simplex with `w` appended, and its closest point
+    /// (`None` if that tetrahedron contains the origin). The simplex itself is unchanged: `w`
+    /// goes to the scratch slot past `len`, so no copy is needed to keep the old simplex when
+    /// the new point brings no progress.
+    fn closest_with(&mut self, w: DiffPoint) -> Option<(Sub, Vector3)> {
+        debug_assert!(self.len < 4);
+        self.pts[self.len] = w;
+        let pts = &self.pts;
+        let sub = match self.len + 1 {
+            1 => Sub::vertex(0),
+            2 => segment([0, 1], pts),
+            3 => triangle([0, 1, 2], pts),
+            _ => tetrahedron(pts)?,
         };
-        let old = self.pts;
-        let mut v = Vector3::zeros();
-        for k in 0..sol.len {
-            self.pts[k] = old[sol.idx[k]];
-            self.bary[k] = sol.bary[k];
-            v += old[sol.idx[k]].w * sol.bary[k];
+        Some((sub, sub.point(pts)))
+    }
+
+    /// Keeps only the vertices of `sub`, with its weights. Its indices are increasing, so the
+    /// vertices can be moved down in place.
+    fn keep(&mut self, sub: &Sub) {
+        for k in 0..sub.len {
+            debug_assert!(sub.idx[k] >= k);
+            self.pts[k] = self.pts[sub.idx[k]];
+            self.bary[k] = sub.bary[k];
         }
-        self.len = sol.len;
-        Reduced::Closest(v)
+        self.len = sub.len;
     }
 }
 

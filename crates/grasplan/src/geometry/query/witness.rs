@@ -62,6 +62,7 @@ pub fn contact_witnesses(
         n,
         &GjkTolerances {
             abs_tolerance: WITNESS_REL_TOLERANCE * scale,
+            rel_tolerance: 0.0,
             handover: 0.25 * delta,
             max_iterations,
         },

@@ -194,13 +194,11 @@ fn closest_point_on_ellipsoid(e: &[f64; 3], p: &[f64; 3]) -> [f64; 3] {
 impl SupportMap for Ellipsoid {
     #[inline]
     fn local_support_point(&self, dir: &Vector3) -> Point3 {
-        let e2d = self
-            .semi_axes
-            .component_mul(&self.semi_axes)
-            .component_mul(dir);
-        let norm = self.semi_axes.component_mul(dir).norm();
+        // x = E²d / |Ed| with E = diag(semi-axes): Ed once, one division.
+        let ed = self.semi_axes.component_mul(dir);
+        let norm = ed.norm();
         if norm > f64::MIN_POSITIVE && norm.is_finite() {
-            Point3::from(e2d / norm)
+            Point3::from(self.semi_axes.component_mul(&ed) * (1.0 / norm))
         } else {
             Point3::new(self.semi_axes.x, 0.0, 0.0)
         }
