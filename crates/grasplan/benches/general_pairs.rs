@@ -13,6 +13,18 @@
 //! polytope–polytope penetrating 10.0 → 14.2 µs, ellipsoid–ellipsoid penetrating
 //! 75.3 → 76.9 µs. The separated target is not met on curved pairs: the refinement of the
 //! normal (gradient sampling on the sphere) is most of the time.
+//!
+//! Then the certified descent for separated pairs (`cargo bench -p grasplan --bench
+//! general_pairs -- /cpu --warm-up-time 1 --measurement-time 3`, same machine, before at
+//! a5bd724 → after): box–ellipsoid separated 4.48 → 1.63 µs, box–ellipsoid penetrating
+//! 19.1 → 17.9 µs, polytope–polytope separated 0.469 → 0.359 µs, polytope–polytope
+//! penetrating 15.3 → 15.3 µs, ellipsoid–ellipsoid penetrating 89.2 → 96.5 µs (penetrating
+//! pairs run the same EPA path as before; their differences are noise of the shared machine,
+//! ±10 % between runs). On the separated box–ellipsoid pair 63 support calls (GJK 22,
+//! descent and gradient sampling 39, witness GJK 2) became 24 (GJK 13, certified descent
+//! 9, witness GJK 2); the ellipsoid support (a square root and a division) is a
+//! fifth of the time, GJK's iterations a third. Still above the 1 µs target: GJK's linear
+//! convergence on the curved part and a kink of p_S near this pair's minimum dominate.
 
 use std::hint::black_box;
 

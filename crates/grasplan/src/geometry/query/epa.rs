@@ -356,11 +356,14 @@ pub(crate) fn tangential_support(c: &Candidate) -> Vector3 {
 /// part rather than those that lower p_S, since near the minimum p_S changes by the square of
 /// the tangential part and stops resolving it at about √ε of the scale. Stops once that part
 /// is no longer than `stop_gradient` (same unit as the shapes) or after `max_steps` support
-/// calls, and returns the candidate with the shortest one.
+/// calls, and returns the candidate with the shortest one. No step turns z by more than
+/// about `max_step` (rad): a start known to lie that close to the minimum, but whose support
+/// point sits across a nearby kink of p_S, is not thrown far away by its large gradient.
 pub(crate) fn zero_tangential_support(
     diff: &MinkowskiDifference<'_>,
     start: Candidate,
     stop_gradient: f64,
+    max_step: f64,
     max_steps: usize,
 ) -> Candidate {
     let mut cur = start;
@@ -373,7 +376,13 @@ pub(crate) fn zero_tangential_support(
         {
             break;
         }
-        let next = evaluate(diff, &(cur.z - g * eta).normalize());
+        let step_norm = eta * g_norm2.sqrt();
+        let step = if step_norm > max_step {
+            g * (max_step / g_norm2.sqrt())
+        } else {
+            g * eta
+        };
+        let next = evaluate(diff, &(cur.z - step).normalize());
         let g_next = tangential_support(&next);
         let g_next_norm2 = g_next.norm_squared();
         if g_next_norm2 < g_norm2 {

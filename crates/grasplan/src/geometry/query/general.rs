@@ -190,8 +190,9 @@ const CERTIFIED_NORMAL_ACCURACY: f64 = 1e-9;
 /// the certified descent (dimensionless): GJK's direction is then within about
 /// √(2·1e-6) ≈ 1.4e-3 rad, close enough for the descent to converge in a few steps, while
 /// GJK's slow linear tail on curved pairs (a factor ~2 per iteration) is skipped. Coarser
-/// hand-overs (1e-4, 1e-5) start the descent across nearby kinks of p_S (a box vertex that
-/// changes) on the bench's box–ellipsoid pair and lose more than they save.
+/// hand-overs (1e-4, 1e-5) leave the bench's box–ellipsoid pair uncertified within
+/// [`CERTIFIED_DESCENT_STEPS`] (p_S has a kink, a change of box vertex, about 3e-4 rad from
+/// its minimum) and pay for the fallback.
 const GJK_HANDOFF_REL_TOLERANCE: f64 = 1e-6;
 
 /// Cap on the support calls of the certified descent before falling back to the full GJK and
@@ -372,7 +373,17 @@ fn certified_separated(
     // Stop once the certificate holds for the best lower bound known (ρ ≥ L, so |g| ≤
     // θ·L/2 implies |g| ≤ θ·(−f)/2 once −f ≥ L, checked below).
     let stop_gradient = 0.5 * CERTIFIED_NORMAL_ACCURACY * lower_bound.max(0.0);
-    let c = zero_tangential_support(diff, start, stop_gradient, CERTIFIED_DESCENT_STEPS);
+    // GJK's direction is within asin(√(2|v|·bracket) / L) of the minimum (see above): steps
+    // longer than twice that only overshoot.
+    let gjk_angle = (2.0 * dist * (dist - lower_bound).max(0.0)).sqrt() / lower_bound.max(0.0);
+    let max_step = 2.0 * gjk_angle.min(1.0);
+    let c = zero_tangential_support(
+        diff,
+        start,
+        stop_gradient,
+        max_step,
+        CERTIFIED_DESCENT_STEPS,
+    );
     let f = c.f;
     let g = tangential_support(&c).norm();
     if f < 0.0 && 2.0 * g <= CERTIFIED_NORMAL_ACCURACY * -f {
