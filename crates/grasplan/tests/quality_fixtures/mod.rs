@@ -101,16 +101,7 @@ pub fn bottle_task(a: bool) -> Task {
 }
 
 /// The bottle's hexahedron vertices v1..v8 (mm).
-pub const HEXAHEDRON: [[f64; 3]; 8] = [
-    [12.0, 16.0, -12.0],
-    [-12.0, 16.0, -12.0],
-    [-12.0, -16.0, -12.0],
-    [12.0, -16.0, -12.0],
-    [8.0, 12.0, -50.0],
-    [-8.0, 12.0, -50.0],
-    [-8.0, -12.0, -50.0],
-    [8.0, -12.0, -50.0],
-];
+pub const HEXAHEDRON: [[f64; 3]; 8] = grasplan::geometry::paper_objects::BOTTLE_HEXAHEDRON;
 
 /// The hexahedron's faces as (outward unit normal, offset d): n·x ≤ d inside.
 pub fn hexahedron_faces() -> Vec<(Vector3, f64)> {
