@@ -148,26 +148,22 @@ impl GraspEvaluator {
 
     /// σ_min for the external wrench `w_ext` from a cold start.
     pub fn sigma_cold(&mut self, w_ext: &Wrench) -> Result<SigmaMin, QualityError> {
-        let b = -w_ext;
-        let out = match &mut self.backend {
-            Backend::Linear(s) => s.cold(&b),
-            Backend::Cone { contacts, frames } => {
-                reference::sigma_min_exact_cone(contacts, frames, &b)
-            }
-        }?;
-        self.count();
-        self.warm = matches!(out, SigmaMin::Equilibrated { .. });
-        Ok(out)
+        self.solve(w_ext, false)
     }
 
     /// σ_min for `w_ext`, warm-started from the previous solve's basis when there is one.
     pub fn sigma_warm(&mut self, w_ext: &Wrench) -> Result<SigmaMin, QualityError> {
-        if !self.warm {
-            return self.sigma_cold(w_ext);
-        }
+        let warm = self.warm;
+        self.solve(w_ext, warm)
+    }
+
+    /// One σ_min solve for `w_ext`; the contacts apply −w_ext. The exact-cone backend has no
+    /// warm start.
+    fn solve(&mut self, w_ext: &Wrench, warm: bool) -> Result<SigmaMin, QualityError> {
         let b = -w_ext;
         let out = match &mut self.backend {
-            Backend::Linear(s) => s.warm(&b),
+            Backend::Linear(s) if warm => s.warm(&b),
+            Backend::Linear(s) => s.cold(&b),
             Backend::Cone { contacts, frames } => {
                 reference::sigma_min_exact_cone(contacts, frames, &b)
             }

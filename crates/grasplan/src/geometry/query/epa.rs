@@ -317,9 +317,8 @@ pub(crate) fn descend(
     z0: &Vector3,
     abs_tolerance: f64,
 ) -> Candidate {
-    let tangent = |c: &Candidate| c.support.w - c.z * c.support.w.dot(&c.z);
     let mut cur = evaluate(diff, z0);
-    let mut g = tangent(&cur);
+    let mut g = tangential_support(&cur);
     let mut eta = 1.0 / cur.support.w.norm().max(abs_tolerance);
     for _ in 0..DESCENT_MAX_STEPS {
         if !(eta * g.norm() > DESCENT_MIN_STEP) {
@@ -327,14 +326,8 @@ pub(crate) fn descend(
         }
         let next = evaluate(diff, &(cur.z - g * eta).normalize());
         if next.f < cur.f {
-            let g_next = tangent(&next);
-            let s = next.z - cur.z;
-            let sy = s.dot(&(g_next - g));
-            eta = if sy > 0.0 {
-                s.norm_squared() / sy
-            } else {
-                2.0 * eta
-            };
+            let g_next = tangential_support(&next);
+            eta = barzilai_borwein(&(next.z - cur.z), &(g_next - g), eta);
             cur = next;
             g = g_next;
         } else {
@@ -342,6 +335,17 @@ pub(crate) fn descend(
         }
     }
     cur
+}
+
+/// The Barzilai–Borwein step length sᵀs / sᵀy for the step s and gradient change y, or twice
+/// the previous step `eta` where the curvature sᵀy is not positive.
+fn barzilai_borwein(s: &Vector3, y: &Vector3, eta: f64) -> f64 {
+    let sy = s.dot(y);
+    if sy > 0.0 {
+        s.norm_squared() / sy
+    } else {
+        2.0 * eta
+    }
 }
 
 /// The tangential part of the support point of a candidate: the gradient of p_S on the sphere
@@ -386,13 +390,7 @@ pub(crate) fn zero_tangential_support(
         let g_next = tangential_support(&next);
         let g_next_norm2 = g_next.norm_squared();
         if g_next_norm2 < g_norm2 {
-            let s = next.z - cur.z;
-            let sy = s.dot(&(g_next - g));
-            eta = if sy > 0.0 {
-                s.norm_squared() / sy
-            } else {
-                2.0 * eta
-            };
+            eta = barzilai_borwein(&(next.z - cur.z), &(g_next - g), eta);
             cur = next;
             g = g_next;
             g_norm2 = g_next_norm2;
