@@ -16,20 +16,19 @@ fn grasplan() -> Command {
     Command::cargo_bin("grasplan").unwrap()
 }
 
-fn plan_json(scene: &Path, extra: &[&str]) -> Value {
-    let out = grasplan()
-        .arg("plan")
-        .arg(scene)
-        .arg("--json")
-        .args(extra)
-        .output()
-        .unwrap();
+/// Runs `cmd`, which must succeed, and parses its stdout as JSON.
+fn json_of(cmd: &mut Command) -> Value {
+    let out = cmd.output().unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
     serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn plan_json(scene: &Path, extra: &[&str]) -> Value {
+    json_of(grasplan().arg("plan").arg(scene).arg("--json").args(extra))
 }
 
 fn placement_of(report: &Value, grasp: usize) -> (f64, f64, f64) {
@@ -158,52 +157,32 @@ fn quality_of_one_grasp_and_of_a_placement_agree_with_the_plan() {
     let r = plan_json(&example("bulb.toml"), &[]);
     let id = r["tasks"][0]["optimum"]["grasp"].as_u64().unwrap();
     let q_a = r["tasks"][0]["optimum"]["q"].as_f64().unwrap();
-    let out = grasplan()
-        .arg("quality")
-        .arg(example("bulb.toml"))
-        .args(["--grasp", &id.to_string(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(grasplan().arg("quality").arg(example("bulb.toml")).args([
+        "--grasp",
+        &id.to_string(),
+        "--json",
+    ]));
     assert_eq!(v["grasps"][0]["tasks"][0]["q"].as_f64().unwrap(), q_a);
-    let out = grasplan()
-        .arg("quality")
-        .arg(example("bulb.toml"))
-        .args(["--placement", "phi=0,psi=180,theta=0", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(grasplan().arg("quality").arg(example("bulb.toml")).args([
+        "--placement",
+        "phi=0,psi=180,theta=0",
+        "--json",
+    ]));
     assert_eq!(v["grasps"].as_array().unwrap().len(), 1);
     assert_eq!(v["grasps"][0]["tasks"][0]["q"].as_f64().unwrap(), q_a);
 }
 
 #[test]
 fn quality_of_a_contacts_file_is_the_q_of_those_contacts() {
-    let out = grasplan()
-        .arg("quality")
-        .arg("--contacts")
-        .arg(example("contacts/bulb_grasp_a.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = json_of(
+        grasplan()
+            .arg("quality")
+            .arg("--contacts")
+            .arg(example("contacts/bulb_grasp_a.toml"))
+            .arg("--json"),
     );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     // The printed contacts of Ĝᵃ (Example 1) under wᵃ: the value of quality_reproduction.rs.
-    assert!((v["tasks"][0]["q"].as_f64().unwrap() - 0.776561).abs() < 5e-4);
+    assert!((v["tasks"][0]["q"].as_f64().unwrap() - 0.776561).abs() < 5e-6);
 }
 
 /// Writes a copy of the bulb scene with `edit` applied, next to a copy of the hand file.

@@ -160,9 +160,11 @@ pub fn run(
                         .ok_or_else(|| input(format!("--placement: no placement set `{n}`")))?,
                     None => &sc.placement_sets[0],
                 };
-                let (phi_scale, angle) = match base.patch {
-                    Patch::Sphere { .. } => (common_angle(&sc), common_angle(&sc)),
-                    Patch::Disc { .. } => (1.0, common_angle(&sc)),
+                // φ is an angle on a sphere patch and a length (already in scene units) on a disc.
+                let angle = sc.angle_unit.radians();
+                let phi_scale = match base.patch {
+                    Patch::Sphere { .. } => angle,
+                    Patch::Disc { .. } => 1.0,
                 };
                 let v = |i: usize, s: f64| -> Result<Grid, Failure> {
                     let x = vals[i].ok_or_else(|| {
@@ -274,10 +276,4 @@ pub fn run(
     } else {
         Outcome::Found
     })
-}
-
-/// Radians per unit of the scene's angles. Scenes store radians after loading, so the
-/// command-line placement is read in degrees when the scene file used degrees.
-fn common_angle(scene: &grasplan::files::scene::Scene) -> f64 {
-    scene.angle_unit.radians()
 }

@@ -199,15 +199,10 @@ pub struct SearchResult {
     pub stats: SearchStats,
 }
 
-/// A root of ρ along one finger's closing range that passed the hemisphere test.
-#[derive(Debug, Clone)]
-struct Root {
-    s: f64,
-    contact: FingerContact,
-}
-
+/// The roots of ρ along one finger's closing range that passed the hemisphere test, in
+/// increasing s.
 struct FingerOutcome {
-    roots: Vec<Root>,
+    roots: Vec<FingerContact>,
     min_rho: f64,
     evaluations: u64,
 }
@@ -388,17 +383,14 @@ fn finger_roots(
         let z_hat = oc.contact.normal;
         let d_world = placement.object_from_hand.rotation * finger.tip_direction(s);
         if z_hat.dot(&d_world) < 0.0 {
-            roots.push(Root {
+            roots.push(FingerContact {
+                finger: finger_index,
                 s,
-                contact: FingerContact {
-                    finger: finger_index,
-                    s,
-                    joints: finger.joint_values(s).collect(),
-                    position: oc.contact.point2,
-                    inward_normal: -z_hat,
-                    part: oc.part,
-                    residual: oc.contact.dist,
-                },
+                joints: finger.joint_values(s).collect(),
+                position: oc.contact.point2,
+                inward_normal: -z_hat,
+                part: oc.part,
+                residual: oc.contact.dist,
             });
         }
     }
@@ -407,6 +399,19 @@ fn finger_roots(
         min_rho,
         evaluations,
     })
+}
+
+/// Advances `idx` (one root index per finger) to the next combination in lexicographic order;
+/// `false` after the last one.
+fn next_combination(idx: &mut [usize], roots: &[Vec<FingerContact>]) -> bool {
+    for f in (0..idx.len()).rev() {
+        idx[f] += 1;
+        if idx[f] < roots[f].len() {
+            return true;
+        }
+        idx[f] = 0;
+    }
+    false
 }
 
 struct PlacementOutcome {
@@ -456,7 +461,7 @@ fn search_placement(
                     fingers: idx
                         .iter()
                         .zip(&per_finger)
-                        .map(|(&k, r)| r[k].contact.clone())
+                        .map(|(&k, r)| r[k].clone())
                         .collect(),
                     palm: PalmContact {
                         position: placement.palm_point,
@@ -465,24 +470,7 @@ fn search_placement(
                     },
                 });
             }
-            // next combination
-            let mut f = idx.len();
-            loop {
-                if f == 0 {
-                    break;
-                }
-                f -= 1;
-                idx[f] += 1;
-                if idx[f] < per_finger[f].len() {
-                    break;
-                }
-                idx[f] = 0;
-                if f == 0 {
-                    f = usize::MAX;
-                    break;
-                }
-            }
-            if f == usize::MAX {
+            if !next_combination(&mut idx, &per_finger) {
                 break;
             }
         }
