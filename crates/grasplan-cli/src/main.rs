@@ -208,13 +208,27 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
     Ok(())
 }
 
+/// Writes `text` to stdout. A closed pipe (`grasplan plan … | head`) ends the output
+/// quietly instead of panicking.
+fn print_out(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::Other(
+            anyhow::Error::from(e).context("cannot write to stdout"),
+        )),
+    }
+}
+
 fn emit_json(common: &Common, value: &serde_json::Value) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).context("cannot serialise the report")? + "\n";
     if let Some(out) = &common.out {
         write_atomically(out, &text)?;
     }
     if common.json {
-        print!("{text}");
+        print_out(&text)?;
     }
     Ok(())
 }
@@ -267,10 +281,12 @@ fn run_plan(
     let value = output::json::report_value(&report, feasible_only);
     emit_json(common, &value)?;
     if !common.json {
-        print!(
-            "{}",
-            output::text::summary(&scene, &result, &report, feasible_only)
-        );
+        print_out(&output::text::summary(
+            &scene,
+            &result,
+            &report,
+            feasible_only,
+        ))?;
     }
     let empty = result.search.grasps.is_empty()
         || (!feasible_only && result.tasks.iter().any(|t| t.optimum.is_none()));

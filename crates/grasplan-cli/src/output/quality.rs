@@ -261,7 +261,7 @@ pub fn run(
         if empty {
             emit_json(common, &value)?;
             if !common.json {
-                print!("{text}");
+                crate::print_out(&text)?;
             }
             return Ok(Outcome::Empty);
         }
@@ -269,7 +269,7 @@ pub fn run(
     };
     emit_json(common, &value)?;
     if !common.json {
-        print!("{text}");
+        crate::print_out(&text)?;
     }
     Ok(if any_cannot_hold {
         Outcome::Empty

@@ -8,36 +8,36 @@ use crate::feasible::{FeasibleGrasp, SearchResult};
 use crate::files::scene::Scene;
 use crate::quality::Quality;
 use crate::task::{SampleAt, Task, TaskKind};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// The report's schema identifier.
 pub const REPORT_SCHEMA: &str = "grasplan-report/1";
 
 /// Units of every number in the report.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct UnitsReport {
     /// Length unit ("mm" or "m").
-    pub length: &'static str,
+    pub length: String,
     /// Always "rad".
-    pub angle: &'static str,
+    pub angle: String,
     /// Always "N".
-    pub force: &'static str,
+    pub force: String,
     /// "N·mm" or "N·m".
     pub moment: String,
 }
 
 /// The settings the run used.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SettingsReport {
     /// Coupling tolerance on max |β_i − β_j| [rad].
     pub coupling_tolerance: f64,
     /// Contact model: "linearized", "exact", "frictionless" or "soft_finger".
-    pub contact_model: &'static str,
+    pub contact_model: String,
     /// Number of cone edges, for linearised models.
     pub edges: Option<usize>,
     /// "paper" or "centroid".
-    pub tangent_basis: &'static str,
+    pub tangent_basis: String,
     /// Friction coefficient.
     pub mu: f64,
     /// Force bound [N].
@@ -47,7 +47,7 @@ pub struct SettingsReport {
 }
 
 /// Counts of Algorithm 1.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SearchReport {
     /// Placements searched.
     pub placements: usize,
@@ -64,7 +64,7 @@ pub struct SearchReport {
 }
 
 /// A contact of a grasp.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ContactReport {
     /// The finger's name, or "palm".
     pub by: String,
@@ -74,15 +74,55 @@ pub struct ContactReport {
     pub normal: [f64; 3],
     /// The object part it lies on (`null` for the palm).
     pub part: Option<String>,
+    /// The contact's fixed cone tangents (o, t), for the palm only (its printed frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tangents: Option<[[f64; 3]; 2]>,
+}
+
+/// A rigid pose `object_from_hand`: x_object = rotation · x_hand + translation.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+pub struct PoseReport {
+    /// Translation (length unit).
+    pub translation: [f64; 3],
+    /// Rotation matrix, by rows.
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl PoseReport {
+    /// The pose of an isometry.
+    pub fn from_isometry(iso: &crate::geometry::Isometry3) -> Self {
+        let r = iso.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        PoseReport {
+            translation: iso.translation.vector.into(),
+            rotation: [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
+        }
+    }
+
+    /// The isometry of this pose (the rotation is re-orthonormalised).
+    pub fn to_isometry(&self) -> crate::geometry::Isometry3 {
+        let m = nalgebra::Matrix3::from_fn(|i, j| self.rotation[i][j]);
+        let rot = nalgebra::Rotation3::from_matrix(&m);
+        crate::geometry::Isometry3::from_parts(
+            nalgebra::Translation3::from(nalgebra::Vector3::from(self.translation)),
+            nalgebra::UnitQuaternion::from_rotation_matrix(&rot),
+        )
+    }
 }
 
 /// One feasible grasp.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct GraspReport {
     /// Its id (index in `grasps`).
     pub id: usize,
     /// The placement: its set's name and parameters by name.
     pub placement: BTreeMap<String, ParamValue>,
+    /// Index of the placement in the scene's enumeration of placements (sets in order, each
+    /// in its own parameter order).
+    #[serde(default)]
+    pub placement_index: usize,
+    /// The hand's pose `object_from_hand` at this placement.
+    pub hand_pose: PoseReport,
     /// The first earlier placement with the same hand pose, if any (index of placement).
     pub same_pose_as_placement: Option<usize>,
     /// Joint values per finger [rad or length].
@@ -92,7 +132,7 @@ pub struct GraspReport {
 }
 
 /// Where the critical sample is.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct CriticalReport {
     /// Sample index k̂ (0-based).
     pub index: usize,
@@ -105,7 +145,7 @@ pub struct CriticalReport {
 }
 
 /// The optimum of a task.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct OptimumReport {
     /// The grasp id.
     pub grasp: usize,
@@ -116,12 +156,12 @@ pub struct OptimumReport {
 }
 
 /// One task's result.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct TaskReport {
     /// Name.
     pub name: String,
     /// "trajectory", "table", "box" or "vertices".
-    pub kind: &'static str,
+    pub kind: String,
     /// Number of samples or vertices.
     pub samples: usize,
     /// The optimum, `null` when no feasible grasp holds the task.
@@ -136,7 +176,7 @@ pub struct TaskReport {
 }
 
 /// Each task's optimum under every task.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct CrossReport {
     /// The task whose optimum is evaluated.
     pub optimum_of: String,
@@ -147,7 +187,7 @@ pub struct CrossReport {
 }
 
 /// Phase wall times [s].
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct TimingReport {
     /// Algorithm 1.
     pub feasible_s: f64,
@@ -160,12 +200,16 @@ pub struct TimingReport {
 }
 
 /// The whole report.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Report {
     /// `grasplan-report/1`.
-    pub schema: &'static str,
+    pub schema: String,
     /// The scene's name.
     pub scene: String,
+    /// The scene file, as an absolute path when it could be resolved (`grasplan render`
+    /// reloads the object, hand and tasks from it).
+    #[serde(default)]
+    pub scene_file: String,
     /// Units.
     pub units: UnitsReport,
     /// Settings used.
@@ -185,7 +229,7 @@ pub struct Report {
 }
 
 /// A placement parameter in the report: the set's name, or a number.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(untagged)]
 pub enum ParamValue {
     /// A number (an angle in radians or a length).
@@ -253,6 +297,7 @@ pub fn grasp_report(
             position: f.position.coords.into(),
             normal: f.inward_normal.into_inner().into(),
             part: Some(scene.object.parts()[f.part].name.clone()),
+            tangents: None,
         })
         .collect();
     if scene.contact.palm {
@@ -261,11 +306,14 @@ pub fn grasp_report(
             position: g.palm.position.coords.into(),
             normal: g.palm.inward_normal.into_inner().into(),
             part: None,
+            tangents: Some([g.palm.tangents.0.into(), g.palm.tangents.1.into()]),
         });
     }
     GraspReport {
         id,
         placement,
+        placement_index: g.placement,
+        hand_pose: PoseReport::from_isometry(&pl.object_from_hand),
         same_pose_as_placement: search.duplicate_of[g.placement],
         joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
         contacts,
@@ -285,22 +333,27 @@ impl Report {
             total,
         } = result.timing;
         Report {
-            schema: REPORT_SCHEMA,
+            schema: REPORT_SCHEMA.to_string(),
             scene: scene.name.clone(),
+            scene_file: std::fs::canonicalize(&scene.path)
+                .unwrap_or_else(|_| scene.path.clone())
+                .display()
+                .to_string(),
             units: UnitsReport {
-                length: unit,
-                angle: "rad",
-                force: "N",
+                length: unit.to_string(),
+                angle: "rad".to_string(),
+                force: "N".to_string(),
                 moment: format!("N·{unit}"),
             },
             settings: SettingsReport {
                 coupling_tolerance: scene.feasible.coupling_tolerance,
-                contact_model,
+                contact_model: contact_model.to_string(),
                 edges,
                 tangent_basis: match scene.contact.tangent_basis {
                     crate::contact::TangentBasis::Paper => "paper",
                     crate::contact::TangentBasis::Centroid => "centroid",
-                },
+                }
+                .to_string(),
                 mu: scene.contact.mu,
                 f_max: scene.contact.f_max,
                 palm_contact: scene.contact.palm,
@@ -327,7 +380,7 @@ impl Report {
                 .zip(&scene.tasks)
                 .map(|(tr, task)| TaskReport {
                     name: tr.name.clone(),
-                    kind: task_kind(task),
+                    kind: task_kind(task).to_string(),
                     samples: task.samples().len(),
                     optimum: tr.optimum.as_ref().map(|o| OptimumReport {
                         grasp: o.grasp,
