@@ -22,7 +22,8 @@
 //! complete frame; `data-errors` counts script errors (uncaught errors, unhandled promise
 //! rejections, `console.error`, problems found in the data), whose messages are paragraphs of
 //! the hidden `#errors` element; `data-task` and `data-grasp` name the selection (from 1),
-//! `data-triangles` the triangles drawn, `data-part-colors` the object parts' colours.
+//! `data-frames` the frames drawn so far, `data-triangles` the triangles of the last one and
+//! `data-part-colors` the object parts' colours (in part order).
 
 use crate::view::ViewData;
 

@@ -22,7 +22,7 @@
     background: '#eef0f3',
     palm: '#8a93a0',
     link: '#4a5462',
-    tip: '#5f7390',
+    tip: '#59626f',
     contact: '#d64541',
     normal: '#b03a2e',
     cone: '#e0643c',
@@ -31,7 +31,7 @@
   var FOV = 35 * Math.PI / 180; // vertical field of view
   var AMBIENT = 0.38;
   var DIFFUSE = 0.62;
-  var CONE_ALPHA = 0.22;
+  var CONE_ALPHA = 0.3;
   var TIP_ALPHA = 0.72;
   var SEE_THROUGH_ALPHA = 0.38;
   var CIRCLE_SEGMENTS = 24;
@@ -337,7 +337,8 @@
           out.meshes.push({ mesh: cone, color: COLORS.cone, group: 'cones', alpha: CONE_ALPHA });
         }
       }
-      out.labels.push({ p: add(p, scale(out_, 1.08 * len)), text: String(c.by), group: 'contacts' });
+      out.labels.push({ p: add(p, scale(out_, 1.08 * len)), at: p, outward: out_,
+        text: String(c.by), group: 'contacts' });
     });
     return out;
   }
@@ -472,7 +473,7 @@
     objectParts.forEach(function (part) { entry(part.color, 'object part ' + part.name); });
     entry(COLORS.palm, 'palm; axle and links');
     entry(COLORS.tip, 'fingertips', TIP_ALPHA);
-    entry(COLORS.contact, 'contact; inward normal n\u1d62');
+    entry(COLORS.contact, 'contact point; inward normal');
     entry(COLORS.cone, 'friction cone (half-angle atan \u03bc)', CONE_ALPHA);
     document.body.dataset.partColors = objectParts.map(function (p) { return p.color; }).join(',');
     ['show-hand', 'show-contacts', 'show-cones', 'see-through'].forEach(function (id) {
@@ -532,10 +533,20 @@
   var ctx = canvas.getContext('2d');
   var camera = {};
 
+  // The home view: the whole scene, from 22° above, three-quarters from the side the selected
+  // grasp's hand comes from (so the palm and fingers are in front); from −x, −y without one.
   function resetCamera() {
     camera.target = home.center.slice();
-    camera.yaw = -55 * Math.PI / 180; // seen from -x, -y: the classic three-quarter view
+    camera.yaw = -125 * Math.PI / 180;
     camera.pitch = 22 * Math.PI / 180;
+    var grasp = currentGrasp();
+    var axle = grasp && grasp.hand && grasp.hand.axle;
+    if (axle && isVec3(axle[0]) && isVec3(axle[1])) {
+      var back = sub(axle[0], axle[1]); // from the palm towards the hand's origin
+      if (Math.sqrt(back[0] * back[0] + back[1] * back[1]) > 0.2 * length(back)) {
+        camera.yaw = Math.atan2(back[1], back[0]) + 50 * Math.PI / 180;
+      }
+    }
     camera.distance = fitDistance();
   }
 
@@ -577,6 +588,7 @@
   // ---------------------------------------------------------------- drawing
 
   var renderQueued = false;
+  var frames = 0;
   function requestRender() {
     if (renderQueued || !started) {
       return;
@@ -722,6 +734,19 @@
       }
     });
 
+    // Labels go on top; the name of a contact on the far side of the object is faint.
+    g.labels.forEach(function (label) {
+      if (!shown(label)) {
+        return;
+      }
+      var s = project(label.p);
+      if (s.z > cam.near) {
+        var facing = dot(label.outward, sub(cam.eye, label.at)) > 0;
+        prims.push({ kind: 3, z: -Infinity, x0: s.x, y0: s.y, text: label.text,
+          alpha: facing ? 1 : 0.35 });
+      }
+    });
+
     prims.sort(function (p, q) { return q.z - p.z; });
 
     ctx.lineJoin = 'round';
@@ -749,6 +774,17 @@
         ctx.lineWidth = pr.width;
         ctx.lineCap = 'round';
         ctx.stroke();
+      } else if (pr.kind === 3) {
+        ctx.font = '12px system-ui, sans-serif';
+        ctx.textAlign = 'center';
+        ctx.textBaseline = 'middle';
+        ctx.lineWidth = 3;
+        ctx.globalAlpha = pr.alpha;
+        ctx.strokeStyle = 'rgba(238,240,243,0.9)';
+        ctx.strokeText(pr.text, pr.x0, pr.y0);
+        ctx.fillStyle = COLORS.label;
+        ctx.fillText(pr.text, pr.x0, pr.y0);
+        ctx.globalAlpha = 1;
       } else {
         ctx.beginPath();
         ctx.arc(pr.x0, pr.y0, 4.5, 0, 2 * Math.PI);
@@ -760,23 +796,6 @@
       }
     }
 
-    ctx.font = '12px system-ui, sans-serif';
-    ctx.textAlign = 'center';
-    ctx.textBaseline = 'middle';
-    g.labels.forEach(function (label) {
-      if (!shown(label)) {
-        return;
-      }
-      var s = project(label.p);
-      if (s.z > cam.near) {
-        ctx.lineWidth = 3;
-        ctx.strokeStyle = 'rgba(238,240,243,0.9)';
-        ctx.strokeText(label.text, s.x, s.y);
-        ctx.fillStyle = COLORS.label;
-        ctx.fillText(label.text, s.x, s.y);
-      }
-    });
-
     drawTriad(cam, view);
     if (!currentGrasp() && currentTask()) {
       ctx.font = '600 15px system-ui, sans-serif';
@@ -786,6 +805,8 @@
         cam.cx, view.height - 36);
     }
 
+    frames += 1;
+    document.body.dataset.frames = String(frames);
     document.body.dataset.triangles = String(triangles);
     document.body.dataset.rendered = '1';
   }
@@ -857,7 +878,11 @@
   }
 
   canvas.addEventListener('pointerdown', function (event) {
-    canvas.setPointerCapture(event.pointerId);
+    try {
+      canvas.setPointerCapture(event.pointerId);
+    } catch (err) {
+      // A pointer the browser no longer tracks (or a synthetic one): drag without capture.
+    }
     pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
     canvas.classList.add('dragging');
     if (pointers.size === 2) {
@@ -966,9 +991,9 @@
 
   var started = false;
   buildPanel();
-  resetCamera();
   var want = selectionFromAddress();
   select(want.task, want.grasp);
+  resetCamera();
   started = true;
   render(); // the first frame at once, so that a page load ends with the scene drawn
   if (problems.length > 0) {
