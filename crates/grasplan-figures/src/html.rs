@@ -14,7 +14,7 @@
 //! a grasp cannot), the placement.
 //!
 //! Controls: drag to orbit, shift- or right-drag to pan, wheel or pinch to zoom, double-click
-//! or `R` to reset, `←`/`→` for the grasp, `↑`/`↓` for the task. The address
+//! or `R` to reset, `←`/`→` for the grasp, `↑`/`↓` for the task, `P` to fold the panel. The address
 //! `view.html#task=N&grasp=M` (both counted from 1; the task may be given by name) opens a
 //! given grasp, and the address follows the selection.
 //!

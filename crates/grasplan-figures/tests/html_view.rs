@@ -628,11 +628,13 @@ window.addEventListener('load', function () {
   pe('pointermove', 450, 400, { pointerId: 2 }); pe('pointerup', 450, 400, { pointerId: 2 });
   pe('pointerup', 700, 400, { pointerId: 3 });
   c.dispatchEvent(new WheelEvent('wheel', { deltaY: 240, bubbles: true, cancelable: true }));
-  ['ArrowDown', 'ArrowRight', 'r', '+', '-'].forEach(function (key) {
+  ['ArrowDown', 'ArrowRight', 'r', '+', '-', 'p', 'p'].forEach(function (key) {
     window.dispatchEvent(new KeyboardEvent('keydown', { key: key }));
   });
   document.getElementById('see-through').click();
   document.getElementById('reset-view').click();
+  document.getElementById('panel-toggle').click();
+  document.getElementById('panel-toggle').click();
   window.dispatchEvent(new Event('resize'));
   document.body.dataset.driven = '1';
 });

@@ -480,6 +480,18 @@
       $(id).addEventListener('change', requestRender);
     });
     $('reset-view').addEventListener('click', function () { resetCamera(); requestRender(); });
+    $('panel-toggle').addEventListener('click', togglePanel);
+  }
+
+  // Folds the panel to its title (for small windows), or unfolds it.
+  function togglePanel() {
+    var panel = $('panel');
+    var collapsed = panel.classList.toggle('collapsed');
+    var button = $('panel-toggle');
+    button.textContent = collapsed ? '+' : '\u2212';
+    button.title = collapsed ? 'Show the panel (P)' : 'Hide the panel (P)';
+    button.setAttribute('aria-expanded', collapsed ? 'false' : 'true');
+    requestRender();
   }
 
   // The selection asked for by the page's address: #task=N&grasp=M (both from 1; the task
@@ -564,7 +576,8 @@
     var width = Math.max(canvas.clientWidth, 1);
     var height = Math.max(canvas.clientHeight, 1);
     var panel = $('panel');
-    var covered = width > 640 ? panel.offsetLeft + panel.offsetWidth : 0;
+    var covered = width > 640 && !panel.classList.contains('collapsed')
+      ? panel.offsetLeft + panel.offsetWidth : 0;
     return { width: width, height: height, left: covered, freeWidth: Math.max(width - covered, 1) };
   }
 
@@ -617,6 +630,7 @@
   }
 
   function render() {
+    var begun = window.performance ? window.performance.now() : Date.now();
     var cam = cameraFrame();
     var view = cam.view;
     var dpr = window.devicePixelRatio || 1;
@@ -806,6 +820,8 @@
     }
 
     frames += 1;
+    var took = (window.performance ? window.performance.now() : Date.now()) - begun;
+    document.body.dataset.frameMs = took.toFixed(1);
     document.body.dataset.frames = String(frames);
     document.body.dataset.triangles = String(triangles);
     document.body.dataset.rendered = '1';
@@ -963,6 +979,10 @@
         break;
       case 'ArrowUp':
         if (tasks.length > 0) { select((state.task + tasks.length - 1) % tasks.length, 0); }
+        break;
+      case 'p':
+      case 'P':
+        togglePanel();
         break;
       case '+':
       case '=':
