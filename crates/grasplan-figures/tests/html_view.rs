@@ -2,8 +2,8 @@
 //! Chromium with no script error, draws a frame that is not blank, and honours the address
 //! `view.html#task=N&grasp=M`.
 //!
-//! Chromium is `/usr/bin/chromium` or `chromium` / `chromium-browser` on `PATH` (Debian's
-//! `chromium` package; CI installs it). Without it the browser tests print a notice and
+//! Chromium is the file `GRASPLAN_CHROMIUM` names, else `/usr/bin/chromium` or `chromium` /
+//! `chromium-browser` on `PATH` (Debian's `chromium` package; CI installs it). Without it the browser tests print a notice and
 //! pass, unless `GRASPLAN_REQUIRE_BROWSER=1`, which makes them fail (CI sets it). The
 //! screenshot and its page are kept as `target/tmp/html_view.png` and `.html`.
 
@@ -325,6 +325,10 @@ const VIRTUAL_TIME_BUDGET_MS: u32 = 5000;
 const WINDOW: (u32, u32) = (1200, 800);
 
 fn chromium() -> Option<PathBuf> {
+    if let Some(chosen) = std::env::var_os("GRASPLAN_CHROMIUM") {
+        let chosen = PathBuf::from(chosen);
+        return chosen.is_file().then_some(chosen);
+    }
     let fixed = Path::new("/usr/bin/chromium");
     if fixed.is_file() {
         return Some(fixed.to_owned());
@@ -340,8 +344,9 @@ fn browser_or_skip(test: &str) -> Option<PathBuf> {
     match chromium() {
         Some(path) => Some(path),
         None if std::env::var("GRASPLAN_REQUIRE_BROWSER").as_deref() == Ok("1") => panic!(
-            "{test}: GRASPLAN_REQUIRE_BROWSER=1 but no Chromium was found (/usr/bin/chromium, \
-             or chromium / chromium-browser on PATH); install Debian's `chromium` package"
+            "{test}: GRASPLAN_REQUIRE_BROWSER=1 but no Chromium was found (GRASPLAN_CHROMIUM, \
+             /usr/bin/chromium, or chromium / chromium-browser on PATH); install Debian's \
+             `chromium` package"
         ),
         None => {
             eprintln!(
@@ -772,6 +777,12 @@ fn the_screenshot_shows_the_scene() {
     assert!(
         object_share > 0.2,
         "only {:.1}% of the centre shows the object ({per_part:?})",
+        100.0 * object_share
+    );
+    eprintln!(
+        "screenshot: {} colours, {:.1}% drawn, centre {:.1}% object {per_part:?}",
+        counts.len(),
+        100.0 * share,
         100.0 * object_share
     );
     for (i, &n) in per_part.iter().enumerate() {
