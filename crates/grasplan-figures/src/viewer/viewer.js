@@ -35,6 +35,7 @@
   var TIP_ALPHA = 0.72;
   var SEE_THROUGH_ALPHA = 0.38;
   var CIRCLE_SEGMENTS = 24;
+  var CREASE_ANGLE = 40 * Math.PI / 180; // sharper edges between triangles stay sharp
   var LINE_PIECES = 8; // pieces a line is cut into, so that it sorts well among triangles
 
   function $(id) {
@@ -185,7 +186,48 @@
         normals[m] = -normals[m];
       }
     }
-    return { pos: pos, idx: idx, normals: normals, cull: closed, count: n };
+    return { pos: pos, idx: idx, normals: normals, corners: cornerNormals(idx, normals, pos, n),
+      cull: closed, count: n };
+  }
+
+  // Smooth shading: the normal at each triangle corner, the area-weighted mean of the normals
+  // of the triangles about that vertex that meet this one at less than CREASE_ANGLE (so that
+  // a rim or a cap keeps its edge).
+  function cornerNormals(idx, normals, pos, n) {
+    var faces = idx.length / 3;
+    var area = new Float64Array(faces);
+    var around = [];
+    for (var v = 0; v < n; v += 1) {
+      around.push([]);
+    }
+    for (var f = 0; f < faces; f += 1) {
+      var p = vertex(pos, idx[3 * f]);
+      area[f] = length(cross(sub(vertex(pos, idx[3 * f + 1]), p), sub(vertex(pos, idx[3 * f + 2]), p)));
+      for (var k = 0; k < 3; k += 1) {
+        around[idx[3 * f + k]].push(f);
+      }
+    }
+    var minCos = Math.cos(CREASE_ANGLE);
+    var out = new Float64Array(3 * idx.length);
+    for (var g = 0; g < faces; g += 1) {
+      var own = [normals[3 * g], normals[3 * g + 1], normals[3 * g + 2]];
+      for (var c = 0; c < 3; c += 1) {
+        var sum = [0, 0, 0];
+        var list = around[idx[3 * g + c]];
+        for (var j = 0; j < list.length; j += 1) {
+          var h = list[j];
+          var other = [normals[3 * h], normals[3 * h + 1], normals[3 * h + 2]];
+          if (dot(own, other) >= minCos) {
+            sum = add(sum, scale(other, area[h]));
+          }
+        }
+        var mean = normalize(sum) || own;
+        out[9 * g + 3 * c] = mean[0];
+        out[9 * g + 3 * c + 1] = mean[1];
+        out[9 * g + 3 * c + 2] = mean[2];
+      }
+    }
+    return out;
   }
 
   function vertex(pos, i) {
@@ -602,6 +644,13 @@
 
   var renderQueued = false;
   var frames = 0;
+  // While the view moves, a scene whose smooth frame takes longer than SMOOTH_BUDGET_MS is
+  // drawn flat-shaded, and smooth again once it rests for SETTLE_MS.
+  var SMOOTH_BUDGET_MS = 30;
+  var SETTLE_MS = 150;
+  var smoothMs = 0;
+  var moving = false;
+  var settleTimer = null;
   function requestRender() {
     if (renderQueued || !started) {
       return;
@@ -612,6 +661,18 @@
       render();
     });
   }
+  function requestMotionRender() {
+    moving = true;
+    if (settleTimer !== null) {
+      window.clearTimeout(settleTimer);
+    }
+    settleTimer = window.setTimeout(function () {
+      settleTimer = null;
+      moving = false;
+      requestRender();
+    }, SETTLE_MS);
+    requestRender();
+  }
 
   function shadeColor(rgb, intensity, alpha) {
     var r = Math.round(Math.min(255, rgb[0] * intensity));
@@ -619,6 +680,48 @@
     var b = Math.round(Math.min(255, rgb[2] * intensity));
     return alpha >= 1 ? 'rgb(' + r + ',' + g + ',' + b + ')'
       : 'rgba(' + r + ',' + g + ',' + b + ',' + alpha + ')';
+  }
+
+  function lambert(cosine) {
+    return AMBIENT + DIFFUSE * Math.max(0, cosine);
+  }
+
+  // The fill of a triangle with intensities i0, i1, i2 at its corners: Gouraud shading. The
+  // intensity is linear over the triangle, I(x) = I_min + g·(x − x_min), so a linear gradient
+  // from the darkest corner along g, spanning I_min to I_max, is exact.
+  function triangleFill(pr) {
+    var lo = Math.min(pr.i0, pr.i1, pr.i2);
+    var hi = Math.max(pr.i0, pr.i1, pr.i2);
+    if (hi - lo < 0.004) {
+      return shadeColor(pr.rgb, (pr.i0 + pr.i1 + pr.i2) / 3, pr.alpha);
+    }
+    var e1x = pr.x1 - pr.x0;
+    var e1y = pr.y1 - pr.y0;
+    var e2x = pr.x2 - pr.x0;
+    var e2y = pr.y2 - pr.y0;
+    var det = e1x * e2y - e1y * e2x;
+    if (Math.abs(det) < 1e-9) {
+      return shadeColor(pr.rgb, (pr.i0 + pr.i1 + pr.i2) / 3, pr.alpha);
+    }
+    var d1 = pr.i1 - pr.i0;
+    var d2 = pr.i2 - pr.i0;
+    var gx = (d1 * e2y - d2 * e1y) / det;
+    var gy = (e1x * d2 - e2x * d1) / det;
+    var gg = gx * gx + gy * gy;
+    var ax = pr.x0;
+    var ay = pr.y0;
+    if (lo === pr.i1) {
+      ax = pr.x1;
+      ay = pr.y1;
+    } else if (lo === pr.i2) {
+      ax = pr.x2;
+      ay = pr.y2;
+    }
+    var reach = (hi - lo) / gg;
+    var gradient = ctx.createLinearGradient(ax, ay, ax + gx * reach, ay + gy * reach);
+    gradient.addColorStop(0, shadeColor(pr.rgb, lo, pr.alpha));
+    gradient.addColorStop(1, shadeColor(pr.rgb, hi, pr.alpha));
+    return gradient;
   }
 
   var rgbCache = {};
@@ -631,6 +734,7 @@
 
   function render() {
     var begun = window.performance ? window.performance.now() : Date.now();
+    var smooth = !moving || smoothMs <= SMOOTH_BUDGET_MS;
     var cam = cameraFrame();
     var view = cam.view;
     var dpr = window.devicePixelRatio || 1;
@@ -692,19 +796,21 @@
         var nrm = [mesh.normals[t], mesh.normals[t + 1], mesh.normals[t + 2]];
         var toEye = sub(cam.eye, [mesh.pos[3 * a], mesh.pos[3 * a + 1], mesh.pos[3 * a + 2]]);
         var facing = dot(nrm, toEye) >= 0;
-        if (!facing) {
-          if (mesh.cull) {
-            continue;
-          }
-          nrm = scale(nrm, -1);
+        if (!facing && mesh.cull) {
+          continue;
         }
-        var intensity = AMBIENT + DIFFUSE * Math.max(0, dot(nrm, light));
+        var side = facing ? 1 : -1;
+        var cn = mesh.corners;
+        var q = 3 * t;
         prims.push({
           kind: 0,
           z: (sz[a] + sz[b] + sz[c]) / 3,
           x0: sx[a], y0: sy[a], x1: sx[b], y1: sy[b], x2: sx[c], y2: sy[c],
-          fill: shadeColor(rgb, intensity, item.alpha),
-          opaque: item.alpha >= 1
+          i0: lambert(side * (cn[q] * light[0] + cn[q + 1] * light[1] + cn[q + 2] * light[2])),
+          i1: lambert(side * (cn[q + 3] * light[0] + cn[q + 4] * light[1] + cn[q + 5] * light[2])),
+          i2: lambert(side * (cn[q + 6] * light[0] + cn[q + 7] * light[1] + cn[q + 8] * light[2])),
+          rgb: rgb,
+          alpha: item.alpha
         });
         triangles += 1;
       }
@@ -772,11 +878,13 @@
         ctx.lineTo(pr.x1, pr.y1);
         ctx.lineTo(pr.x2, pr.y2);
         ctx.closePath();
-        ctx.fillStyle = pr.fill;
+        var fill = smooth ? triangleFill(pr)
+          : shadeColor(pr.rgb, (pr.i0 + pr.i1 + pr.i2) / 3, pr.alpha);
+        ctx.fillStyle = fill;
         ctx.fill();
-        if (pr.opaque) {
+        if (pr.alpha >= 1) {
           // Covers the hairline seams that anti-aliasing leaves between neighbours.
-          ctx.strokeStyle = pr.fill;
+          ctx.strokeStyle = fill;
           ctx.lineWidth = 0.7;
           ctx.stroke();
         }
@@ -821,6 +929,9 @@
 
     frames += 1;
     var took = (window.performance ? window.performance.now() : Date.now()) - begun;
+    if (smooth) {
+      smoothMs = took;
+    }
     document.body.dataset.frameMs = took.toFixed(1);
     document.body.dataset.frames = String(frames);
     document.body.dataset.triangles = String(triangles);
@@ -930,7 +1041,7 @@
         orbit(dx, dy);
       }
     }
-    requestRender();
+    requestMotionRender();
   });
   function release(event) {
     pointers.delete(event.pointerId);
@@ -949,7 +1060,7 @@
     event.preventDefault();
     var lines = event.deltaMode === 1 ? 16 : event.deltaMode === 2 ? 400 : 1;
     zoom(Math.exp(event.deltaY * lines * 0.0015));
-    requestRender();
+    requestMotionRender();
   }, { passive: false });
   canvas.addEventListener('dblclick', function () { resetCamera(); requestRender(); });
 
