@@ -6,8 +6,10 @@
 //! offline from disk in any current browser.
 //!
 //! The viewer (in `src/viewer/`, embedded at build time) is this crate's own code. It draws
-//! with Canvas 2D: depth-sorted triangles with Lambert shading, so the picture is the same
-//! with or without a GPU (headless browsers, remote desktops). It shows the object's parts,
+//! with Canvas 2D: depth-sorted triangles (painter's algorithm; closed meshes cull their back
+//! faces) with Lambert shading, smooth across edges under 40° (Gouraud, as exact linear
+//! gradients), so the picture is the same with or without a GPU (headless browsers, remote
+//! desktops) and needs no shader. It shows the object's parts,
 //! the hand (palm, axle and links as shaded thick lines, translucent fingertips), the
 //! contacts with their inward-normal arrows and friction cones, an axis triad of F_O and a
 //! panel: the scene, a task selector, the best grasps with rank, id and Q ("cannot hold" when

@@ -1,6 +1,7 @@
 // The interactive 3-D view of a grasplan plan (schema grasplan-view/1).
 //
-// Renderer: Canvas 2D with depth-sorted primitives (painter's algorithm) and Lambert shading.
+// Renderer: Canvas 2D with depth-sorted primitives (painter's algorithm) and Lambert shading,
+// smooth (Gouraud) within creases of 40°.
 // Canvas 2D draws the same picture with or without a GPU (headless browsers, remote desktops,
 // old laptops) and needs no shader compilation; the scenes are small (a few thousand
 // triangles), which a sort per frame handles at interactive rates.
