@@ -714,6 +714,86 @@ fn is_shade_of(p: [u8; 3], base: [f64; 3]) -> bool {
     (0.3..=1.02).contains(&k) && (0..3).all(|i| (p[i] - k * base[i]).abs() <= 4.0)
 }
 
+/// The page's screenshot at [`WINDOW`], written to `shot`.
+fn screenshot(browser: &Path, page: &Page, shot: &Path) -> Image {
+    run_browser(
+        browser,
+        page.dir.path(),
+        &[
+            format!("--screenshot={}", shot.display()),
+            format!("--window-size={},{}", WINDOW.0, WINDOW.1),
+        ],
+        &page.url,
+    );
+    read_png(shot)
+}
+
+/// `view` with every length multiplied by `s`, in unit `unit`.
+fn scaled(view: &ViewData, s: f64, unit: &str) -> ViewData {
+    let mesh = |m: &MeshView| MeshView {
+        name: m.name.clone(),
+        vertices: m.vertices.iter().map(|&p| scale(p, s)).collect(),
+        triangles: m.triangles.clone(),
+    };
+    let mut out = view.clone();
+    out.length_unit = unit.to_owned();
+    out.object = view.object.iter().map(mesh).collect();
+    out.center = scale(view.center, s);
+    out.radius = view.radius * s;
+    for grasp in out.tasks.iter_mut().flat_map(|t| &mut t.grasps) {
+        let hand = &mut grasp.hand;
+        hand.palm = mesh(&hand.palm);
+        hand.axle = hand.axle.map(|p| scale(p, s));
+        for chain in &mut hand.links {
+            for p in chain.iter_mut() {
+                *p = scale(*p, s);
+            }
+        }
+        hand.link_radius *= s;
+        hand.tips = hand.tips.iter().map(mesh).collect();
+        for c in &mut grasp.contacts {
+            c.position = scale(c.position, s);
+            c.arrow_length *= s;
+        }
+    }
+    out
+}
+
+#[test]
+fn the_picture_does_not_depend_on_the_length_unit() {
+    let Some(browser) = browser_or_skip("the_picture_does_not_depend_on_the_length_unit") else {
+        return;
+    };
+    let in_mm = bulb_view();
+    let in_m = scaled(&in_mm, 1e-3, "m");
+    let (page_mm, page_m) = (write_page(&in_mm), write_page(&in_m));
+    let a = screenshot(&browser, &page_mm, &page_mm.dir.path().join("mm.png"));
+    let b = screenshot(&browser, &page_m, &page_m.dir.path().join("m.png"));
+    // The scene, right of the panel (whose text names the unit).
+    let mut differing = 0usize;
+    let mut total = 0usize;
+    for y in 0..a.height {
+        for x in 320..a.width {
+            let (p, q) = (a.rgb[y * a.width + x], b.rgb[y * a.width + x]);
+            total += 1;
+            if (0..3).any(|i| p[i].abs_diff(q[i]) > 8) {
+                differing += 1;
+            }
+        }
+    }
+    // Not two blank pictures: the scene covers a good part of the picture in metres.
+    let background = b.rgb[0];
+    let drawn = b.rgb.iter().filter(|&&p| p != background).count();
+    assert!(drawn * 10 > b.rgb.len(), "the picture in m is nearly blank");
+    let share = differing as f64 / total as f64;
+    eprintln!("mm and m: {differing} of {total} scene pixels differ");
+    assert!(
+        share < 0.002,
+        "{:.2}% of the scene's pixels differ between mm and m",
+        100.0 * share
+    );
+}
+
 #[test]
 fn the_screenshot_shows_the_scene() {
     let Some(browser) = browser_or_skip("the_screenshot_shows_the_scene") else {
@@ -728,16 +808,7 @@ fn the_screenshot_shows_the_scene() {
     let kept = Path::new(env!("CARGO_TARGET_TMPDIR"));
     std::fs::write(kept.join("html_view.html"), view_html(&view)).unwrap();
     let shot = kept.join("html_view.png");
-    run_browser(
-        &browser,
-        page.dir.path(),
-        &[
-            format!("--screenshot={}", shot.display()),
-            format!("--window-size={},{}", WINDOW.0, WINDOW.1),
-        ],
-        &page.url,
-    );
-    let image = read_png(&shot);
+    let image = screenshot(&browser, &page, &shot);
     assert_eq!(
         (image.width, image.height),
         (WINDOW.0 as usize, WINDOW.1 as usize)
