@@ -37,6 +37,24 @@ enum Command {
         /// Also report Q of every feasible grasp under every task (`q_by_grasp`).
         #[arg(long)]
         all_q: bool,
+        /// Write the figures of the plan into DIR (grasp pictures, σ plots, Q maps; SVG and
+        /// PNG; the file names are listed in the README).
+        #[arg(long, value_name = "DIR")]
+        figures: Option<PathBuf>,
+    },
+    /// Draw the figures of a saved JSON report (`plan --out`), as `plan --figures` does.
+    Render {
+        /// The report (`grasplan-report/1`).
+        report: PathBuf,
+        /// The folder to write the figures into.
+        #[arg(long, value_name = "DIR")]
+        figures: PathBuf,
+        /// The scene file (default: the report's `scene_file`).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Number of threads (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
     },
     /// Find every feasible grasp (Algorithm 1) only.
     Feasible {
@@ -172,8 +190,12 @@ fn overrides(common: &Common) -> Result<SceneOverrides, Failure> {
 }
 
 fn thread_pool(common: &Common) -> Result<rayon::ThreadPool, Failure> {
+    thread_pool_of(common.threads)
+}
+
+fn thread_pool_of(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
     let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = common.threads {
+    if let Some(n) = threads {
         if n == 0 {
             return Err(Failure::Input(anyhow::anyhow!(
                 "--threads must be at least 1"
@@ -258,6 +280,7 @@ fn run_plan(
     common: &Common,
     all_q: bool,
     feasible_only: bool,
+    figures: Option<&Path>,
 ) -> Result<Outcome, Failure> {
     let scene = load(scene_path, common)?;
     let pool = thread_pool(common)?;
@@ -288,6 +311,12 @@ fn run_plan(
             feasible_only,
         ))?;
     }
+    if let Some(dir) = figures {
+        let files = pool.install(|| output::figures::write(&scene, &report, dir))?;
+        if !common.json {
+            print_out(&output::figures::summary_line(&files, dir))?;
+        }
+    }
     let empty = result.search.grasps.is_empty()
         || (!feasible_only && result.tasks.iter().any(|t| t.optimum.is_none()));
     Ok(if empty {
@@ -316,8 +345,18 @@ fn run() -> Result<Outcome, Failure> {
             scene,
             common,
             all_q,
-        } => run_plan(scene, common, *all_q, false),
-        Command::Feasible { scene, common } => run_plan(scene, common, false, true),
+            figures,
+        } => run_plan(scene, common, *all_q, false, figures.as_deref()),
+        Command::Feasible { scene, common } => run_plan(scene, common, false, true, None),
+        Command::Render {
+            report,
+            figures,
+            scene,
+            threads,
+        } => {
+            let pool = thread_pool_of(*threads)?;
+            output::figures::render(report, scene.as_deref(), figures, &pool)
+        }
         Command::Quality {
             scene,
             grasp,

@@ -1,8 +1,237 @@
 //! Figures of a grasplan plan, drawn from a scene and its report
-//! ([`grasplan::plan::report::Report`]):
+//! ([`grasplan::plan::report::Report`]), so that `grasplan plan --figures` and
+//! `grasplan render` (from a saved report) draw the same figures:
 //!
 //! - [`view`]: the drawable scene data (object parts as triangle meshes, the hand at a grasp's
 //!   pose, contacts with their normals and friction cones), in the object frame and the
-//!   scene's length unit. Every figure is drawn from it.
+//!   scene's length unit (schema `grasplan-view/1`). Every 3-D figure is drawn from it.
+//! - [`model`]: the report checked against the scene ([`model::PlanData`]: placements, Q of
+//!   every grasp under every task) and the construction of [`view::ViewData`] (generic
+//!   tessellation through support points).
+//! - [`camera`]: the orthographic camera (object frame to pixels), shared by SVG and PNG.
+//! - [`canvas`]: 2-D shapes with two outputs, SVG and PNG (tiny-skia, the bundled DejaVu Sans).
+//! - [`grasp`]: pictures of a grasp from three viewpoints; [`sigma`]: σ_min along each task,
+//!   with the cross comparison; [`qmap`]: Q over the placement grid.
+//! - [`render_all`]: every figure, written atomically into a folder.
+//!
+//! # Files written by [`render_all`]
+//!
+//! For every task (its name with characters other than letters, digits, `-` and `_`
+//! replaced by `_`):
+//!
+//! | file | what |
+//! | --- | --- |
+//! | `grasp-<task>-side.svg/.png`, `-oblique`, `-back` | the task's optimal grasp from three viewpoints (the object alone when no grasp holds the task) |
+//! | `sigma-<task>.svg/.png` | σ_min of every sample for this task's optimum and every other task's optimum |
+//! | `qmap-<task>.svg/.png` | Q over the placements, infeasible and cannot-hold placements marked, the optimum ringed |
+//!
+//! and `view.json`, the [`view::ViewData`] of the plan (the best grasps of every task).
 
+pub mod camera;
+pub mod canvas;
+pub mod error;
+pub mod grasp;
+pub mod model;
+pub mod plot;
+pub mod qmap;
+pub mod sigma;
 pub mod view;
+
+pub use canvas::PngCompression;
+pub use error::Error;
+
+use canvas::Canvas;
+use grasplan::files::scene::Scene;
+use grasplan::plan::report::Report;
+use model::{short_number, PlanData};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use view::ViewData;
+
+/// Options of [`render_all`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// Grasps per task in `view.json` (the best first); the pictures show the optimum.
+    pub best_n: usize,
+    /// Also write PNGs (SVGs are always written).
+    pub png: bool,
+    /// PNG compression.
+    pub png_compression: PngCompression,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            best_n: 3,
+            png: true,
+            png_compression: PngCompression::Fast,
+        }
+    }
+}
+
+/// A task's name as it appears in file names.
+pub fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() {
+        "task".into()
+    } else {
+        s
+    }
+}
+
+/// The file stems of the tasks, made unique by appending the task's index where needed.
+fn task_stems(report: &Report) -> Vec<String> {
+    let stems: Vec<String> = report.tasks.iter().map(|t| file_stem(&t.name)).collect();
+    stems
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            if stems.iter().filter(|o| *o == s).count() > 1 {
+                format!("{s}-{i}")
+            } else {
+                s.clone()
+            }
+        })
+        .collect()
+}
+
+/// The legend of a task's grasp picture.
+pub fn grasp_legend(data: &PlanData, task: usize, viewpoint: &grasp::Viewpoint) -> Vec<String> {
+    let tr = &data.report.tasks[task];
+    let head = format!("{}: task {} ({})", data.scene.name, tr.name, tr.kind);
+    match &tr.optimum {
+        Some(o) => {
+            let at = match (o.critical.time, o.critical.vertex) {
+                (Some(t), _) => format!(", t = {} s", short_number(t, 4)),
+                (None, Some(v)) => format!(", vertex {v}"),
+                _ => String::new(),
+            };
+            vec![
+                format!(
+                    "{head}: optimal grasp {}, Q = {}",
+                    o.grasp,
+                    short_number(o.q, 4)
+                ),
+                format!(
+                    "critical sample k = {}{at}; placement {}",
+                    o.critical.index,
+                    data.placement_label(data.report.grasps[o.grasp].placement_index)
+                ),
+                format!(
+                    "view: {}; lengths in {}",
+                    viewpoint.name,
+                    data.scene.length_unit.symbol()
+                ),
+            ]
+        }
+        None => vec![
+            format!("{head}: no feasible grasp holds this task"),
+            "the object alone".to_string(),
+            format!("view: {}", viewpoint.name),
+        ],
+    }
+}
+
+/// Every drawing of the plan, by file stem: the grasp pictures, σ plots and Q maps.
+pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)>, Error> {
+    let stems = task_stems(data.report);
+    let per_task = (0..data.report.tasks.len())
+        .into_par_iter()
+        .map(|ti| {
+            let mut out = Vec::new();
+            let optimum = view.tasks[ti].grasps.first();
+            for vp in &grasp::VIEWPOINTS {
+                let cam = grasp::grasp_camera(view, optimum, vp);
+                let legend = grasp_legend(data, ti, vp);
+                out.push((
+                    format!("grasp-{}-{}", stems[ti], vp.name),
+                    grasp::draw_grasp(view, optimum, &cam, &legend),
+                ));
+            }
+            let plot = sigma::sigma_plot_data(data, ti)?;
+            out.push((
+                format!("sigma-{}", stems[ti]),
+                sigma::draw_sigma(data, &plot),
+            ));
+            let map = qmap::qmap_data(data, ti);
+            out.push((format!("qmap-{}", stems[ti]), qmap::draw_qmap(data, &map)));
+            Ok(out)
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    Ok(per_task.into_iter().flatten().collect())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(e)
+    })
+}
+
+/// Draws every figure of `report` (a plan of `scene`) into `dir` (created if missing) and
+/// returns the files written, in a fixed order. The same scene and report give byte-identical
+/// files.
+pub fn render_all(
+    scene: &Scene,
+    report: &Report,
+    dir: &Path,
+    options: &RenderOptions,
+) -> Result<Vec<PathBuf>, Error> {
+    let data = PlanData::new(scene, report)?;
+    let view = model::view_data(&data, options.best_n)?;
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let drawings = drawings(&data, &view)?;
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let view_json = serde_json::to_string(&view).expect("view data serialises") + "\n";
+    files.push((dir.join("view.json"), view_json.into_bytes()));
+    // The interactive view (html.rs) is written here from the same ViewData:
+    // files.push((dir.join("view.html"), html::view_html(&view).into_bytes()));
+    let rendered: Vec<Vec<(PathBuf, Vec<u8>)>> = drawings
+        .par_iter()
+        .map(|(stem, canvas)| {
+            let mut v = vec![(
+                dir.join(format!("{stem}.svg")),
+                canvas.to_svg().into_bytes(),
+            )];
+            if options.png {
+                v.push((
+                    dir.join(format!("{stem}.png")),
+                    canvas.to_png(options.png_compression),
+                ));
+            }
+            v
+        })
+        .collect();
+    files.extend(rendered.into_iter().flatten());
+    files
+        .par_iter()
+        .try_for_each(|(path, bytes)| write_atomically(path, bytes))?;
+    Ok(files.into_iter().map(|(p, _)| p).collect())
+}

@@ -1,0 +1,742 @@
+//! A 2-D drawing (polygons, polylines, circles, text, in pixels, y down) with two outputs
+//! drawn from the same shapes: SVG text and a PNG rasterised with tiny-skia, its text set in
+//! the bundled DejaVu Sans (`fonts/`, Bitstream Vera licence) with ab_glyph, so PNGs look the
+//! same on a machine without system fonts.
+
+use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
+use std::fmt::Write as _;
+use std::sync::OnceLock;
+
+/// The bundled font (DejaVu Sans), used for the PNG text.
+pub const FONT_TTF: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// The font family the SVG names (DejaVu Sans first, the PNG's font).
+const SVG_FONT_FAMILY: &str = "DejaVu Sans, Verdana, Arial, sans-serif";
+
+fn font() -> &'static FontRef<'static> {
+    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
+    FONT.get_or_init(|| FontRef::try_from_slice(FONT_TTF).expect("the bundled font parses"))
+}
+
+/// An opaque colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+impl Rgb {
+    /// The colour scaled by `k` (clamped to [0, 255]), for shading.
+    pub fn scaled(self, k: f64) -> Rgb {
+        let f = |c: u8| (c as f64 * k).round().clamp(0.0, 255.0) as u8;
+        Rgb(f(self.0), f(self.1), f(self.2))
+    }
+
+    /// Linear interpolation towards `other` (t = 0: self, t = 1: other).
+    pub fn mix(self, other: Rgb, t: f64) -> Rgb {
+        let f = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
+        Rgb(f(self.0, other.0), f(self.1, other.1), f(self.2, other.2))
+    }
+
+    fn hex(self) -> String {
+        format!("#{:02x}{:02x}{:02x}", self.0, self.1, self.2)
+    }
+}
+
+/// A fill: colour and opacity in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fill {
+    /// Colour.
+    pub color: Rgb,
+    /// Opacity in [0, 1].
+    pub opacity: f64,
+}
+
+impl Fill {
+    /// An opaque fill.
+    pub fn solid(color: Rgb) -> Fill {
+        Fill {
+            color,
+            opacity: 1.0,
+        }
+    }
+}
+
+/// A stroke: colour, width (px), opacity and an optional dash length (px).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stroke {
+    /// Colour.
+    pub color: Rgb,
+    /// Width [px].
+    pub width: f64,
+    /// Opacity in [0, 1].
+    pub opacity: f64,
+    /// Dash and gap length [px], `None` for a solid line.
+    pub dash: Option<f64>,
+}
+
+impl Stroke {
+    /// An opaque solid stroke.
+    pub fn solid(color: Rgb, width: f64) -> Stroke {
+        Stroke {
+            color,
+            width,
+            opacity: 1.0,
+            dash: None,
+        }
+    }
+}
+
+/// Horizontal alignment of text about its anchor point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Anchor {
+    /// The text starts at the point.
+    Start,
+    /// The text is centred on the point.
+    Middle,
+    /// The text ends at the point.
+    End,
+}
+
+/// One drawn shape, in pixels (x right, y down).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A closed polygon.
+    Polygon {
+        /// Corners.
+        points: Vec<[f64; 2]>,
+        /// Fill, if any.
+        fill: Option<Fill>,
+        /// Outline, if any.
+        stroke: Option<Stroke>,
+    },
+    /// An opaque flat triangle of a shaded surface: in the SVG a polygon outlined in its own
+    /// colour (closing anti-aliasing seams between neighbours); in the PNG filled without
+    /// anti-aliasing (no seams, and cheap for thousands of facets).
+    Facet {
+        /// Corners.
+        points: [[f64; 2]; 3],
+        /// Colour.
+        color: Rgb,
+    },
+    /// An open polyline (round caps and joins).
+    Polyline {
+        /// Points.
+        points: Vec<[f64; 2]>,
+        /// Stroke.
+        stroke: Stroke,
+    },
+    /// A circle.
+    Circle {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius [px].
+        radius: f64,
+        /// Fill, if any.
+        fill: Option<Fill>,
+        /// Outline, if any.
+        stroke: Option<Stroke>,
+    },
+    /// One line of text; `at` is on its baseline.
+    Text {
+        /// Anchor point (on the baseline).
+        at: [f64; 2],
+        /// The text.
+        text: String,
+        /// Font size (em) [px].
+        size: f64,
+        /// Colour.
+        color: Rgb,
+        /// Alignment.
+        anchor: Anchor,
+        /// Turned by −90° (reading upwards), for vertical axis labels.
+        vertical: bool,
+    },
+}
+
+/// PNG compression: `Fast` for figures written with a plan, `High` for figures kept in a
+/// repository.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PngCompression {
+    /// Fast deflate (the default: figures cost little next to the plan).
+    #[default]
+    Fast,
+    /// Smaller files, slower.
+    High,
+}
+
+/// A drawing: a white (or `background`) canvas and its shapes, painted in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Canvas {
+    /// Width [px].
+    pub width: u32,
+    /// Height [px].
+    pub height: u32,
+    /// Background colour.
+    pub background: Rgb,
+    /// Shapes, back to front.
+    pub shapes: Vec<Shape>,
+}
+
+/// Appends a coordinate with one decimal (a tenth of a pixel), without "-0.0".
+fn push_num(s: &mut String, v: f64) {
+    let tenths = (v * 10.0).round();
+    if !tenths.is_finite() || tenths.abs() > 1e15 {
+        let _ = write!(s, "{v:.1}");
+        return;
+    }
+    let t = tenths as i64;
+    if t < 0 {
+        s.push('-');
+    }
+    let a = t.unsigned_abs();
+    let _ = write!(s, "{}.{}", a / 10, a % 10);
+}
+
+/// A coordinate with one decimal.
+fn num(v: f64) -> String {
+    let mut s = String::new();
+    push_num(&mut s, v);
+    s
+}
+
+fn points_attr(points: &[[f64; 2]]) -> String {
+    let mut s = String::with_capacity(points.len() * 12);
+    for (i, p) in points.iter().enumerate() {
+        if i > 0 {
+            s.push(' ');
+        }
+        push_num(&mut s, p[0]);
+        s.push(',');
+        push_num(&mut s, p[1]);
+    }
+    s
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn fill_attr(fill: Option<Fill>) -> String {
+    match fill {
+        None => " fill=\"none\"".to_string(),
+        Some(f) if f.opacity >= 1.0 => format!(" fill=\"{}\"", f.color.hex()),
+        Some(f) => format!(
+            " fill=\"{}\" fill-opacity=\"{:.3}\"",
+            f.color.hex(),
+            f.opacity
+        ),
+    }
+}
+
+fn stroke_attr(stroke: Option<Stroke>) -> String {
+    match stroke {
+        None => String::new(),
+        Some(s) => {
+            let mut a = format!(
+                " stroke=\"{}\" stroke-width=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"",
+                s.color.hex(),
+                num(s.width)
+            );
+            if s.opacity < 1.0 {
+                let _ = write!(a, " stroke-opacity=\"{:.3}\"", s.opacity);
+            }
+            if let Some(d) = s.dash {
+                let _ = write!(a, " stroke-dasharray=\"{} {}\"", num(d), num(d));
+            }
+            a
+        }
+    }
+}
+
+impl Canvas {
+    /// An empty canvas.
+    pub fn new(width: u32, height: u32) -> Canvas {
+        Canvas {
+            width,
+            height,
+            background: Rgb(255, 255, 255),
+            shapes: Vec::new(),
+        }
+    }
+
+    /// Adds a shape on top.
+    pub fn push(&mut self, shape: Shape) {
+        self.shapes.push(shape);
+    }
+
+    /// Adds a line of text.
+    pub fn text(
+        &mut self,
+        at: [f64; 2],
+        text: impl Into<String>,
+        size: f64,
+        color: Rgb,
+        anchor: Anchor,
+    ) {
+        self.push(Shape::Text {
+            at,
+            text: text.into(),
+            size,
+            color,
+            anchor,
+            vertical: false,
+        });
+    }
+
+    /// Adds a straight line.
+    pub fn line(&mut self, a: [f64; 2], b: [f64; 2], stroke: Stroke) {
+        self.push(Shape::Polyline {
+            points: vec![a, b],
+            stroke,
+        });
+    }
+
+    /// Adds an axis-aligned rectangle from its top-left corner and size.
+    pub fn rect(
+        &mut self,
+        x: f64,
+        y: f64,
+        w: f64,
+        h: f64,
+        fill: Option<Fill>,
+        stroke: Option<Stroke>,
+    ) {
+        self.push(Shape::Polygon {
+            points: vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]],
+            fill,
+            stroke,
+        });
+    }
+
+    /// The drawing as an SVG document.
+    pub fn to_svg(&self) -> String {
+        let mut s = String::with_capacity(256 + 96 * self.shapes.len());
+        let _ = writeln!(
+            s,
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">",
+            w = self.width,
+            h = self.height
+        );
+        let _ = writeln!(
+            s,
+            "<rect width=\"{}\" height=\"{}\" fill=\"{}\"/>",
+            self.width,
+            self.height,
+            self.background.hex()
+        );
+        for shape in &self.shapes {
+            match shape {
+                Shape::Polygon {
+                    points,
+                    fill,
+                    stroke,
+                } => {
+                    let _ = writeln!(
+                        s,
+                        "<polygon points=\"{}\"{}{}/>",
+                        points_attr(points),
+                        fill_attr(*fill),
+                        stroke_attr(*stroke)
+                    );
+                }
+                Shape::Facet { points, color } => {
+                    let hex = color.hex();
+                    let _ = writeln!(
+                        s,
+                        "<polygon points=\"{}\" fill=\"{hex}\" stroke=\"{hex}\" stroke-width=\"0.7\" stroke-linejoin=\"round\"/>",
+                        points_attr(points),
+                    );
+                }
+                Shape::Polyline { points, stroke } => {
+                    let _ = writeln!(
+                        s,
+                        "<polyline points=\"{}\" fill=\"none\"{}/>",
+                        points_attr(points),
+                        stroke_attr(Some(*stroke))
+                    );
+                }
+                Shape::Circle {
+                    center,
+                    radius,
+                    fill,
+                    stroke,
+                } => {
+                    let _ = writeln!(
+                        s,
+                        "<circle cx=\"{}\" cy=\"{}\" r=\"{}\"{}{}/>",
+                        num(center[0]),
+                        num(center[1]),
+                        num(*radius),
+                        fill_attr(*fill),
+                        stroke_attr(*stroke)
+                    );
+                }
+                Shape::Text {
+                    at,
+                    text,
+                    size,
+                    color,
+                    anchor,
+                    vertical,
+                } => {
+                    let anchor = match anchor {
+                        Anchor::Start => "start",
+                        Anchor::Middle => "middle",
+                        Anchor::End => "end",
+                    };
+                    let rotate = if *vertical {
+                        format!(" transform=\"rotate(-90 {} {})\"", num(at[0]), num(at[1]))
+                    } else {
+                        String::new()
+                    };
+                    let _ = writeln!(
+                        s,
+                        "<text x=\"{}\" y=\"{}\" font-family=\"{}\" font-size=\"{}\" fill=\"{}\" text-anchor=\"{}\"{}>{}</text>",
+                        num(at[0]),
+                        num(at[1]),
+                        SVG_FONT_FAMILY,
+                        num(*size),
+                        color.hex(),
+                        anchor,
+                        rotate,
+                        escape(text)
+                    );
+                }
+            }
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The drawing rasterised (anti-aliased), as RGB rows of `width` pixels.
+    pub fn to_rgb(&self) -> Vec<u8> {
+        let mut pixmap = tiny_skia::Pixmap::new(self.width.max(1), self.height.max(1))
+            .expect("a canvas of positive size");
+        let bg = self.background;
+        pixmap.fill(tiny_skia::Color::from_rgba8(bg.0, bg.1, bg.2, 255));
+        for shape in &self.shapes {
+            match shape {
+                Shape::Polygon {
+                    points,
+                    fill,
+                    stroke,
+                } => {
+                    if let Some(path) = polygon_path(points, true) {
+                        paint_path(&mut pixmap, &path, *fill, *stroke);
+                    }
+                }
+                Shape::Facet { points, color } => fill_triangle(&mut pixmap, points, *color),
+                Shape::Polyline { points, stroke } => {
+                    if let Some(path) = polygon_path(points, false) {
+                        paint_path(&mut pixmap, &path, None, Some(*stroke));
+                    }
+                }
+                Shape::Circle {
+                    center,
+                    radius,
+                    fill,
+                    stroke,
+                } => {
+                    if let Some(path) = tiny_skia::PathBuilder::from_circle(
+                        center[0] as f32,
+                        center[1] as f32,
+                        *radius as f32,
+                    ) {
+                        paint_path(&mut pixmap, &path, *fill, *stroke);
+                    }
+                }
+                Shape::Text {
+                    at,
+                    text,
+                    size,
+                    color,
+                    anchor,
+                    vertical,
+                } => draw_text(&mut pixmap, *at, text, *size, *color, *anchor, *vertical),
+            }
+        }
+        // Every pixel is opaque (opaque background), so premultiplied = straight RGB.
+        pixmap
+            .data()
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    }
+
+    /// The drawing as a PNG file (8-bit RGB).
+    pub fn to_png(&self, compression: PngCompression) -> Vec<u8> {
+        let rgb = self.to_rgb();
+        let mut out = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut out, self.width.max(1), self.height.max(1));
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            match compression {
+                PngCompression::Fast => {
+                    enc.set_compression(png::Compression::Fast);
+                }
+                PngCompression::High => {
+                    enc.set_compression(png::Compression::High);
+                    enc.set_filter(png::Filter::Adaptive);
+                }
+            }
+            // Writing into memory cannot fail but for a bad header, which the sizes exclude.
+            let mut w = enc.write_header().expect("a valid PNG header");
+            w.write_image_data(&rgb)
+                .expect("PNG data of the header's size");
+        }
+        out
+    }
+}
+
+/// Width of `text` at `size` in the bundled font [px].
+pub fn text_width(text: &str, size: f64) -> f64 {
+    let f = font();
+    let scaled = f.as_scaled(px_scale(size));
+    let mut w = 0.0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = f.glyph_id(c);
+        if let Some(p) = prev {
+            w += scaled.kern(p, id);
+        }
+        w += scaled.h_advance(id);
+        prev = Some(id);
+    }
+    w as f64
+}
+
+/// ab_glyph's scale is the font's height (ascent − descent); CSS's font size is the em.
+fn px_scale(size: f64) -> PxScale {
+    let f = font();
+    let em = f.units_per_em().unwrap_or(2048.0);
+    PxScale::from((size as f32) * f.height_unscaled() / em)
+}
+
+fn polygon_path(points: &[[f64; 2]], close: bool) -> Option<tiny_skia::Path> {
+    let (first, rest) = points.split_first()?;
+    let mut pb = tiny_skia::PathBuilder::new();
+    pb.move_to(first[0] as f32, first[1] as f32);
+    for p in rest {
+        pb.line_to(p[0] as f32, p[1] as f32);
+    }
+    if close {
+        pb.close();
+    }
+    pb.finish()
+}
+
+fn paint(color: Rgb, opacity: f64) -> tiny_skia::Paint<'static> {
+    let mut p = tiny_skia::Paint::default();
+    p.set_color_rgba8(
+        color.0,
+        color.1,
+        color.2,
+        (opacity.clamp(0.0, 1.0) * 255.0).round() as u8,
+    );
+    p.anti_alias = true;
+    p
+}
+
+fn paint_path(
+    pixmap: &mut tiny_skia::Pixmap,
+    path: &tiny_skia::Path,
+    fill: Option<Fill>,
+    stroke: Option<Stroke>,
+) {
+    let id = tiny_skia::Transform::identity();
+    if let Some(f) = fill {
+        pixmap.fill_path(
+            path,
+            &paint(f.color, f.opacity),
+            tiny_skia::FillRule::Winding,
+            id,
+            None,
+        );
+    }
+    if let Some(s) = stroke {
+        let st = tiny_skia::Stroke {
+            width: s.width as f32,
+            line_cap: tiny_skia::LineCap::Round,
+            line_join: tiny_skia::LineJoin::Round,
+            dash: s
+                .dash
+                .and_then(|d| tiny_skia::StrokeDash::new(vec![d as f32, d as f32], 0.0)),
+            ..tiny_skia::Stroke::default()
+        };
+        pixmap.stroke_path(path, &paint(s.color, s.opacity), &st, id, None);
+    }
+}
+
+/// Fills the pixels whose centres lie in the triangle (either orientation), opaque, row by
+/// row.
+fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) {
+    let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
+    if !p.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
+        return;
+    }
+    let y_lo = (p.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min) - 0.5)
+        .ceil()
+        .max(0.0) as i64;
+    let y_hi = (p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max) - 0.5)
+        .floor()
+        .min((h - 1) as f64) as i64;
+    let data = pixmap.data_mut();
+    let px = [color.0, color.1, color.2, 255];
+    for y in y_lo..=y_hi {
+        let cy = y as f64 + 0.5;
+        // The row's span: where it crosses the edges.
+        let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..3 {
+            let (a, b) = (p[k], p[(k + 1) % 3]);
+            if (a[1] <= cy && cy <= b[1]) || (b[1] <= cy && cy <= a[1]) {
+                let x = if a[1] == b[1] {
+                    x0 = x0.min(a[0].min(b[0]));
+                    a[0].max(b[0])
+                } else {
+                    a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+                };
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+            }
+        }
+        let xa = (x0 - 0.5).ceil().max(0.0) as i64;
+        let xb = (x1 - 0.5).floor().min((w - 1) as f64) as i64;
+        if xa > xb {
+            continue;
+        }
+        let start = ((y * w + xa) * 4) as usize;
+        let end = ((y * w + xb + 1) * 4) as usize;
+        for chunk in data[start..end].chunks_exact_mut(4) {
+            chunk.copy_from_slice(&px);
+        }
+    }
+}
+
+fn draw_text(
+    pixmap: &mut tiny_skia::Pixmap,
+    at: [f64; 2],
+    text: &str,
+    size: f64,
+    color: Rgb,
+    anchor: Anchor,
+    vertical: bool,
+) {
+    let f = font();
+    let scale = px_scale(size);
+    let scaled = f.as_scaled(scale);
+    let width = text_width(text, size) as f32;
+    let start = match anchor {
+        Anchor::Start => 0.0,
+        Anchor::Middle => -0.5 * width,
+        Anchor::End => -width,
+    };
+    let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
+    let data = pixmap.data_mut();
+    let mut pen = start;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = f.glyph_id(c);
+        if let Some(p) = prev {
+            pen += scaled.kern(p, id);
+        }
+        // Glyphs are laid out about the anchor at the origin, then placed (and turned).
+        let glyph = id.with_scale_and_position(scale, ab_glyph::point(pen, 0.0));
+        pen += scaled.h_advance(id);
+        prev = Some(id);
+        let Some(outlined) = f.outline_glyph(glyph) else {
+            continue;
+        };
+        let b = outlined.px_bounds();
+        outlined.draw(|gx, gy, cov| {
+            // (dx, dy): offset from the anchor in the text's own frame.
+            let dx = b.min.x as i64 + gx as i64;
+            let dy = b.min.y as i64 + gy as i64;
+            let (px, py) = if vertical {
+                // Rotation by −90° (reading upwards): (dx, dy) -> (dy, −dx).
+                (at[0].round() as i64 + dy, at[1].round() as i64 - dx)
+            } else {
+                (at[0].round() as i64 + dx, at[1].round() as i64 + dy)
+            };
+            if px < 0 || py < 0 || px >= w || py >= h {
+                return;
+            }
+            let a = cov.clamp(0.0, 1.0);
+            let i = ((py * w + px) * 4) as usize;
+            for (k, c) in [color.0, color.1, color.2].into_iter().enumerate() {
+                let d = data[i + k] as f32;
+                data[i + k] = (c as f32 * a + d * (1.0 - a)).round() as u8;
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_filled_rectangle_colours_its_inside_and_not_its_outside() {
+        let mut c = Canvas::new(40, 30);
+        c.rect(
+            10.0,
+            5.0,
+            20.0,
+            10.0,
+            Some(Fill::solid(Rgb(200, 10, 20))),
+            None,
+        );
+        let rgb = c.to_rgb();
+        let px = |x: usize, y: usize| &rgb[(y * 40 + x) * 3..(y * 40 + x) * 3 + 3];
+        assert_eq!(px(20, 10), &[200, 10, 20]);
+        assert_eq!(px(5, 10), &[255, 255, 255]);
+        assert_eq!(px(20, 20), &[255, 255, 255]);
+    }
+
+    #[test]
+    fn a_facet_fills_the_pixel_centres_inside_it() {
+        let mut c = Canvas::new(20, 20);
+        c.push(Shape::Facet {
+            points: [[0.0, 0.0], [20.0, 0.0], [0.0, 20.0]],
+            color: Rgb(0, 0, 255),
+        });
+        let rgb = c.to_rgb();
+        let px = |x: usize, y: usize| &rgb[(y * 20 + x) * 3..(y * 20 + x) * 3 + 3];
+        // Centre (x + 0.5, y + 0.5) inside when x + y + 1 ≤ 20.
+        assert_eq!(px(9, 9), &[0, 0, 255]);
+        assert_eq!(px(3, 15), &[0, 0, 255]);
+        assert_eq!(px(10, 10), &[255, 255, 255]);
+        assert_eq!(px(19, 19), &[255, 255, 255]);
+    }
+
+    #[test]
+    fn text_is_drawn_in_the_png_with_the_bundled_font() {
+        let mut c = Canvas::new(120, 40);
+        c.text([10.0, 30.0], "σ Q φ", 20.0, Rgb(0, 0, 0), Anchor::Start);
+        let rgb = c.to_rgb();
+        let dark = rgb.chunks_exact(3).filter(|p| p[0] < 100).count();
+        assert!(dark > 30, "{dark} dark pixels");
+        assert!(text_width("σ Q φ", 20.0) > 30.0);
+    }
+
+    #[test]
+    fn svg_escapes_text_and_writes_every_shape() {
+        let mut c = Canvas::new(10, 10);
+        c.text([1.0, 1.0], "a < b & c", 10.0, Rgb(0, 0, 0), Anchor::Middle);
+        c.line([0.0, 0.0], [1.0, -0.0], Stroke::solid(Rgb(1, 2, 3), 1.0));
+        let svg = c.to_svg();
+        assert!(svg.contains("a &lt; b &amp; c"));
+        assert!(svg.contains("points=\"0.0,0.0 1.0,0.0\""));
+        assert!(svg.ends_with("</svg>\n"));
+    }
+
+    #[test]
+    fn png_has_the_signature_and_decodes_to_the_canvas_size() {
+        let c = Canvas::new(7, 5);
+        let png = c.to_png(PngCompression::Fast);
+        let dec = png::Decoder::new(std::io::Cursor::new(png));
+        let reader = dec.read_info().unwrap();
+        assert_eq!((reader.info().width, reader.info().height), (7, 5));
+    }
+}

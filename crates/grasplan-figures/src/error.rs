@@ -1,0 +1,50 @@
+//! Why figures could not be made.
+
+use grasplan::contact::ContactError;
+use grasplan::geometry::GeometryError;
+use grasplan::hand::placement::PlacementError;
+use grasplan::quality::QualityError;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Why figures could not be made: a report that does not fit its scene, bad contact data,
+/// a solver failure, or a file that cannot be written.
+#[derive(Debug, Error)]
+pub enum Error {
+    /// The report is not a plan of this scene (schema, name, settings, tasks, placements or
+    /// hand differ).
+    #[error("the report does not fit the scene: {0}")]
+    Mismatch(String),
+    /// A reported contact is invalid.
+    #[error("grasp {grasp}, contact of {by}: {source}")]
+    Contact {
+        /// The grasp id.
+        grasp: usize,
+        /// The finger's name or "palm".
+        by: String,
+        /// What is wrong.
+        source: ContactError,
+    },
+    /// The scene's placements cannot be enumerated.
+    #[error(transparent)]
+    Placement(#[from] PlacementError),
+    /// Q or σ_min could not be computed.
+    #[error(transparent)]
+    Quality(#[from] QualityError),
+    /// A shape could not be tessellated.
+    #[error("cannot tessellate {what}: {source}")]
+    Geometry {
+        /// The part or fingertip.
+        what: String,
+        /// Why.
+        source: GeometryError,
+    },
+    /// A file could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}

@@ -1,0 +1,573 @@
+//! From a scene and its report to what the figures draw: [`PlanData`] (the report checked
+//! against the scene, with the placements re-enumerated and Q of every grasp under every
+//! task) and [`ViewData`] (meshes of the object and of the hand at the best grasps).
+//!
+//! Tessellation is generic, through support points: for unit directions z_k on a Fibonacci
+//! sphere, the support point of the rounded part, s(z_k) = s_core(z_k) + r z_k, then the
+//! convex hull of these points ([`ConvexPolytope::from_points`]) with its faces
+//! fan-triangulated. A polytope's corners are support points, so its mesh is exact (but for
+//! rounding); a curved part gets a fine inscribed surface.
+
+use crate::error::Error;
+use crate::view::{ContactView, GraspView, HandView, MeshView, TaskView, ViewData, VIEW_SCHEMA};
+use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
+use grasplan::files::scene::Scene;
+use grasplan::geometry::{ConvexPolytope, Isometry3, Part, Point3, Vector3};
+use grasplan::hand::placement::{Patch, Placement};
+use grasplan::hand::Fingertip;
+use grasplan::plan::quality_settings;
+use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
+use grasplan::quality::{q, Quality, QualitySettings};
+use rayon::prelude::*;
+
+/// Directions sampled on the sphere to tessellate an object part.
+pub const PART_DIRECTIONS: usize = 400;
+/// Directions sampled to tessellate a fingertip.
+pub const TIP_DIRECTIONS: usize = 160;
+/// Sides of the palm disc.
+const PALM_SIDES: usize = 24;
+
+/// The report checked against its scene, with what every figure needs.
+#[derive(Debug)]
+pub struct PlanData<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its report.
+    pub report: &'a Report,
+    /// The scene's placements in report order (`GraspReport::placement_index` indexes it).
+    pub placements: Vec<Placement>,
+    /// The contacts of every grasp, as the quality criterion takes them.
+    pub contacts: Vec<Vec<GraspContact>>,
+    /// `q[task][grasp]`: Q of every grasp under every task (`None`: cannot hold it).
+    pub q: Vec<Vec<Option<f64>>>,
+}
+
+/// The scene's contact model, edges and tangent basis as the report names them.
+fn contact_names(scene: &Scene) -> (&'static str, Option<usize>, &'static str) {
+    let (model, edges) = match scene.contact.model {
+        ContactModel::LinearizedFriction { edges } => ("linearized", Some(edges)),
+        ContactModel::ExactCone => ("exact", None),
+        ContactModel::Frictionless => ("frictionless", None),
+        ContactModel::SoftFinger { edges, .. } => ("soft_finger", Some(edges)),
+    };
+    let basis = match scene.contact.tangent_basis {
+        TangentBasis::Paper => "paper",
+        TangentBasis::Centroid => "centroid",
+    };
+    (model, edges, basis)
+}
+
+fn mismatch(msg: impl Into<String>) -> Error {
+    Error::Mismatch(msg.into())
+}
+
+/// The contacts of a reported grasp: the scene's μ and f^U, the palm with its tangents.
+pub fn report_contacts(scene: &Scene, g: &GraspReport) -> Result<Vec<GraspContact>, Error> {
+    g.contacts
+        .iter()
+        .map(|c| {
+            let gc = GraspContact::new(
+                Point3::from(c.position),
+                Vector3::from(c.normal),
+                scene.contact.mu,
+                scene.contact.f_max,
+            );
+            let gc = match (gc, c.tangents) {
+                (Ok(gc), Some([o, t])) => gc.with_tangents(Vector3::from(o), Vector3::from(t)),
+                (r, _) => r,
+            };
+            gc.map_err(|source| Error::Contact {
+                grasp: g.id,
+                by: c.by.clone(),
+                source,
+            })
+        })
+        .collect()
+}
+
+/// The settings of the quality criterion for the figures: the scene's, serial (the figures
+/// parallelise over grasps), with σ of every sample when `record_sigmas`.
+pub fn figure_quality_settings(scene: &Scene, record_sigmas: bool) -> QualitySettings {
+    QualitySettings {
+        record_sigmas,
+        parallel: false,
+        ..quality_settings(&scene.contact)
+    }
+}
+
+impl<'a> PlanData<'a> {
+    /// Checks that `report` is a plan of `scene` (schema, name, settings, tasks, placements,
+    /// hand) and computes Q of every grasp under every task, unless the report carries it
+    /// (`q_by_grasp`, from `--all-q`).
+    pub fn new(scene: &'a Scene, report: &'a Report) -> Result<PlanData<'a>, Error> {
+        if report.schema != REPORT_SCHEMA {
+            return Err(mismatch(format!(
+                "report schema \"{}\", expected \"{REPORT_SCHEMA}\"",
+                report.schema
+            )));
+        }
+        if report.scene != scene.name {
+            return Err(mismatch(format!(
+                "the report is of scene \"{}\", the scene file is \"{}\"",
+                report.scene, scene.name
+            )));
+        }
+        let s = &report.settings;
+        if s.mu != scene.contact.mu
+            || s.f_max != scene.contact.f_max
+            || s.palm_contact != scene.contact.palm
+        {
+            return Err(mismatch(
+                "the report's mu, f_max or palm contact differ from the scene's",
+            ));
+        }
+        let expect = contact_names(scene);
+        if (expect.0, expect.1, expect.2)
+            != (s.contact_model.as_str(), s.edges, s.tangent_basis.as_str())
+        {
+            return Err(mismatch(format!(
+                "the report used contact model {} (edges {:?}, tangent basis {}), the scene gives {} (edges {:?}, tangent basis {})",
+                s.contact_model, s.edges, s.tangent_basis, expect.0, expect.1, expect.2
+            )));
+        }
+        if report.tasks.len() != scene.tasks.len() {
+            return Err(mismatch(format!(
+                "the report has {} tasks, the scene {}",
+                report.tasks.len(),
+                scene.tasks.len()
+            )));
+        }
+        for (t, st) in report.tasks.iter().zip(&scene.tasks) {
+            if t.name != st.name() || t.samples != st.samples().len() {
+                return Err(mismatch(format!(
+                    "report task \"{}\" ({} samples) is scene task \"{}\" ({} samples)",
+                    t.name,
+                    t.samples,
+                    st.name(),
+                    st.samples().len()
+                )));
+            }
+        }
+        let mut placements = Vec::new();
+        for (i, set) in scene.placement_sets.iter().enumerate() {
+            placements.extend(set.placements(i, &scene.hand.palm().point)?);
+        }
+        let fingers = scene.hand.fingers();
+        for g in &report.grasps {
+            if g.placement_index >= placements.len() {
+                return Err(mismatch(format!(
+                    "grasp {}: placement index {} but the scene has {} placements",
+                    g.id,
+                    g.placement_index,
+                    placements.len()
+                )));
+            }
+            let shape_ok = g.joints.len() == fingers.len()
+                && g.joints
+                    .iter()
+                    .zip(fingers)
+                    .all(|(j, f)| j.len() == f.joints().len());
+            if !shape_ok {
+                return Err(mismatch(format!(
+                    "grasp {}: joint values do not fit the hand's fingers",
+                    g.id
+                )));
+            }
+        }
+        let contacts = report
+            .grasps
+            .iter()
+            .map(|g| report_contacts(scene, g))
+            .collect::<Result<Vec<_>, _>>()?;
+        let settings = figure_quality_settings(scene, false);
+        let q = report
+            .tasks
+            .iter()
+            .zip(&scene.tasks)
+            .map(|(tr, task)| match &tr.q_by_grasp {
+                Some(v) if v.len() == contacts.len() => Ok(v.clone()),
+                _ => contacts
+                    .par_iter()
+                    .map(|c| q(c, &settings, task).map(|x| x.value()))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(Error::from),
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        Ok(PlanData {
+            scene,
+            report,
+            placements,
+            contacts,
+            q,
+        })
+    }
+
+    /// The grasps of task `task` that hold it, best first: the report's optimum, then by Q,
+    /// ties by lower id.
+    pub fn ranking(&self, task: usize) -> Vec<usize> {
+        let optimum = self.report.tasks[task].optimum.as_ref().map(|o| o.grasp);
+        let mut ids: Vec<usize> = (0..self.contacts.len())
+            .filter(|&id| self.q[task][id].is_some() && Some(id) != optimum)
+            .collect();
+        ids.sort_by(|&a, &b| {
+            self.q[task][a]
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&self.q[task][b].unwrap_or(f64::INFINITY))
+                .then(a.cmp(&b))
+        });
+        optimum.into_iter().chain(ids).collect()
+    }
+
+    /// The Q of grasp `grasp` under task `task` with σ_min of every sample: `Ok(Holds)` with
+    /// the σ's, or `CannotHold`.
+    pub fn quality_with_sigmas(&self, grasp: usize, task: usize) -> Result<Quality, Error> {
+        let settings = figure_quality_settings(self.scene, true);
+        Ok(q(
+            &self.contacts[grasp],
+            &settings,
+            &self.scene.tasks[task],
+        )?)
+    }
+
+    /// A legend text for a placement, e.g. "sphere S: φ = 0°, ψ = 180°, θ = 0°".
+    pub fn placement_label(&self, index: usize) -> String {
+        placement_label(self.scene, &self.placements[index])
+    }
+}
+
+/// A number with at most `decimals` decimals, trailing zeros dropped.
+pub fn short_number(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// The Greek letter of a placement parameter's name, or the name.
+pub fn param_symbol(name: &str) -> &str {
+    match name {
+        "phi" => "φ",
+        "psi" => "ψ",
+        "theta" => "θ",
+        other => other,
+    }
+}
+
+/// Whether parameter `k` of a placement of `set` is a length (the radius φ of a disc patch);
+/// the others are angles.
+pub fn param_is_length(scene: &Scene, set: usize, k: usize) -> bool {
+    k == 0 && matches!(scene.placement_sets[set].patch, Patch::Disc { .. })
+}
+
+/// A parameter value in display units: degrees for angles, the scene's unit for lengths.
+pub fn param_text(scene: &Scene, set: usize, k: usize, value: f64) -> String {
+    if param_is_length(scene, set, k) {
+        format!("{} {}", short_number(value, 2), scene.length_unit.symbol())
+    } else {
+        format!("{}°", short_number(value.to_degrees(), 2))
+    }
+}
+
+/// A legend text for a placement.
+pub fn placement_label(scene: &Scene, p: &Placement) -> String {
+    let params: Vec<String> = p
+        .params
+        .iter()
+        .enumerate()
+        .map(|(k, (name, v))| {
+            format!(
+                "{} = {}",
+                param_symbol(name),
+                param_text(scene, p.set, k, *v)
+            )
+        })
+        .collect();
+    format!(
+        "{}: {}",
+        scene.placement_sets[p.set].name,
+        params.join(", ")
+    )
+}
+
+/// `n` unit directions spread evenly on the sphere (a Fibonacci lattice).
+pub fn fibonacci_directions(n: usize) -> Vec<Vector3> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let a = golden * i as f64;
+            Vector3::new(r * a.cos(), r * a.sin(), z)
+        })
+        .collect()
+}
+
+/// The hull of `points`, named `name`: faces of up to 4 corners fanned from a corner, larger
+/// faces fanned about their centroid (an added vertex).
+pub fn hull_mesh(name: &str, points: &[Point3]) -> Result<MeshView, Error> {
+    let hull = ConvexPolytope::from_points(points).map_err(|source| Error::Geometry {
+        what: name.to_string(),
+        source,
+    })?;
+    let mut vertices: Vec<[f64; 3]> = hull.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
+    let mut triangles = Vec::new();
+    for f in 0..hull.faces().len() {
+        let v = hull.face_vertices(f);
+        if v.len() <= 4 {
+            for k in 1..v.len().saturating_sub(1) {
+                triangles.push([v[0] as u32, v[k] as u32, v[k + 1] as u32]);
+            }
+        } else {
+            // A large face (a disc cap): a fan about its centroid, without slivers.
+            let n = v.len() as f64;
+            let c = v.iter().fold([0.0; 3], |acc, &i| {
+                let p = hull.vertices()[i];
+                [acc[0] + p.x / n, acc[1] + p.y / n, acc[2] + p.z / n]
+            });
+            let ci = vertices.len() as u32;
+            vertices.push(c);
+            for k in 0..v.len() {
+                triangles.push([ci, v[k] as u32, v[(k + 1) % v.len()] as u32]);
+            }
+        }
+    }
+    Ok(MeshView {
+        name: name.to_string(),
+        vertices,
+        triangles,
+    })
+}
+
+/// The mesh of an object part (with its rounding), in the object frame.
+pub fn part_mesh(part: &Part, directions: &[Vector3]) -> Result<MeshView, Error> {
+    let points: Vec<Point3> = directions
+        .iter()
+        .map(|d| part.shape.support_point(&part.pose, d) + d * part.rounding)
+        .collect();
+    hull_mesh(&part.name, &points)
+}
+
+/// The mesh of a fingertip in its link frame.
+pub fn tip_mesh(name: &str, tip: &Fingertip, directions: &[Vector3]) -> Result<MeshView, Error> {
+    let points: Vec<Point3> = match tip {
+        Fingertip::Ball { center, radius } => {
+            directions.iter().map(|d| center + d * *radius).collect()
+        }
+        Fingertip::Shape { shape, pose } => directions
+            .iter()
+            .map(|d| shape.support_point(pose, d))
+            .collect(),
+    };
+    hull_mesh(name, &points)
+}
+
+fn transformed(mesh: &MeshView, iso: &Isometry3) -> MeshView {
+    MeshView {
+        name: mesh.name.clone(),
+        vertices: mesh
+            .vertices
+            .iter()
+            .map(|v| {
+                let p = iso * Point3::from(*v);
+                [p.x, p.y, p.z]
+            })
+            .collect(),
+        triangles: mesh.triangles.clone(),
+    }
+}
+
+fn to_array(p: &Point3) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// The hand of `scene` at `object_from_hand` with joint values `joints` (per finger),
+/// fingertip meshes given in their link frames.
+pub fn hand_view(
+    scene: &Scene,
+    object_from_hand: &Isometry3,
+    joints: &[Vec<f64>],
+    tips: &[MeshView],
+) -> HandView {
+    let hand = &scene.hand;
+    let palm_point = hand.palm().point;
+    let axis = if palm_point.coords.norm() > 0.0 {
+        palm_point.coords.normalize()
+    } else {
+        Vector3::z()
+    };
+    let u = if axis.x.abs() < 0.9 {
+        axis.cross(&Vector3::x()).normalize()
+    } else {
+        axis.cross(&Vector3::y()).normalize()
+    };
+    let v = axis.cross(&u);
+    let tip_radius = hand
+        .fingers()
+        .iter()
+        .map(|f| f.tip().bounding_radius())
+        .fold(f64::INFINITY, f64::min);
+    let palm_radius = if palm_point.coords.norm() > 0.0 {
+        0.3 * palm_point.coords.norm()
+    } else {
+        tip_radius
+    };
+    let mut vertices = vec![to_array(&(object_from_hand * palm_point))];
+    for k in 0..PALM_SIDES {
+        let a = std::f64::consts::TAU * k as f64 / PALM_SIDES as f64;
+        let p = palm_point + (u * a.cos() + v * a.sin()) * palm_radius;
+        vertices.push(to_array(&(object_from_hand * p)));
+    }
+    // Counter-clockwise about the axle: seen from the object (beyond the palm), outside.
+    let triangles = (0..PALM_SIDES as u32)
+        .map(|k| [0, 1 + k, 1 + (k + 1) % PALM_SIDES as u32])
+        .collect();
+    let mut links = Vec::new();
+    let mut tip_meshes = Vec::new();
+    for ((finger, values), tip) in hand.fingers().iter().zip(joints).zip(tips) {
+        let mut acc = Isometry3::identity();
+        let mut line = Vec::new();
+        for (j, &qv) in finger.joints().iter().zip(values) {
+            line.push(to_array(
+                &(object_from_hand * Point3::from((acc * j.origin).translation.vector)),
+            ));
+            acc *= j.transform(qv);
+        }
+        line.push(to_array(
+            &(object_from_hand * (acc * finger.tip().reference_point())),
+        ));
+        links.push(line);
+        tip_meshes.push(transformed(tip, &(object_from_hand * acc)));
+    }
+    HandView {
+        palm: MeshView {
+            name: "palm".into(),
+            vertices,
+            triangles,
+        },
+        axle: [
+            to_array(&(object_from_hand * Point3::origin())),
+            to_array(&(object_from_hand * palm_point)),
+        ],
+        links,
+        link_radius: 0.15 * tip_radius,
+        tips: tip_meshes,
+    }
+}
+
+/// The drawable scene: the object, and for every task its best `best_n` grasps (the
+/// optimum first) with the hand at their poses.
+pub fn view_data(data: &PlanData, best_n: usize) -> Result<ViewData, Error> {
+    let scene = data.scene;
+    let report = data.report;
+    let dirs = fibonacci_directions(PART_DIRECTIONS);
+    let object = scene
+        .object
+        .parts()
+        .iter()
+        .map(|p| part_mesh(p, &dirs))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
+    let tips = scene
+        .hand
+        .fingers()
+        .iter()
+        .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
+        .collect::<Result<Vec<_>, _>>()?;
+    let frictionless = report.settings.contact_model == "frictionless";
+    let half_angle = if frictionless {
+        0.0
+    } else {
+        scene.contact.mu.atan()
+    };
+    let arrow_length = 0.4 * scene.object.bounding_radius();
+    let tasks = report
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(ti, tr)| {
+            let grasps = data
+                .ranking(ti)
+                .into_iter()
+                .take(best_n)
+                .enumerate()
+                .map(|(rank, id)| {
+                    let g = &report.grasps[id];
+                    GraspView {
+                        id,
+                        rank: rank + 1,
+                        q: data.q[ti][id],
+                        placement: data.placement_label(g.placement_index),
+                        hand: hand_view(scene, &g.hand_pose.to_isometry(), &g.joints, &tips),
+                        contacts: g
+                            .contacts
+                            .iter()
+                            .map(|c| ContactView {
+                                by: c.by.clone(),
+                                position: c.position,
+                                normal: c.normal,
+                                cone_half_angle: half_angle,
+                                arrow_length,
+                            })
+                            .collect(),
+                    }
+                })
+                .collect();
+            TaskView {
+                name: tr.name.clone(),
+                kind: tr.kind.clone(),
+                grasps,
+            }
+        })
+        .collect::<Vec<_>>();
+    let mut all: Vec<[f64; 3]> = object
+        .iter()
+        .flat_map(|m| m.vertices.iter().copied())
+        .collect();
+    for t in &tasks {
+        for g in &t.grasps {
+            all.extend(g.hand.palm.vertices.iter().copied());
+            all.extend(g.hand.axle.iter().copied());
+            all.extend(g.hand.links.iter().flatten().copied());
+            all.extend(g.hand.tips.iter().flat_map(|m| m.vertices.iter().copied()));
+        }
+    }
+    let (center, radius) = bounding_ball(&all);
+    Ok(ViewData {
+        schema: VIEW_SCHEMA.to_string(),
+        scene: scene.name.clone(),
+        length_unit: scene.length_unit.symbol().to_string(),
+        object,
+        center,
+        radius,
+        tasks,
+    })
+}
+
+/// The centre of the bounding box of `points` and the radius of the ball about it that
+/// contains them.
+pub fn bounding_ball(points: &[[f64; 3]]) -> ([f64; 3], f64) {
+    if points.is_empty() {
+        return ([0.0; 3], 0.0);
+    }
+    let mut lo = [f64::MAX; 3];
+    let mut hi = [f64::MIN; 3];
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+    let r = points
+        .iter()
+        .map(|p| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    (c, r)
+}
