@@ -1,0 +1,228 @@
+//! `grasplan plan --figures` and `grasplan render`: the figures written, the same from a saved
+//! report, and bad reports refused.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn grasplan() -> Command {
+    Command::cargo_bin("grasplan").unwrap()
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn plan_figures_writes_every_figure_and_render_of_the_saved_report_gives_the_same_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b, report) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("r.json"),
+    );
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .arg("--figures")
+        .arg(&a)
+        .arg("--out")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("figures    21 files in"));
+    let mut expected = vec!["view.json".to_string()];
+    for t in ["a", "b"] {
+        for stem in [
+            "grasp-T-side",
+            "grasp-T-oblique",
+            "grasp-T-back",
+            "sigma-T",
+            "qmap-T",
+        ] {
+            for ext in ["svg", "png"] {
+                expected.push(format!("{}.{ext}", stem.replace('T', t)));
+            }
+        }
+    }
+    expected.sort();
+    assert_eq!(names(&a), expected);
+
+    // The report names its scene file: render finds it alone.
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--figures")
+        .arg(&b)
+        .args(["--threads", "1"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(names(&b), expected);
+    for n in &expected {
+        assert_eq!(
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+            "{n} differs"
+        );
+    }
+}
+
+#[test]
+fn render_reproduces_the_settings_of_the_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b, report) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("r.json"),
+    );
+    let args = [
+        "--tangent-basis",
+        "centroid",
+        "--samples",
+        "50",
+        "--edges",
+        "6",
+    ];
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .args(args)
+        .arg("--figures")
+        .arg(&a)
+        .arg("--out")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--scene")
+        .arg(example("bulb.toml"))
+        .arg("--figures")
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for n in ["sigma-a.svg", "qmap-b.svg", "grasp-a-side.svg"] {
+        assert_eq!(
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+            "{n}"
+        );
+    }
+}
+
+fn expect_exit_2(report_text: &str, extra: &[&str], needles: &[&str]) {
+    let tmp = tempfile::tempdir().unwrap();
+    let report = tmp.path().join("bad.json");
+    std::fs::write(&report, report_text).unwrap();
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--figures")
+        .arg(tmp.path().join("figs"))
+        .args(extra)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.json"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_reports_are_input_errors_naming_the_file() {
+    expect_exit_2("{ not json", &[], &["not JSON", ":1"]);
+    expect_exit_2(
+        "{\"schema\": \"grasplan-scene/1\"}",
+        &[],
+        &["field `schema`", "grasplan-report/1"],
+    );
+    expect_exit_2("[1, 2]", &[], &["field `schema`", "missing"]);
+    expect_exit_2(
+        "{\"schema\": \"grasplan-report/1\", \"scene\": \"bulb\"}",
+        &[],
+        &["not a complete"],
+    );
+}
+
+#[test]
+fn a_report_rendered_with_another_scene_is_an_input_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let report = tmp.path().join("bulb.json");
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .arg("--out")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--scene")
+        .arg(example("bottle.toml"))
+        .arg("--figures")
+        .arg(tmp.path().join("figs"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("\"bulb\"") && err.contains("\"bottle\""),
+        "{err}"
+    );
+    assert!(!tmp.path().join("figs").exists());
+}
+
+#[test]
+fn an_empty_plan_writes_its_figures_and_exits_3() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bottle.toml"))
+        .args(["--coupling-tolerance", "1e-6", "--figures"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(names(tmp.path()).len(), 21);
+}

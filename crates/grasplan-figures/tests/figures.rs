@@ -1,0 +1,289 @@
+//! The figures of the bundled examples: where points land in the pictures, that the plotted
+//! σ and Q are the library's, and that degenerate plans (a task no grasp holds, no feasible
+//! grasp) still give every figure.
+
+use grasplan::contact::ContactModel;
+use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
+use grasplan::plan::report::Report;
+use grasplan::plan::{grasp_contacts, plan, PlanOptions, PlanResult};
+use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::task::Task;
+use grasplan_figures::camera::Camera;
+use grasplan_figures::grasp::{self, CONTACT_COLOR, ORIGIN_COLOR, VIEWPOINTS};
+use grasplan_figures::model::{view_data, PlanData};
+use grasplan_figures::qmap::{qmap_data, Cell};
+use grasplan_figures::sigma::sigma_plot_data;
+use grasplan_figures::{render_all, RenderOptions};
+use nalgebra::{Vector3, Vector6};
+use std::path::{Path, PathBuf};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn planned(scene: Scene) -> (Scene, PlanResult, Report) {
+    let result = plan(&scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
+    let report = Report::new(&scene, &result);
+    (scene, result, report)
+}
+
+fn bulb() -> (Scene, PlanResult, Report) {
+    planned(load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap())
+}
+
+/// The RGB of pixel (x, y) of a PNG file's bytes.
+fn png_pixel(png_bytes: &[u8], x: usize, y: usize) -> [u8; 3] {
+    let dec = png::Decoder::new(std::io::Cursor::new(png_bytes.to_vec()));
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    let i = (y * info.width as usize + x) * 3;
+    [buf[i], buf[i + 1], buf[i + 2]]
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+/// Task a's optimum (the paper's φ = 0, ψ = π, θ = 0) has its palm contact at (−20, 0, 0)
+/// with inward normal +x, so the hand comes from −x: the oblique view looks from azimuth
+/// π + π/4, elevation 35°. The palm contact and the object's origin must land where the
+/// orthographic projection puts them, and the PNG must show the contact dot and the origin
+/// marker there.
+#[test]
+fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
+    let (scene, _, report) = bulb();
+    let data = PlanData::new(&scene, &report).unwrap();
+    let view = view_data(&data, 1).unwrap();
+    let g = &view.tasks[0].grasps[0];
+    let palm = g.contacts.iter().find(|c| c.by == "palm").unwrap();
+    assert!(close(palm.position[0], -20.0, 1e-9) && close(palm.normal[0], 1.0, 1e-9));
+
+    let vp = &VIEWPOINTS[1];
+    assert_eq!(vp.name, "oblique");
+    let cam: Camera = grasp::grasp_camera(&view, Some(g), vp);
+    let az = std::f64::consts::PI + std::f64::consts::FRAC_PI_4;
+    let el = 35f64.to_radians();
+    let toward = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    let right = Vector3::new(-az.sin(), az.cos(), 0.0);
+    let up = toward.cross(&right);
+    assert!((cam.toward - toward).norm() < 1e-9 && (cam.right - right).norm() < 1e-9);
+
+    // Camera maths: pixel offsets of the contact from the origin.
+    let o = cam.project(&[0.0, 0.0, 0.0]);
+    let p = cam.project(&palm.position);
+    let d = Vector3::from(palm.position);
+    assert!(close(p[0] - o[0], cam.scale * d.dot(&right), 1e-9));
+    assert!(close(p[1] - o[1], -cam.scale * d.dot(&up), 1e-9));
+    // Inside the picture, below the legend.
+    for q in [o, p] {
+        assert!(
+            q[0] > 0.0 && q[0] < grasp::WIDTH as f64 && q[1] > 78.0 && q[1] < grasp::HEIGHT as f64
+        );
+    }
+
+    // The PNG shows the markers there.
+    let legend = grasplan_figures::grasp_legend(&data, 0, vp);
+    let canvas = grasp::draw_grasp(&view, Some(g), &cam, &legend);
+    let png_bytes = canvas.to_png(grasplan_figures::PngCompression::Fast);
+    let px = |q: [f64; 3]| png_pixel(&png_bytes, q[0].floor() as usize, q[1].floor() as usize);
+    let c = CONTACT_COLOR;
+    assert_eq!(px(p), [c.0, c.1, c.2], "contact at {p:?}");
+    let k = ORIGIN_COLOR;
+    assert_eq!(px(o), [k.0, k.1, k.2], "origin at {o:?}");
+    // And the object (sphere S's blue, shaded) a little beside the origin marker.
+    let beside = png_pixel(&png_bytes, (o[0] + 12.0) as usize, (o[1] + 20.0) as usize);
+    assert!(beside[2] > beside[0] && beside[2] > 100, "{beside:?}");
+}
+
+/// The plotted σ_min of each task's optimum are the library's σ_min of that grasp's contacts
+/// (taken from the plan, not the report), and the cross series' Q is the cross table's.
+#[test]
+fn sigma_plot_data_is_the_librarys_sigma_and_the_cross_table() {
+    let (scene, result, report) = bulb();
+    let data = PlanData::new(&scene, &report).unwrap();
+    let settings = QualitySettings {
+        record_sigmas: true,
+        parallel: false,
+        ..grasplan::plan::quality_settings(&scene.contact)
+    };
+    for (ti, task) in scene.tasks.iter().enumerate() {
+        let plot = sigma_plot_data(&data, ti).unwrap();
+        assert_eq!(plot.x.len(), 500);
+        assert!(plot.is_time);
+        for s in &plot.series {
+            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let Quality::Holds {
+                q: qv,
+                critical_index,
+                sigmas: Some(sig),
+            } = q(&contacts, &settings, task).unwrap()
+            else {
+                panic!("the bulb's optima hold both tasks");
+            };
+            assert_eq!(s.sigmas.len(), sig.len());
+            for (a, b) in s.sigmas.iter().zip(&sig) {
+                assert!(close(a.unwrap(), *b, 1e-12));
+            }
+            let (sq, sk) = s.q.unwrap();
+            assert!(close(sq, qv, 1e-12) && sk == critical_index);
+            let row = report
+                .cross
+                .iter()
+                .find(|r| r.optimum_of == s.optimum_of)
+                .unwrap();
+            assert!(close(row.q[task.name()].unwrap(), sq, 1e-12));
+        }
+        let own = &plot.series[0];
+        let opt = report.tasks[ti].optimum.as_ref().unwrap();
+        assert_eq!(own.grasp, opt.grasp);
+        assert!(close(own.q.unwrap().0, opt.q, 1e-12) && own.q.unwrap().1 == opt.critical.index);
+        // The time axis is the task's sample times.
+        assert!(close(
+            plot.x[opt.critical.index],
+            opt.critical.time.unwrap(),
+            1e-12
+        ));
+    }
+}
+
+/// The Q map's cell at the optimum's placement shows the report's Q and grasp, and it is the
+/// smallest Q of the map; every placement with a grasp is not "infeasible".
+#[test]
+fn qmap_cell_of_the_optimum_is_the_reported_q() {
+    let (scene, _, report) = bulb();
+    let data = PlanData::new(&scene, &report).unwrap();
+    assert_eq!(data.placements.len(), 320);
+    for ti in 0..2 {
+        let map = qmap_data(&data, ti);
+        let opt = report.tasks[ti].optimum.as_ref().unwrap();
+        let at = report.grasps[opt.grasp].placement_index;
+        assert_eq!(map.optimum, Some(at));
+        match map.cells[at] {
+            Cell::Holds { q, grasp } => {
+                assert!(close(q, opt.q, 1e-12));
+                assert_eq!(grasp, opt.grasp);
+            }
+            other => panic!("{other:?}"),
+        }
+        for (i, c) in map.cells.iter().enumerate() {
+            let has_grasp = report.grasps.iter().any(|g| g.placement_index == i);
+            assert_eq!(has_grasp, !matches!(c, Cell::Infeasible), "placement {i}");
+            if let Cell::Holds { q, .. } = c {
+                assert!(*q >= opt.q - 1e-12);
+            }
+        }
+    }
+}
+
+/// With Q from the report (`--all-q`) or computed by the figures, the same Q.
+#[test]
+fn q_of_every_grasp_is_the_all_q_of_the_plan() {
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let result = plan(&scene, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap();
+    let with = Report::new(&scene, &result);
+    let mut without = with.clone();
+    for t in &mut without.tasks {
+        t.q_by_grasp = None;
+    }
+    let a = PlanData::new(&scene, &with).unwrap();
+    let b = PlanData::new(&scene, &without).unwrap();
+    assert_eq!(a.q, b.q);
+    // The ranking puts the optimum first, then by Q.
+    let r = b.ranking(0);
+    assert_eq!(r[0], with.tasks[0].optimum.as_ref().unwrap().grasp);
+    assert!(r.windows(2).skip(1).all(|w| b.q[0][w[0]] <= b.q[0][w[1]]));
+}
+
+/// A task that no frictionless grasp of the bulb can hold: a pure moment about z (every
+/// normal of the sphere passes through the origin, every normal of the cone meets the z
+/// axis, so no contact force has a moment about z).
+#[test]
+fn a_task_no_grasp_holds_still_gets_every_figure() {
+    let overrides = SceneOverrides {
+        model: Some(ContactModel::Frictionless),
+        ..SceneOverrides::default()
+    };
+    let mut scene = load_scene(&example("bulb.toml"), &overrides).unwrap();
+    // A push through the origin, which frictionless grasps on the sphere can resist.
+    scene.tasks.push(
+        Task::from_vertices("push", vec![Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0)]).unwrap(),
+    );
+    scene.tasks.push(
+        Task::from_vertices("twist", vec![Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)]).unwrap(),
+    );
+    let (scene, _, report) = planned(scene);
+    assert!(report.tasks[2].optimum.is_some());
+    assert!(report.tasks[3].optimum.is_none());
+    let data = PlanData::new(&scene, &report).unwrap();
+    assert!(data.q[3].iter().all(Option::is_none));
+    assert!(qmap_data(&data, 3)
+        .cells
+        .iter()
+        .all(|c| !matches!(c, Cell::Holds { .. })));
+    let dir = tempfile::tempdir().unwrap();
+    let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
+    assert_eq!(files.len(), 1 + 4 * 5 * 2);
+    assert!(dir.path().join("qmap-twist.png").is_file());
+    assert!(dir.path().join("grasp-twist-side.svg").is_file());
+    // The other tasks' optima cannot hold "twist": their σ series say so, sample by sample.
+    let plot = sigma_plot_data(&data, 3).unwrap();
+    assert!(plot.series.iter().any(|s| s.optimum_of == "push"));
+    assert!(plot
+        .series
+        .iter()
+        .all(|s| s.q.is_none() && s.sigmas.iter().all(Option::is_none)));
+}
+
+/// No feasible grasp at all (the bottle with a tight coupling tolerance).
+#[test]
+fn an_empty_plan_still_gets_every_figure() {
+    let overrides = SceneOverrides {
+        coupling_tolerance: Some(1e-6),
+        ..SceneOverrides::default()
+    };
+    let (scene, _, report) = planned(load_scene(&example("bottle.toml"), &overrides).unwrap());
+    assert!(report.grasps.is_empty());
+    let dir = tempfile::tempdir().unwrap();
+    let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
+    assert_eq!(files.len(), 1 + 2 * 5 * 2);
+    assert!(files.iter().all(|f| f.is_file()));
+}
+
+/// The same scene and report give byte-identical files, on any number of threads.
+#[test]
+fn figures_are_identical_across_runs_and_thread_counts() {
+    let (scene, _, report) = bulb();
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let opts = RenderOptions::default();
+    let fa = render_all(&scene, &report, a.path(), &opts).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let fb = pool
+        .install(|| render_all(&scene, &report, b.path(), &opts))
+        .unwrap();
+    assert_eq!(fa.len(), fb.len());
+    for (x, y) in fa.iter().zip(&fb) {
+        assert_eq!(x.file_name(), y.file_name());
+        assert_eq!(
+            std::fs::read(x).unwrap(),
+            std::fs::read(y).unwrap(),
+            "{}",
+            x.display()
+        );
+    }
+}
+
+/// A report of another scene is refused, naming both scenes.
+#[test]
+fn a_report_of_another_scene_is_a_mismatch() {
+    let (_, _, report) = bulb();
+    let bottle = load_scene(&example("bottle.toml"), &SceneOverrides::default()).unwrap();
+    let err = PlanData::new(&bottle, &report).unwrap_err().to_string();
+    assert!(err.contains("bulb") && err.contains("bottle"), "{err}");
+}
