@@ -41,6 +41,9 @@ enum Command {
         /// PNG; the file names are listed in the README).
         #[arg(long, value_name = "DIR")]
         figures: Option<PathBuf>,
+        /// PNG compression of the figures: `fast` (default) or `high` (smaller files).
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: PngArg,
     },
     /// Draw the figures of a saved JSON report (`plan --out`), as `plan --figures` does.
     Render {
@@ -55,6 +58,9 @@ enum Command {
         /// Number of threads (default: all cores).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
+        /// PNG compression of the figures: `fast` (default) or `high` (smaller files).
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: PngArg,
     },
     /// Find every feasible grasp (Algorithm 1) only.
     Feasible {
@@ -81,6 +87,23 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PngArg {
+    /// Fast deflate: figures cost little next to the plan.
+    Fast,
+    /// Smaller files (for figures kept in a repository).
+    High,
+}
+
+impl PngArg {
+    fn compression(self) -> grasplan_figures::PngCompression {
+        match self {
+            PngArg::Fast => grasplan_figures::PngCompression::Fast,
+            PngArg::High => grasplan_figures::PngCompression::High,
+        }
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -280,7 +303,7 @@ fn run_plan(
     common: &Common,
     all_q: bool,
     feasible_only: bool,
-    figures: Option<&Path>,
+    figures: Option<(&Path, PngArg)>,
 ) -> Result<Outcome, Failure> {
     let scene = load(scene_path, common)?;
     let pool = thread_pool(common)?;
@@ -311,8 +334,9 @@ fn run_plan(
             feasible_only,
         ))?;
     }
-    if let Some(dir) = figures {
-        let files = pool.install(|| output::figures::write(&scene, &report, dir))?;
+    if let Some((dir, png)) = figures {
+        let files =
+            pool.install(|| output::figures::write(&scene, &report, dir, png.compression()))?;
         if !common.json {
             print_out(&output::figures::summary_line(&files, dir))?;
         }
@@ -346,16 +370,30 @@ fn run() -> Result<Outcome, Failure> {
             common,
             all_q,
             figures,
-        } => run_plan(scene, common, *all_q, false, figures.as_deref()),
+            png_compression,
+        } => run_plan(
+            scene,
+            common,
+            *all_q,
+            false,
+            figures.as_deref().map(|d| (d, *png_compression)),
+        ),
         Command::Feasible { scene, common } => run_plan(scene, common, false, true, None),
         Command::Render {
             report,
             figures,
             scene,
             threads,
+            png_compression,
         } => {
             let pool = thread_pool_of(*threads)?;
-            output::figures::render(report, scene.as_deref(), figures, &pool)
+            output::figures::render(
+                report,
+                scene.as_deref(),
+                figures,
+                png_compression.compression(),
+                &pool,
+            )
         }
         Command::Quality {
             scene,

@@ -187,7 +187,23 @@ fn push_num(s: &mut String, v: f64) {
         s.push('-');
     }
     let a = t.unsigned_abs();
-    let _ = write!(s, "{}.{}", a / 10, a % 10);
+    // Digits by hand: this runs for every corner of every facet.
+    let mut digits = [0u8; 20];
+    let mut n = a / 10;
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    for &d in &digits[k..] {
+        s.push(d as char);
+    }
+    s.push('.');
+    s.push((b'0' + (a % 10) as u8) as char);
 }
 
 /// A coordinate with one decimal.
@@ -306,6 +322,19 @@ impl Canvas {
             points: vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]],
             fill,
             stroke,
+        });
+    }
+
+    /// Adds an opaque axis-aligned rectangle as two facets (crisp and cheap in the PNG).
+    pub fn facet_rect(&mut self, x: f64, y: f64, w: f64, h: f64, color: Rgb) {
+        let (a, b, c, d) = ([x, y], [x + w, y], [x + w, y + h], [x, y + h]);
+        self.push(Shape::Facet {
+            points: [a, b, c],
+            color,
+        });
+        self.push(Shape::Facet {
+            points: [a, c, d],
+            color,
         });
     }
 
@@ -457,11 +486,12 @@ impl Canvas {
             }
         }
         // Every pixel is opaque (opaque background), so premultiplied = straight RGB.
-        pixmap
-            .data()
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect()
+        let data = pixmap.data();
+        let mut rgb = vec![0u8; data.len() / 4 * 3];
+        for (d, p) in rgb.chunks_exact_mut(3).zip(data.chunks_exact(4)) {
+            d.copy_from_slice(&p[..3]);
+        }
+        rgb
     }
 
     /// The drawing as a PNG file (8-bit RGB).
@@ -569,6 +599,28 @@ fn paint_path(
     }
 }
 
+/// ⌊v⌋ for |v| < 2⁶² (pixel coordinates; without a libm call).
+#[inline]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// ⌈v⌉ for |v| < 2⁶².
+#[inline]
+fn ceil_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) < v {
+        t + 1
+    } else {
+        t
+    }
+}
+
 /// Fills the pixels whose centres lie in the triangle (either orientation), opaque, row by
 /// row.
 fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) {
@@ -582,8 +634,11 @@ fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) 
     let y_hi = (p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max) - 0.5)
         .floor()
         .min((h - 1) as f64) as i64;
-    let data = pixmap.data_mut();
-    let px = [color.0, color.1, color.2, 255];
+    let Some(px) = tiny_skia::PremultipliedColorU8::from_rgba(color.0, color.1, color.2, 255)
+    else {
+        return;
+    };
+    let pixels = pixmap.pixels_mut();
     for y in y_lo..=y_hi {
         let cy = y as f64 + 0.5;
         // The row's span: where it crosses the edges.
@@ -601,16 +656,12 @@ fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) 
                 x1 = x1.max(x);
             }
         }
-        let xa = (x0 - 0.5).ceil().max(0.0) as i64;
-        let xb = (x1 - 0.5).floor().min((w - 1) as f64) as i64;
+        let xa = ceil_i64(x0 - 0.5).max(0);
+        let xb = floor_i64(x1 - 0.5).min(w - 1);
         if xa > xb {
             continue;
         }
-        let start = ((y * w + xa) * 4) as usize;
-        let end = ((y * w + xb + 1) * 4) as usize;
-        for chunk in data[start..end].chunks_exact_mut(4) {
-            chunk.copy_from_slice(&px);
-        }
+        pixels[(y * w + xa) as usize..=(y * w + xb) as usize].fill(px);
     }
 }
 

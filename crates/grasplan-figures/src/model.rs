@@ -345,13 +345,31 @@ pub fn hull_mesh(name: &str, points: &[Point3]) -> Result<MeshView, Error> {
     })
 }
 
+/// Minimum spacing of a part's support points, relative to its bounding radius: support
+/// points of directions in one normal cone coincide (a polytope's corner) or crowd (the rim
+/// of a frustum); closer points add slivers, not shape.
+pub const POINT_SPACING: f64 = 0.05;
+
+/// `points` thinned greedily (in order) so that no two kept points are closer than `spacing`.
+pub fn thinned(points: &[Point3], spacing: f64) -> Vec<Point3> {
+    let s2 = spacing * spacing;
+    let mut kept: Vec<Point3> = Vec::with_capacity(points.len());
+    for p in points {
+        if kept.iter().all(|q| (p - q).norm_squared() >= s2) {
+            kept.push(*p);
+        }
+    }
+    kept
+}
+
 /// The mesh of an object part (with its rounding), in the object frame.
 pub fn part_mesh(part: &Part, directions: &[Vector3]) -> Result<MeshView, Error> {
     let points: Vec<Point3> = directions
         .iter()
         .map(|d| part.shape.support_point(&part.pose, d) + d * part.rounding)
         .collect();
-    hull_mesh(&part.name, &points)
+    let spacing = POINT_SPACING * (part.shape.bounding_radius() + part.rounding);
+    hull_mesh(&part.name, &thinned(&points, spacing))
 }
 
 /// The mesh of a fingertip in its link frame.

@@ -264,14 +264,8 @@ fn draw_grid(
                     Cell::Holds { q, .. } => q_color(q, lo, hi),
                 };
                 let (x, y) = (x0 + i1 as f64 * cell, y0 + i2 as f64 * cell);
-                c.rect(
-                    x,
-                    y,
-                    cell,
-                    cell,
-                    Some(Fill::solid(fill)),
-                    Some(Stroke::solid(Rgb(255, 255, 255), 0.6)),
-                );
+                // A one-pixel white gap between cells.
+                c.facet_rect(x + 0.5, y + 0.5, cell - 1.0, cell - 1.0, fill);
                 if map.optimum == Some(p) {
                     c.push(Shape::Circle {
                         center: [x + 0.5 * cell, y + 0.5 * cell],
@@ -427,13 +421,12 @@ fn draw_key(c: &mut Canvas, x: f64, y: f64, lo: f64, hi: f64, clipped: bool, any
         for k in 0..STEPS {
             let t = k as f64 / STEPS as f64;
             let q = lo + (hi - lo) * t;
-            c.rect(
+            c.facet_rect(
                 x,
                 y + t * h,
                 18.0,
                 h / STEPS as f64 + 0.5,
-                Some(Fill::solid(q_color(q, lo, hi))),
-                None,
+                q_color(q, lo, hi),
             );
         }
         c.rect(

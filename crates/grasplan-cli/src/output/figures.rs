@@ -9,12 +9,21 @@ use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::{Report, REPORT_SCHEMA};
 use grasplan::task::TaskKind;
-use grasplan_figures::{render_all, Error, RenderOptions};
+use grasplan_figures::{render_all, Error, PngCompression, RenderOptions};
 use std::path::{Path, PathBuf};
 
 /// Writes every figure of `report` into `dir`.
-pub fn write(scene: &Scene, report: &Report, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-    render_all(scene, report, dir, &RenderOptions::default()).map_err(|e| match e {
+pub fn write(
+    scene: &Scene,
+    report: &Report,
+    dir: &Path,
+    png_compression: PngCompression,
+) -> Result<Vec<PathBuf>, Failure> {
+    let options = RenderOptions {
+        png_compression,
+        ..RenderOptions::default()
+    };
+    render_all(scene, report, dir, &options).map_err(|e| match e {
         Error::Mismatch(_) => Failure::Input(anyhow!(e)),
         other => Failure::Other(anyhow!(other).context(format!("figures in {}", dir.display()))),
     })
@@ -80,6 +89,7 @@ pub fn render(
     report_path: &Path,
     scene_path: Option<&Path>,
     dir: &Path,
+    png_compression: PngCompression,
     pool: &rayon::ThreadPool,
 ) -> Result<Outcome, Failure> {
     let report = read_report(report_path)?;
@@ -121,7 +131,7 @@ pub fn render(
         )));
     }
     let files = pool
-        .install(|| write(&scene, &report, dir))
+        .install(|| write(&scene, &report, dir, png_compression))
         .map_err(|f| match f {
             Failure::Input(e) => Failure::Input(e.context(format!(
                 "{} and {}",
