@@ -1,4 +1,4 @@
-//! Pictures of a grasp (as the paper's Figs. 4 and 6): the object's parts as shaded surfaces,
+//! Pictures of a grasp (as the paper's Figs. 4 and 5): the object's parts as shaded surfaces,
 //! the hand at its pose, the contacts with their inward normals and friction cones, a legend
 //! and the object frame's axes at its origin; orthographic, painter's algorithm, Lambert
 //! shading.
