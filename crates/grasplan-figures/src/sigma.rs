@@ -36,22 +36,24 @@ pub struct SigmaPlot {
     pub series: Vec<SigmaSeries>,
 }
 
-/// σ_min of every sample of task `task` under grasp `grasp`: the library's Q with
-/// `record_sigmas` when the grasp holds the task, else a cold σ_min per sample.
+/// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
+/// `optimum_of`): the library's Q with `record_sigmas` when the grasp holds the task, else a
+/// cold σ_min per sample.
 pub fn sigma_series(
     data: &PlanData,
+    optimum_of: &str,
     grasp: usize,
     task: usize,
-) -> Result<(Vec<Option<f64>>, Option<(f64, usize)>), Error> {
-    match data.quality_with_sigmas(grasp, task)? {
+) -> Result<SigmaSeries, Error> {
+    let (sigmas, q) = match data.quality_with_sigmas(grasp, task)? {
         Quality::Holds {
             q,
             critical_index,
             sigmas,
-        } => Ok((
+        } => (
             sigmas.unwrap_or_default().into_iter().map(Some).collect(),
             Some((q, critical_index)),
-        )),
+        ),
         Quality::CannotHold { .. } => {
             let scene = data.scene;
             let sigmas = scene.tasks[task]
@@ -67,9 +69,15 @@ pub fn sigma_series(
                     .map(|r| r.sigma())
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            Ok((sigmas, None))
+            (sigmas, None)
         }
-    }
+    };
+    Ok(SigmaSeries {
+        optimum_of: optimum_of.to_string(),
+        grasp,
+        sigmas,
+        q,
+    })
 }
 
 /// The plot data of task `task`.
@@ -91,13 +99,12 @@ pub fn sigma_plot_data(data: &PlanData, task: usize) -> Result<SigmaPlot, Error>
     let mut series = Vec::new();
     for j in order {
         if let Some(o) = &data.report.tasks[j].optimum {
-            let (sigmas, q) = sigma_series(data, o.grasp, task)?;
-            series.push(SigmaSeries {
-                optimum_of: data.report.tasks[j].name.clone(),
-                grasp: o.grasp,
-                sigmas,
-                q,
-            });
+            series.push(sigma_series(
+                data,
+                &data.report.tasks[j].name,
+                o.grasp,
+                task,
+            )?);
         }
     }
     Ok(SigmaPlot {
