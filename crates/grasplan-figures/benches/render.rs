@@ -57,6 +57,15 @@ fn bench(c: &mut Criterion) {
                 .sum::<usize>()
         })
     });
+    g.bench_function("view_json", |b| b.iter(|| serde_json::to_string(&view).unwrap().len()));
+    let pngs: Vec<Vec<u8>> = canvases.iter().map(|(_, c)| c.to_png(PngCompression::Fast)).collect();
+    g.bench_function("write_png_files", |b| {
+        b.iter(|| {
+            for (i, p) in pngs.iter().enumerate() {
+                grasplan_figures::write_atomically(&dir.path().join(format!("{i}.png")), p).unwrap();
+            }
+        })
+    });
     g.bench_function("render_all", |b| {
         b.iter(|| {
             pool.install(|| {

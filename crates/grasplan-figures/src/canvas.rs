@@ -4,8 +4,9 @@
 //! same on a machine without system fonts.
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
+use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The bundled font (DejaVu Sans), used for the PNG text.
 pub const FONT_TTF: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
@@ -505,6 +506,8 @@ impl Canvas {
             match compression {
                 PngCompression::Fast => {
                     enc.set_compression(png::Compression::Fast);
+                    // One cheap filter: the drawings are mostly flat colour.
+                    enc.set_filter(png::Filter::Up);
                 }
                 PngCompression::High => {
                     enc.set_compression(png::Compression::High);
@@ -665,6 +668,58 @@ fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) 
     }
 }
 
+/// A rasterised glyph: coverage in [0, 255] over a box at `origin` (pixels, from the pen
+/// position's integer part).
+struct GlyphBitmap {
+    origin: (i64, i64),
+    width: usize,
+    coverage: Vec<u8>,
+}
+
+/// Glyph bitmaps by (glyph, size bits, pen fraction in quarters of a pixel): labels repeat
+/// the same few glyphs, and outlining them is most of the cost of text. The bitmap of a key
+/// is always the same, so the cache changes no pixel.
+type GlyphKey = (u16, u32, u8);
+
+fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<GlyphBitmap> {
+    static CACHE: OnceLock<Mutex<HashMap<GlyphKey, Arc<GlyphBitmap>>>> = OnceLock::new();
+    let key = (id.0, scale.y.to_bits(), quarter);
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(g) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        return g.clone();
+    }
+    let glyph = id.with_scale_and_position(scale, ab_glyph::point(quarter as f32 * 0.25, 0.0));
+    let bitmap = match font().outline_glyph(glyph) {
+        Some(outlined) => {
+            let b = outlined.px_bounds();
+            let (width, height) = (b.width() as usize, b.height() as usize);
+            let mut coverage = vec![0u8; width * height];
+            outlined.draw(|gx, gy, cov| {
+                let i = gy as usize * width + gx as usize;
+                if i < coverage.len() {
+                    coverage[i] = (cov.clamp(0.0, 1.0) * 255.0).round() as u8;
+                }
+            });
+            GlyphBitmap {
+                origin: (b.min.x as i64, b.min.y as i64),
+                width,
+                coverage,
+            }
+        }
+        None => GlyphBitmap {
+            origin: (0, 0),
+            width: 0,
+            coverage: Vec::new(),
+        },
+    };
+    let bitmap = Arc::new(bitmap);
+    cache
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(key, bitmap.clone());
+    bitmap
+}
+
 fn draw_text(
     pixmap: &mut tiny_skia::Pixmap,
     at: [f64; 2],
@@ -684,6 +739,7 @@ fn draw_text(
         Anchor::End => -width,
     };
     let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
+    let (ax, ay) = (at[0].round() as i64, at[1].round() as i64);
     let data = pixmap.data_mut();
     let mut pen = start;
     let mut prev = None;
@@ -693,33 +749,39 @@ fn draw_text(
             pen += scaled.kern(p, id);
         }
         // Glyphs are laid out about the anchor at the origin, then placed (and turned).
-        let glyph = id.with_scale_and_position(scale, ab_glyph::point(pen, 0.0));
+        let whole = pen.floor();
+        let quarter = (((pen - whole) * 4.0).round() as u8).min(3);
+        let g = glyph_bitmap(id, scale, quarter);
         pen += scaled.h_advance(id);
         prev = Some(id);
-        let Some(outlined) = f.outline_glyph(glyph) else {
+        if g.width == 0 {
             continue;
-        };
-        let b = outlined.px_bounds();
-        outlined.draw(|gx, gy, cov| {
-            // (dx, dy): offset from the anchor in the text's own frame.
-            let dx = b.min.x as i64 + gx as i64;
-            let dy = b.min.y as i64 + gy as i64;
-            let (px, py) = if vertical {
-                // Rotation by −90° (reading upwards): (dx, dy) -> (dy, −dx).
-                (at[0].round() as i64 + dy, at[1].round() as i64 - dx)
-            } else {
-                (at[0].round() as i64 + dx, at[1].round() as i64 + dy)
-            };
-            if px < 0 || py < 0 || px >= w || py >= h {
-                return;
+        }
+        for (gy, row) in g.coverage.chunks_exact(g.width).enumerate() {
+            for (gx, &cov) in row.iter().enumerate() {
+                if cov == 0 {
+                    continue;
+                }
+                // (dx, dy): offset from the anchor in the text's own frame.
+                let dx = whole as i64 + g.origin.0 + gx as i64;
+                let dy = g.origin.1 + gy as i64;
+                let (px, py) = if vertical {
+                    // Rotation by −90° (reading upwards): (dx, dy) -> (dy, −dx).
+                    (ax + dy, ay - dx)
+                } else {
+                    (ax + dx, ay + dy)
+                };
+                if px < 0 || py < 0 || px >= w || py >= h {
+                    continue;
+                }
+                let a = cov as u32;
+                let i = ((py * w + px) * 4) as usize;
+                for (k, c) in [color.0, color.1, color.2].into_iter().enumerate() {
+                    let d = data[i + k] as u32;
+                    data[i + k] = ((c as u32 * a + d * (255 - a) + 127) / 255) as u8;
+                }
             }
-            let a = cov.clamp(0.0, 1.0);
-            let i = ((py * w + px) * 4) as usize;
-            for (k, c) in [color.0, color.1, color.2].into_iter().enumerate() {
-                let d = data[i + k] as f32;
-                data[i + k] = (c as f32 * a + d * (1.0 - a)).round() as u8;
-            }
-        });
+        }
     }
 }
 

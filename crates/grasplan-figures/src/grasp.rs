@@ -187,7 +187,7 @@ impl Painter {
 
     /// A thick segment, cut in pieces so that depth sorting stays right along it.
     fn rod(&mut self, cam: &Camera, a: &[f64; 3], b: &[f64; 3], width: f64, color: Rgb) {
-        const PIECES: usize = 6;
+        const PIECES: usize = 4;
         let (pa, pb) = (cam.project(a), cam.project(b));
         for k in 0..PIECES {
             let (s, e) = (k as f64 / PIECES as f64, (k + 1) as f64 / PIECES as f64);
