@@ -1,6 +1,7 @@
 //! The figures of the bulb, one thread, by stage: checking the report and Q of every grasp
 //! (`PlanData::new`), the meshes (`view_data`), the drawings, their SVG text, their PNG
-//! (rasterised, then encoded), and all of it written (`render_all`). Wall time: the
+//! (rasterised, then encoded), view.json, writing the PNGs, and all of it (`render_all`).
+//! Wall time: the
 //! stages run on a one-thread pool.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -57,12 +58,18 @@ fn bench(c: &mut Criterion) {
                 .sum::<usize>()
         })
     });
-    g.bench_function("view_json", |b| b.iter(|| serde_json::to_string(&view).unwrap().len()));
-    let pngs: Vec<Vec<u8>> = canvases.iter().map(|(_, c)| c.to_png(PngCompression::Fast)).collect();
+    g.bench_function("view_json", |b| {
+        b.iter(|| serde_json::to_string(&view).unwrap().len())
+    });
+    let pngs: Vec<Vec<u8>> = canvases
+        .iter()
+        .map(|(_, c)| c.to_png(PngCompression::Fast))
+        .collect();
     g.bench_function("write_png_files", |b| {
         b.iter(|| {
             for (i, p) in pngs.iter().enumerate() {
-                grasplan_figures::write_atomically(&dir.path().join(format!("{i}.png")), p).unwrap();
+                grasplan_figures::write_atomically(&dir.path().join(format!("{i}.png")), p)
+                    .unwrap();
             }
         })
     });
