@@ -1,8 +1,7 @@
 //! The figures of the bulb, one thread, by stage: checking the report and Q of every grasp
 //! (`PlanData::new`), the meshes (`view_data`), the drawings, their SVG text, their PNG
 //! (rasterised, then encoded), view.json, writing the PNGs, and all of it (`render_all`).
-//! Wall time: the
-//! stages run on a one-thread pool.
+//! Wall time: the stages run on a one-thread pool.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};

@@ -287,3 +287,32 @@ fn a_report_of_another_scene_is_a_mismatch() {
     let err = PlanData::new(&bottle, &report).unwrap_err().to_string();
     assert!(err.contains("bulb") && err.contains("bottle"), "{err}");
 }
+
+/// Placements that do not form a grid over their parameters (as directions on a Fibonacci
+/// sphere would) are drawn as a scatter: one marker per placement, the optimum ringed.
+#[test]
+fn placements_off_a_grid_are_drawn_as_a_scatter() {
+    use grasplan_figures::canvas::Shape;
+    let (scene, _, report) = bulb();
+    let mut data = PlanData::new(&scene, &report).unwrap();
+    let n = data.placements.len();
+    for (i, p) in data.placements.iter_mut().enumerate() {
+        p.params[1].1 += 1e-3 * i as f64;
+    }
+    let map = qmap_data(&data, 0);
+    let canvas = grasplan_figures::qmap::draw_qmap(&data, &map);
+    let circles = canvas
+        .shapes
+        .iter()
+        .filter(|s| matches!(s, Shape::Circle { .. }))
+        .count();
+    // One marker per placement, the optimum's ring, and the key's ring.
+    assert_eq!(circles, n + 2);
+    let facets = canvas
+        .shapes
+        .iter()
+        .filter(|s| matches!(s, Shape::Facet { .. }))
+        .count();
+    // Only the colour bar (50 steps, two facets each): no grid cells.
+    assert_eq!(facets, 100);
+}
