@@ -185,7 +185,7 @@ pub fn draw_sigma(data: &PlanData, plot: &SigmaPlot) -> Canvas {
         },
     );
     c.text(
-        [axes.x0 + 6.0, y1 - 5.0],
+        [axes.x0 + 6.0, y1 + 15.0],
         "σ = 1: the force bound",
         12.0,
         Rgb(200, 30, 30),
