@@ -32,7 +32,7 @@ pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use ellipsoid::Ellipsoid;
 pub use frustum::Frustum;
-pub use polytope::{ConvexPolytope, PolytopeFace, HULL_RELATIVE_TOLERANCE};
+pub use polytope::{ConvexPolytope, PolytopeFace, HULL_CHECK_FACTOR, HULL_RELATIVE_TOLERANCE};
 
 pub(crate) use ellipsoid::closest_point_on_ellipse;
 

@@ -17,6 +17,10 @@ use crate::geometry::{
 /// thinner than this in some direction is degenerate.
 pub const HULL_RELATIVE_TOLERANCE: f64 = 1e-9;
 
+/// A built hull is accepted only if no input point lies beyond one of its faces by more than
+/// this many hull tolerances.
+pub const HULL_CHECK_FACTOR: f64 = 10.0;
+
 /// One face of a [`ConvexPolytope`]: the polygon of its vertices in the plane
 /// `normalᵀx = offset`; the polytope lies on the side `normalᵀx ≤ offset`.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +45,351 @@ pub struct ConvexPolytope {
     edge_slots: Vec<EdgeSlot>,
     edges: Vec<[usize; 2]>,
     bounding_radius: f64,
+    /// The query's adjacency and lookup data (see [`Adjacency`]).
+    adjacency: Adjacency,
+}
+
+/// Sub-bins per cube face side of the cube map of directions (start vertices, clusters).
+const START_BINS: usize = 4;
+
+/// Cells of the cube map, and clusters of face planes.
+const CLUSTERS: usize = 6 * START_BINS * START_BINS;
+
+/// An endpoint parameter of an edge within this of 0 or 1 counts as the corner: the descent
+/// then also tries every face around that corner (trying more faces never loses exactness).
+const CORNER_PARAMETER_TOLERANCE: f64 = 1e-12;
+
+/// A face plane's bound may be off by rounding; a cluster is skipped only when its bound is
+/// below the best plane distance found by more than this, relative to the hull's size.
+const CLUSTER_BOUND_MARGIN: f64 = 1e-12;
+
+/// What the point query needs besides the faces: the face planes grouped into clusters of
+/// similar normals (the cube-map cell of the normal) with a bound per cluster, the face across
+/// every edge slot, the faces around every vertex and the vertex neighbours (compressed rows),
+/// an interior point, and the start vertex for each cell of a cube map of directions.
+#[derive(Debug, Clone, PartialEq)]
+struct Adjacency {
+    /// Face plane normals' x, y, z and offsets relative to `interior` (all > 0), cluster
+    /// after cluster; `plane_face` maps them back to face indices.
+    plane_x: Vec<f64>,
+    plane_y: Vec<f64>,
+    plane_z: Vec<f64>,
+    plane_offset: Vec<f64>,
+    plane_face: Vec<u32>,
+    /// Planes of cluster k: `cluster_start[k]..cluster_start[k + 1]`.
+    cluster_start: Vec<u32>,
+    /// Per cluster: the unit mean normal a, the cosine and sine of the largest angle α
+    /// between a and a member normal, and the smallest offset, so that every plane distance
+    /// of the cluster is at most ‖q‖ cos(max(0, ∠(a, q) − α)) − offset (q relative to
+    /// `interior`).
+    cluster_x: Vec<f64>,
+    cluster_y: Vec<f64>,
+    cluster_z: Vec<f64>,
+    cluster_cos: Vec<f64>,
+    cluster_sin: Vec<f64>,
+    cluster_min_offset: Vec<f64>,
+    /// The plane of face f in the cluster layout (to evaluate single faces).
+    face_plane: Vec<u32>,
+    /// For each edge slot (indexed as `edge_slots`), the face on the other side of the edge.
+    across: Vec<u32>,
+    /// Faces around vertex v: `vertex_faces[vertex_faces_start[v]..vertex_faces_start[v + 1]]`.
+    vertex_faces_start: Vec<u32>,
+    vertex_faces: Vec<u32>,
+    /// Neighbours of vertex v along hull edges, in the same compressed layout.
+    vertex_neighbours_start: Vec<u32>,
+    vertex_neighbours: Vec<u32>,
+    /// The vertex centroid, an interior point.
+    interior: Point3,
+    /// The support vertex of the centre direction of each cube-map cell (6 × bins × bins).
+    start_vertex: Vec<u32>,
+    /// The hull's size (bounding radius about `interior`), for [`CLUSTER_BOUND_MARGIN`].
+    size: f64,
+}
+
+/// Where the closest point of a face polygon lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum FaceFeature {
+    /// Inside the polygon: the projection on the plane.
+    Interior,
+    /// Inside edge slot `slot`.
+    Edge(usize),
+    /// At (or within [`CORNER_PARAMETER_TOLERANCE`] of) vertex `v`.
+    Corner(usize),
+}
+
+/// The cube-map cell of a non-zero direction.
+#[inline]
+fn cube_cell(d: &Vector3) -> usize {
+    let (ax, ay, az) = (d.x.abs(), d.y.abs(), d.z.abs());
+    let (face, m, a, b) = if ax >= ay && ax >= az {
+        (usize::from(d.x < 0.0), ax, d.y, d.z)
+    } else if ay >= az {
+        (2 + usize::from(d.y < 0.0), ay, d.x, d.z)
+    } else {
+        (4 + usize::from(d.z < 0.0), az, d.x, d.y)
+    };
+    if !(m > 0.0) {
+        return 0;
+    }
+    let bin = |c: f64| {
+        let t = ((c / m + 1.0) * 0.5 * START_BINS as f64) as usize;
+        t.min(START_BINS - 1)
+    };
+    (face * START_BINS + bin(a)) * START_BINS + bin(b)
+}
+
+/// The centre direction of cube-map cell `cell` (inverse of [`cube_cell`]).
+fn cell_direction(cell: usize) -> Vector3 {
+    let face = cell / (START_BINS * START_BINS);
+    let centre = |i: usize| (i as f64 + 0.5) / START_BINS as f64 * 2.0 - 1.0;
+    let a = centre((cell / START_BINS) % START_BINS);
+    let b = centre(cell % START_BINS);
+    let sign = if face % 2 == 0 { 1.0 } else { -1.0 };
+    match face / 2 {
+        0 => Vector3::new(sign, a, b),
+        1 => Vector3::new(a, sign, b),
+        _ => Vector3::new(a, b, sign),
+    }
+}
+
+/// Compressed rows from per-key lists.
+fn compress(lists: &[Vec<u32>]) -> (Vec<u32>, Vec<u32>) {
+    let mut start = Vec::with_capacity(lists.len() + 1);
+    let mut flat = Vec::new();
+    start.push(0);
+    for l in lists {
+        flat.extend_from_slice(l);
+        start.push(flat.len() as u32);
+    }
+    (start, flat)
+}
+
+impl Adjacency {
+    fn new(
+        vertices: &[Point3],
+        faces: &[PolytopeFace],
+        face_vertices: &[usize],
+        edges: &[[usize; 2]],
+    ) -> Self {
+        let interior = Point3::from(
+            vertices
+                .iter()
+                .fold(Vector3::zeros(), |acc, v| acc + v.coords)
+                / vertices.len() as f64,
+        );
+        let size = vertices
+            .iter()
+            .map(|v| (v - interior).norm())
+            .fold(0.0, f64::max);
+        let cells = CLUSTERS;
+        let mut members = vec![Vec::new(); cells];
+        for (fi, f) in faces.iter().enumerate() {
+            members[cube_cell(&f.normal)].push(fi as u32);
+        }
+        let (cluster_start, plane_face) = compress(&members);
+        let mut face_plane = vec![0u32; faces.len()];
+        for (k, &fi) in plane_face.iter().enumerate() {
+            face_plane[fi as usize] = k as u32;
+        }
+        let plane_x = plane_face
+            .iter()
+            .map(|&f| faces[f as usize].normal.x)
+            .collect();
+        let plane_y = plane_face
+            .iter()
+            .map(|&f| faces[f as usize].normal.y)
+            .collect();
+        let plane_z = plane_face
+            .iter()
+            .map(|&f| faces[f as usize].normal.z)
+            .collect();
+        let plane_offset = plane_face
+            .iter()
+            .map(|&f| {
+                let f = &faces[f as usize];
+                f.offset - f.normal.dot(&interior.coords)
+            })
+            .collect();
+        let mut cluster_x = Vec::with_capacity(cells);
+        let mut cluster_y = Vec::with_capacity(cells);
+        let mut cluster_z = Vec::with_capacity(cells);
+        let mut cluster_cos = Vec::with_capacity(cells);
+        let mut cluster_sin = Vec::with_capacity(cells);
+        let mut cluster_min_offset = Vec::with_capacity(cells);
+        for m in &members {
+            let sum = m.iter().fold(Vector3::zeros(), |a, &f| {
+                a + faces[f as usize].normal.into_inner()
+            });
+            let axis = if sum.norm() > 0.0 {
+                sum.normalize()
+            } else {
+                Vector3::zeros()
+            };
+            // cos α, the smallest cosine (clamped: rounding must not make α smaller).
+            let cos = m
+                .iter()
+                .map(|&f| faces[f as usize].normal.dot(&axis))
+                .fold(1.0, f64::min)
+                .clamp(-1.0, 1.0);
+            let min_offset = m
+                .iter()
+                .map(|&f| {
+                    let f = &faces[f as usize];
+                    f.offset - f.normal.dot(&interior.coords)
+                })
+                .fold(f64::INFINITY, f64::min);
+            cluster_x.push(axis.x);
+            cluster_y.push(axis.y);
+            cluster_z.push(axis.z);
+            cluster_cos.push(cos);
+            cluster_sin.push((1.0 - cos * cos).max(0.0).sqrt());
+            cluster_min_offset.push(min_offset);
+        }
+        let mut slot_of_edge: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut slot_face = vec![0usize; face_vertices.len()];
+        for (fi, f) in faces.iter().enumerate() {
+            for k in 0..f.len {
+                let (a, b) = (
+                    face_vertices[f.start + k],
+                    face_vertices[f.start + (k + 1) % f.len],
+                );
+                slot_of_edge.insert((a, b), f.start + k);
+                slot_face[f.start + k] = fi;
+            }
+        }
+        let mut across = vec![0u32; face_vertices.len()];
+        let mut vertex_faces = vec![Vec::new(); vertices.len()];
+        for (fi, f) in faces.iter().enumerate() {
+            for k in 0..f.len {
+                let (a, b) = (
+                    face_vertices[f.start + k],
+                    face_vertices[f.start + (k + 1) % f.len],
+                );
+                // A closed hull has every directed edge's twin; a missing one (which the
+                // hull construction does not produce) points back to the face itself, which
+                // the descent skips.
+                across[f.start + k] =
+                    slot_of_edge.get(&(b, a)).map_or(fi, |&s| slot_face[s]) as u32;
+                vertex_faces[a].push(fi as u32);
+            }
+        }
+        let mut neighbours = vec![Vec::new(); vertices.len()];
+        for &[a, b] in edges {
+            neighbours[a].push(b as u32);
+            neighbours[b].push(a as u32);
+        }
+        let (vertex_faces_start, vertex_faces) = compress(&vertex_faces);
+        let (vertex_neighbours_start, vertex_neighbours) = compress(&neighbours);
+        let start_vertex = (0..6 * START_BINS * START_BINS)
+            .map(|cell| {
+                let d = cell_direction(cell);
+                let mut best = 0;
+                for (i, v) in vertices.iter().enumerate() {
+                    if d.dot(&(v - interior)) > d.dot(&(vertices[best] - interior)) {
+                        best = i;
+                    }
+                }
+                best as u32
+            })
+            .collect();
+        Self {
+            plane_x,
+            plane_y,
+            plane_z,
+            plane_offset,
+            plane_face,
+            cluster_start,
+            cluster_x,
+            cluster_y,
+            cluster_z,
+            cluster_cos,
+            cluster_sin,
+            cluster_min_offset,
+            face_plane,
+            across,
+            vertex_faces_start,
+            vertex_faces,
+            vertex_neighbours_start,
+            vertex_neighbours,
+            interior,
+            start_vertex,
+            size,
+        }
+    }
+
+    #[inline]
+    fn faces_around(&self, v: usize) -> &[u32] {
+        &self.vertex_faces
+            [self.vertex_faces_start[v] as usize..self.vertex_faces_start[v + 1] as usize]
+    }
+
+    #[inline]
+    fn neighbours(&self, v: usize) -> &[u32] {
+        &self.vertex_neighbours
+            [self.vertex_neighbours_start[v] as usize..self.vertex_neighbours_start[v + 1] as usize]
+    }
+
+    /// The signed distance of `q` to the plane of face `fi`.
+    #[inline]
+    fn plane_distance(&self, fi: usize, q: &Point3) -> f64 {
+        let k = self.face_plane[fi] as usize;
+        let r = q - self.interior;
+        self.plane_x[k] * r.x + self.plane_y[k] * r.y + self.plane_z[k] * r.z - self.plane_offset[k]
+    }
+
+    /// The largest plane distance within cluster `c`, and the face attaining it first.
+    #[inline]
+    fn cluster_max(&self, c: usize, r: &Vector3) -> (f64, usize) {
+        let range = self.cluster_start[c] as usize..self.cluster_start[c + 1] as usize;
+        let mut best = (f64::NEG_INFINITY, range.start);
+        for k in range {
+            let s = self.plane_x[k] * r.x + self.plane_y[k] * r.y + self.plane_z[k] * r.z
+                - self.plane_offset[k];
+            if s > best.0 {
+                best = (s, k);
+            }
+        }
+        best
+    }
+
+    /// The largest signed plane distance over all faces and a face attaining it. Exact: the
+    /// cluster with the largest bound is scanned first, then every cluster whose bound could
+    /// beat the best distance found (by more than rounding).
+    fn max_plane_distance(&self, q: &Point3) -> (f64, usize) {
+        let r = q - self.interior;
+        let rn = r.norm();
+        // Every cluster's bound, in a branch-free loop over the cluster arrays (vectorised).
+        let mut bounds = [0.0; CLUSTERS];
+        for (c, b) in bounds.iter_mut().enumerate() {
+            let ar = self.cluster_x[c] * r.x + self.cluster_y[c] * r.y + self.cluster_z[c] * r.z;
+            // ‖r‖ cos(∠(a, r) − α) when the angle exceeds α, ‖r‖ otherwise.
+            let across = (rn * rn - ar * ar).max(0.0).sqrt();
+            let tilted = ar * self.cluster_cos[c] + across * self.cluster_sin[c];
+            let reach = if ar >= rn * self.cluster_cos[c] {
+                rn
+            } else {
+                tilted
+            };
+            *b = reach - self.cluster_min_offset[c];
+        }
+        let mut first = 0;
+        for c in 1..CLUSTERS {
+            if bounds[c] > bounds[first] {
+                first = c;
+            }
+        }
+        let mut best = self.cluster_max(first, &r);
+        let margin = CLUSTER_BOUND_MARGIN * (rn + self.size);
+        for (c, &b) in bounds.iter().enumerate() {
+            if c != first && b + margin >= best.0 {
+                let m = self.cluster_max(c, &r);
+                if m.0 > best.0 {
+                    best = m;
+                }
+            }
+        }
+        (best.0, self.plane_face[best.1] as usize)
+    }
 }
 
 /// One directed edge of a face polygon.
@@ -244,7 +593,9 @@ impl ConvexPolytope {
     /// The convex hull of `points`. Errors with [`GeometryError::NonFinite`] on a non-finite
     /// coordinate and [`GeometryError::DegeneratePolytope`] if the hull has no interior (fewer
     /// than 4 points, all coincident, collinear or coplanar, within
-    /// [`HULL_RELATIVE_TOLERANCE`]).
+    /// [`HULL_RELATIVE_TOLERANCE`]), and also when the construction loses convexity on nearly
+    /// coplanar input (an input point beyond a face by more than [`HULL_CHECK_FACTOR`]
+    /// tolerances).
     pub fn from_points(points: &[Point3]) -> Result<Self, GeometryError> {
         for p in points {
             for c in p.iter() {
@@ -357,6 +708,20 @@ impl ConvexPolytope {
         if faces.len() < 4 {
             return Err(degenerate("hull has fewer than 4 faces"));
         }
+        // The incremental construction is not robust to every nearly coplanar input: check
+        // that the result is the hull (no input point beyond a face) rather than return a
+        // wrong one.
+        for (pi, p) in points.iter().enumerate() {
+            for f in &faces {
+                let beyond = f.normal.dot(&p.coords) - f.offset;
+                if beyond > HULL_CHECK_FACTOR * tol {
+                    return Err(degenerate(&format!(
+                        "the hull of these points could not be built reliably: point {pi} lies \
+                         {beyond:e} beyond a hull face (nearly coplanar points?)"
+                    )));
+                }
+            }
+        }
         let mut edge_slots = Vec::with_capacity(face_vertices.len());
         let mut edge_set = HashSet::new();
         for f in &faces {
@@ -376,6 +741,7 @@ impl ConvexPolytope {
         let mut edges: Vec<[usize; 2]> = edge_set.into_iter().collect();
         edges.sort_unstable();
         let bounding_radius = vertices.iter().map(|v| v.coords.norm()).fold(0.0, f64::max);
+        let adjacency = Adjacency::new(&vertices, &faces, &face_vertices, &edges);
         Ok(Self {
             vertices,
             faces,
@@ -383,6 +749,7 @@ impl ConvexPolytope {
             edge_slots,
             edges,
             bounding_radius,
+            adjacency,
         })
     }
 
@@ -409,30 +776,140 @@ impl ConvexPolytope {
     }
 
     /// The closest point of face `fi`'s polygon to `q` (at signed distance `plane_dist` from
-    /// its plane), with the squared distance, and whether it is the projection on the plane.
+    /// its plane), with the squared distance and the feature it lies on.
     #[inline]
-    fn closest_on_face(&self, fi: usize, q: &Point3, plane_dist: f64) -> (Point3, f64, bool) {
+    fn closest_on_face(
+        &self,
+        fi: usize,
+        q: &Point3,
+        plane_dist: f64,
+    ) -> (Point3, f64, FaceFeature) {
         let f = &self.faces[fi];
-        let mut best: Option<(Point3, f64)> = None;
-        for slot in &self.edge_slots[f.start..f.start + f.len] {
+        let mut best: Option<(Point3, f64, usize, f64)> = None;
+        for (k, slot) in self.edge_slots[f.start..f.start + f.len].iter().enumerate() {
             // The edge normal is orthogonal to the face normal, so testing q is testing its
             // projection on the face plane.
             let w = q - slot.start;
             if slot.normal.dot(&w) > 0.0 {
                 let t = (w.dot(&slot.dir) * slot.inv_len2).clamp(0.0, 1.0);
                 let d2 = (w - slot.dir * t).norm_squared();
-                if best.is_none_or(|(_, bd)| d2 < bd) {
-                    best = Some((slot.start + slot.dir * t, d2));
+                if best.is_none_or(|b| d2 < b.1) {
+                    best = Some((slot.start + slot.dir * t, d2, k, t));
                 }
             }
         }
         match best {
-            Some((c, d2)) => (c, d2, false),
+            Some((c, d2, k, t)) => {
+                let feature = if t <= CORNER_PARAMETER_TOLERANCE {
+                    FaceFeature::Corner(self.face_vertices[f.start + k])
+                } else if t >= 1.0 - CORNER_PARAMETER_TOLERANCE {
+                    FaceFeature::Corner(self.face_vertices[f.start + (k + 1) % f.len])
+                } else {
+                    FaceFeature::Edge(f.start + k)
+                };
+                (c, d2, feature)
+            }
             None => (
                 q - f.normal.into_inner() * plane_dist,
                 plane_dist * plane_dist,
-                true,
+                FaceFeature::Interior,
             ),
+        }
+    }
+
+    /// A face that sees `q` (positive plane distance), found near the vertex closest to `q`
+    /// on a short descent over the vertex graph from the cube-map start vertex, or `None`.
+    #[inline]
+    fn visible_face_near(&self, q: &Point3) -> Option<(usize, f64)> {
+        let adj = &self.adjacency;
+        let mut v = adj.start_vertex[cube_cell(&(q - adj.interior))] as usize;
+        let mut d2 = (q - self.vertices[v]).norm_squared();
+        // Bounded by the strict decrease of d2; the cap only guards the cost.
+        for _ in 0..self.vertices.len() {
+            let mut next = None;
+            for &w in adj.neighbours(v) {
+                let dw = (q - self.vertices[w as usize]).norm_squared();
+                if dw < d2 {
+                    d2 = dw;
+                    next = Some(w as usize);
+                }
+            }
+            match next {
+                Some(w) => v = w,
+                None => break,
+            }
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for &fi in adj.faces_around(v) {
+            let s = adj.plane_distance(fi as usize, q);
+            if s > 0.0 && best.is_none_or(|b| s > b.1) {
+                best = Some((fi as usize, s));
+            }
+        }
+        best
+    }
+
+    /// The exact closest boundary point to an outside point `q`, by descent over the faces
+    /// that see it, from `face` (which must see `q`, at plane distance `plane_dist`).
+    ///
+    /// The squared distance is convex, so a point x of the polytope is its minimiser as soon as
+    /// no face incident to x holds a closer point; and because the current face sees q, the
+    /// cone of the polytope at x does not contain q, so the projection of q on that cone lies
+    /// on an incident face that sees q too (see `ARCHITECTURE.md`, "Ball against a many-vertex
+    /// hull"). Each step moves to the incident visible face with the closest point, strictly
+    /// closer; no face is visited twice, so the descent ends, at the minimiser.
+    fn descend(&self, mut face: usize, mut plane_dist: f64, q: &Point3) -> PointProjection {
+        let adj = &self.adjacency;
+        let mut current = self.closest_on_face(face, q, plane_dist);
+        for _ in 0..self.faces.len() {
+            let candidates: &[u32] = match current.2 {
+                FaceFeature::Interior => break,
+                FaceFeature::Edge(slot) => std::slice::from_ref(&adj.across[slot]),
+                FaceFeature::Corner(v) => adj.faces_around(v),
+            };
+            let mut next: Option<(usize, f64, (Point3, f64, FaceFeature))> = None;
+            for &g in candidates {
+                let g = g as usize;
+                if g == face {
+                    continue;
+                }
+                let s = adj.plane_distance(g, q);
+                if s <= 0.0 {
+                    continue;
+                }
+                let c = self.closest_on_face(g, q, s);
+                let bound = next.as_ref().map_or(current.1, |n| n.2 .1);
+                if c.1 < bound {
+                    next = Some((g, s, c));
+                }
+            }
+            match next {
+                Some((g, s, c)) => {
+                    face = g;
+                    plane_dist = s;
+                    current = c;
+                }
+                None => break,
+            }
+        }
+        let (point, d2, feature) = current;
+        if feature == FaceFeature::Interior {
+            return PointProjection {
+                dist: plane_dist,
+                point,
+                normal: self.faces[face].normal,
+            };
+        }
+        let dist = d2.sqrt();
+        let normal = if dist > 0.0 {
+            UnitVector3::new_unchecked((q - point) / dist)
+        } else {
+            self.faces[face].normal
+        };
+        PointProjection {
+            dist,
+            point,
+            normal,
         }
     }
 }
@@ -454,18 +931,15 @@ impl SupportMap for ConvexPolytope {
 }
 
 impl ConvexShape for ConvexPolytope {
-    /// Exact. Inside: the nearest face plane. Outside: the nearest point of the faces that see
-    /// the query point (their polygons, edges and corners).
+    /// Exact. Outside: a descent over the faces that see the query point from one near the
+    /// closest vertex (see [`Self::descend`]); a few faces are visited whatever the vertex
+    /// count. Inside (or when no face near the closest vertex sees the point): the nearest
+    /// face plane, by a vectorised scan of all face planes.
     fn local_point_signed_distance(&self, q: &Point3) -> Option<PointProjection> {
-        let mut max_s = f64::NEG_INFINITY;
-        let mut max_f = 0;
-        for (fi, f) in self.faces.iter().enumerate() {
-            let s = f.normal.dot(&q.coords) - f.offset;
-            if s > max_s {
-                max_s = s;
-                max_f = fi;
-            }
+        if let Some((face, s)) = self.visible_face_near(q) {
+            return Some(self.descend(face, s, q));
         }
+        let (max_s, max_f) = self.adjacency.max_plane_distance(q);
         if max_s <= 0.0 {
             let n = self.faces[max_f].normal;
             return Some(PointProjection {
@@ -474,45 +948,7 @@ impl ConvexShape for ConvexPolytope {
                 normal: n,
             });
         }
-        // The closest point lies on a face that sees q. If q projects into such a face, that
-        // projection is the answer (q − it is along the face normal, which is in the normal
-        // cone at every point of the face); the face that sees q most is tried first.
-        let first = self.closest_on_face(max_f, q, max_s);
-        if first.2 {
-            return Some(PointProjection {
-                dist: max_s,
-                point: first.0,
-                normal: self.faces[max_f].normal,
-            });
-        }
-        let mut best = (first.0, first.1);
-        for (fi, f) in self.faces.iter().enumerate() {
-            let s = f.normal.dot(&q.coords) - f.offset;
-            if s > 0.0 && fi != max_f {
-                let c = self.closest_on_face(fi, q, s);
-                if c.2 {
-                    return Some(PointProjection {
-                        dist: s,
-                        point: c.0,
-                        normal: f.normal,
-                    });
-                }
-                if c.1 < best.1 {
-                    best = (c.0, c.1);
-                }
-            }
-        }
-        let dist = best.1.sqrt();
-        let normal = if dist > 0.0 {
-            UnitVector3::new_unchecked((q - best.0) / dist)
-        } else {
-            self.faces[max_f].normal
-        };
-        Some(PointProjection {
-            dist,
-            point: best.0,
-            normal,
-        })
+        Some(self.descend(max_f, max_s, q))
     }
 
     fn kind(&self) -> &'static str {
