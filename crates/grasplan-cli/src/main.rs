@@ -52,8 +52,9 @@ enum Command {
         /// The id of a feasible grasp (as in the `plan` or `feasible` report).
         #[arg(long, conflicts_with_all = ["placement", "contacts"])]
         grasp: Option<usize>,
-        /// A placement by its parameters, e.g. `phi=0,psi=180,theta=0` (in the scene's angle
-        /// and length units); every feasible grasp there is evaluated.
+        /// A placement by its parameters, e.g. `phi=0,psi=180,theta=0`, or
+        /// `elevation=0,azimuth=180,theta=0` for an approach set (in the scene's angle and
+        /// length units); every feasible grasp there is evaluated.
         #[arg(long, conflicts_with = "contacts")]
         placement: Option<String>,
         /// A contacts file (positions, inward normals, μ, f^U, model, tasks); with a scene,

@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
         ("bulb_320", bulb(), bulb_set),
         ("bottle_640", bottle(), bottle_set),
     ] {
-        let placements = set.placements(0, &hand.palm().point).unwrap();
+        let placements = set.placements(0, &hand.palm().point, &object).unwrap();
         let names = vec![set.name.clone()];
         group.bench_function(name, |b| {
             b.iter(|| {

@@ -17,7 +17,7 @@ fn main() {
     println!("| object | tolerance [rad] | placements | distinct poses | all fingers touch | grasps | grasps on distinct poses |");
     println!("|---|---|---|---|---|---|---|");
     for (name, object, set) in &sets {
-        let placements = set.placements(0, &hand.palm().point).unwrap();
+        let placements = set.placements(0, &hand.palm().point, object).unwrap();
         for tol in [
             1e-9, 1e-6, 1e-3, 2e-3, 5e-3, 1e-2, 1.5e-2, 2e-2, 2.5e-2, 3e-2, 4e-2, 5e-2, 7e-2, 1e-1,
             0.2,

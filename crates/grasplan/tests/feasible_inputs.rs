@@ -19,7 +19,7 @@ fn run(
     hand: &HandModel,
     set: &PlacementSet,
 ) -> Result<grasplan::feasible::SearchResult, FeasibleError> {
-    let placements = set.placements(0, &hand.palm().point).unwrap();
+    let placements = set.placements(0, &hand.palm().point, &bulb()).unwrap();
     let settings = FeasibleSettings {
         coupling_tolerance: 0.05,
         ..Default::default()
@@ -126,7 +126,8 @@ fn an_empty_placement_grid_is_an_error() {
             include_stop: false,
         };
     }
-    let err = set.placements(0, &Point3::new(0.0, 0.0, 30.0)).unwrap_err();
+    let err = set
+        .placements(0, &Point3::new(0.0, 0.0, 30.0), &bulb()).unwrap_err();
     assert!(err.to_string().contains("psi"), "{err}");
 }
 

@@ -20,7 +20,7 @@ fn bottle_placements() -> PlacementSet {
 
 fn run(object: &grasplan::geometry::object::Object, set: &PlacementSet, tol: f64) -> SearchResult {
     let hand = HandModel::paper_hand();
-    let placements = set.placements(0, &hand.palm().point).unwrap();
+    let placements = set.placements(0, &hand.palm().point, object).unwrap();
     let settings = FeasibleSettings {
         coupling_tolerance: tol,
         ..Default::default()

@@ -4,7 +4,7 @@ use super::text::placement_text;
 use crate::{emit_json, load, thread_pool, Common, Failure, Outcome};
 use grasplan::contact::GraspContact;
 use grasplan::files::contacts::load_contacts;
-use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+use grasplan::hand::placement::{Directions, Grid, Patch, PlacementSet};
 use grasplan::plan::report::{critical, grasp_report};
 use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
 use grasplan::quality::{q, Quality, QualitySettings};
@@ -60,10 +60,14 @@ fn evaluate(
         .collect()
 }
 
-/// Parses `phi=0,psi=180,theta=0` (optionally `set=NAME`).
-fn parse_placement(text: &str) -> Result<(Option<String>, [Option<f64>; 3]), Failure> {
+/// A parsed `--placement`: the set name and the three parameters by name.
+type PlacementArg = (Option<String>, Vec<(String, f64)>);
+
+/// Parses `phi=0,psi=180,theta=0` or `elevation=0,azimuth=90,theta=0` (optionally
+/// `set=NAME`).
+fn parse_placement(text: &str) -> Result<PlacementArg, Failure> {
     let mut set = None;
-    let mut vals = [None; 3];
+    let mut vals = Vec::new();
     for item in text.split(',') {
         let (k, v) = item
             .split_once('=')
@@ -73,19 +77,16 @@ fn parse_placement(text: &str) -> Result<(Option<String>, [Option<f64>; 3]), Fai
             set = Some(v.trim().to_string());
             continue;
         }
-        let idx = ["phi", "psi", "theta"]
-            .iter()
-            .position(|n| *n == k)
-            .ok_or_else(|| {
-                input(format!(
-                    "--placement: unknown parameter `{k}` (phi, psi, theta, set)"
-                ))
-            })?;
+        if !["phi", "psi", "elevation", "azimuth", "theta"].contains(&k) {
+            return Err(input(format!(
+                "--placement: unknown parameter `{k}` (phi, psi, elevation, azimuth, theta, set)"
+            )));
+        }
         let x: f64 = v
             .trim()
             .parse()
             .map_err(|_| input(format!("--placement: `{v}` is not a number")))?;
-        vals[idx] = Some(x);
+        vals.push((k.to_string(), x));
     }
     Ok((set, vals))
 }
@@ -162,17 +163,27 @@ pub fn run(
                 };
                 // φ is an angle on a sphere patch and a length (already in scene units) on a disc.
                 let angle = sc.angle_unit.radians();
-                let phi_scale = match base.patch {
-                    Patch::Sphere { .. } => angle,
-                    Patch::Disc { .. } => 1.0,
+                let (names, phi_scale) = match base.patch {
+                    Patch::Sphere { .. } => (["phi", "psi", "theta"], angle),
+                    Patch::Disc { .. } => (["phi", "psi", "theta"], 1.0),
+                    Patch::Approach { .. } => (["elevation", "azimuth", "theta"], angle),
                 };
+                if let Some((k, _)) = vals.iter().find(|(k, _)| !names.contains(&k.as_str())) {
+                    return Err(input(format!(
+                        "--placement: set `{}` takes {}, not `{k}`",
+                        base.name,
+                        names.join(", ")
+                    )));
+                }
                 let v = |i: usize, s: f64| -> Result<Grid, Failure> {
-                    let x = vals[i].ok_or_else(|| {
-                        input(format!(
-                            "--placement: `{}` is missing",
-                            ["phi", "psi", "theta"][i]
-                        ))
-                    })?;
+                    let x = vals
+                        .iter()
+                        .rev()
+                        .find(|(k, _)| k == names[i])
+                        .map(|(_, x)| *x)
+                        .ok_or_else(|| {
+                            input(format!("--placement: `{}` is missing", names[i]))
+                        })?;
                     Ok(Grid::Values(vec![x * s]))
                 };
                 let patch = match &base.patch {
@@ -199,6 +210,13 @@ pub fn run(
                         n: *n,
                         phi: v(0, phi_scale)?,
                         psi: v(1, angle)?,
+                    },
+                    Patch::Approach { center, .. } => Patch::Approach {
+                        center: *center,
+                        directions: Directions::Grid {
+                            elevation: v(0, angle)?,
+                            azimuth: v(1, angle)?,
+                        },
                     },
                 };
                 let one = PlacementSet {

@@ -27,7 +27,13 @@ pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
         .map(|s| matches!(s.patch, grasplan::hand::placement::Patch::Disc { .. }))
         .unwrap_or(false);
     let mut parts = Vec::new();
-    for (name, symbol) in [("phi", "φ"), ("psi", "ψ"), ("theta", "θ")] {
+    for (name, symbol) in [
+        ("phi", "φ"),
+        ("psi", "ψ"),
+        ("elevation", "elevation"),
+        ("azimuth", "azimuth"),
+        ("theta", "θ"),
+    ] {
         if let Some(Value::Number(v)) = g.placement.get(name) {
             if name == "phi" && is_disc {
                 parts.push(format!("{symbol} = {v:.4} {}", scene.length_unit.symbol()));

@@ -15,11 +15,28 @@
 //! phi = { start = 0, stop = 8, step = 2, include_stop = true }       # length unit (radius)
 //! psi = { start = 0, stop = 360, step = 22.5 }
 //! theta = { values = [0, 15, 30] }                                    # explicit values
+//!
+//! [[placements]]
+//! name = "around"
+//! patch = { kind = "approach", directions = "fibonacci", count = 200 }
+//! theta = { start = 0, stop = 120, step = 30 }
+//!
+//! [[placements]]
+//! name = "around on a grid"
+//! patch = { kind = "approach", directions = "grid", center = [0, 0, 0],
+//!           elevation = { start = -90, stop = 90, step = 30, include_stop = true },
+//!           azimuth = { start = 0, stop = 360, step = 30 } }             # angle unit
+//! theta = { start = 0, stop = 120, step = 30 }
 //! ```
+//!
+//! An approach patch has no `phi` and `psi`: its placements are found by moving the palm
+//! along each direction until it touches the object (see
+//! [`crate::hand::placement`]); `center` (length unit) defaults to the centre of the
+//! object's bounding box.
 
 use super::FileError;
 use crate::geometry::{Point3, Vector3};
-use crate::hand::placement::{Grid, Patch, PlacementSet};
+use crate::hand::placement::{Directions, Grid, Patch, PlacementSet};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -49,6 +66,29 @@ pub enum PatchFile {
         /// Inward normal n_p.
         n: [f64; 3],
     },
+    /// Approach directions around the object.
+    Approach {
+        /// `fibonacci` (with `count`) or `grid` (with `elevation` and `azimuth`).
+        directions: DirectionsKind,
+        /// Number of Fibonacci directions.
+        count: Option<i64>,
+        /// Elevation grid (angle unit), for `grid`.
+        elevation: Option<GridFile>,
+        /// Azimuth grid (angle unit), for `grid`.
+        azimuth: Option<GridFile>,
+        /// Centre of the directions (length unit); default the bounding box's centre.
+        center: Option<[f64; 3]>,
+    },
+}
+
+/// The direction sets of an approach patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DirectionsKind {
+    /// The Fibonacci sphere.
+    Fibonacci,
+    /// An elevation × azimuth grid.
+    Grid,
 }
 
 /// A grid in a file: `{ start, stop, step, include_stop = false }` or `{ values = [...] }`.
@@ -90,10 +130,10 @@ pub struct PlacementFile {
     pub name: String,
     /// The patch.
     pub patch: PatchFile,
-    /// First parameter grid.
-    pub phi: GridFile,
-    /// Second parameter grid.
-    pub psi: GridFile,
+    /// First parameter grid (sphere and disc patches).
+    pub phi: Option<GridFile>,
+    /// Second parameter grid (sphere and disc patches).
+    pub psi: Option<GridFile>,
     /// Roll grid.
     pub theta: GridFile,
 }
@@ -121,16 +161,23 @@ impl PlacementFile {
             }
             Ok(u / n)
         };
-        let (patch, phi_scale) = match &self.patch {
-            PatchFile::Sphere { center, radius } => (
-                Patch::Sphere {
-                    center: Point3::from(v(center, k)),
-                    radius: radius * k,
-                    phi: Grid::Values(vec![]),
-                    psi: Grid::Values(vec![]),
-                },
-                a,
-            ),
+        let grid = |g: &Option<GridFile>, name: &str, scale: f64| -> Result<Grid, FileError> {
+            match g {
+                Some(g) => g.to_grid(path, &field(name), scale),
+                None => Err(FileError::field(
+                    path,
+                    field(name),
+                    "missing (sphere and disc patches need `phi` and `psi`)",
+                )),
+            }
+        };
+        let patch = match &self.patch {
+            PatchFile::Sphere { center, radius } => Patch::Sphere {
+                center: Point3::from(v(center, k)),
+                radius: radius * k,
+                phi: grid(&self.phi, "phi", a)?,
+                psi: grid(&self.psi, "psi", a)?,
+            },
             PatchFile::Disc {
                 center,
                 u,
@@ -138,47 +185,88 @@ impl PlacementFile {
                 o,
                 t,
                 n,
-            } => (
-                Patch::Disc {
-                    center: Point3::from(v(center, k)),
-                    u: unit(u, "u")?,
-                    v: unit(vv, "v")?,
-                    o: unit(o, "o")?,
-                    t: unit(t, "t")?,
-                    n: unit(n, "n")?,
-                    phi: Grid::Values(vec![]),
-                    psi: Grid::Values(vec![]),
-                },
-                k,
-            ),
-        };
-        let phi_grid = self.phi.to_grid(path, &field("phi"), phi_scale)?;
-        let psi_grid = self.psi.to_grid(path, &field("psi"), a)?;
-        let patch = match patch {
-            Patch::Sphere { center, radius, .. } => Patch::Sphere {
-                center,
-                radius,
-                phi: phi_grid,
-                psi: psi_grid,
-            },
-            Patch::Disc {
-                center,
-                u,
-                v,
-                o,
-                t,
-                n,
-                ..
             } => Patch::Disc {
-                center,
-                u,
-                v,
-                o,
-                t,
-                n,
-                phi: phi_grid,
-                psi: psi_grid,
+                center: Point3::from(v(center, k)),
+                u: unit(u, "u")?,
+                v: unit(vv, "v")?,
+                o: unit(o, "o")?,
+                t: unit(t, "t")?,
+                n: unit(n, "n")?,
+                phi: grid(&self.phi, "phi", k)?,
+                psi: grid(&self.psi, "psi", a)?,
             },
+            PatchFile::Approach {
+                directions,
+                count,
+                elevation,
+                azimuth,
+                center,
+            } => {
+                for (given, name) in [(&self.phi, "phi"), (&self.psi, "psi")] {
+                    if given.is_some() {
+                        return Err(FileError::field(
+                            path,
+                            field(name),
+                            "an approach patch has no `phi` or `psi` (its placements come \
+                             from the directions)",
+                        ));
+                    }
+                }
+                let directions = match directions {
+                    DirectionsKind::Fibonacci => {
+                        if elevation.is_some() || azimuth.is_some() {
+                            return Err(FileError::field(
+                                path,
+                                field("patch"),
+                                "`elevation` and `azimuth` belong to `directions = \"grid\"`",
+                            ));
+                        }
+                        let count = count.ok_or_else(|| {
+                            FileError::field(
+                                path,
+                                field("patch.count"),
+                                "missing (`directions = \"fibonacci\"` needs a count)",
+                            )
+                        })?;
+                        if count < 1 {
+                            return Err(FileError::field(
+                                path,
+                                field("patch.count"),
+                                format!("must be at least 1, got {count}"),
+                            ));
+                        }
+                        Directions::Fibonacci {
+                            count: usize::try_from(count).unwrap_or(usize::MAX),
+                        }
+                    }
+                    DirectionsKind::Grid => {
+                        if count.is_some() {
+                            return Err(FileError::field(
+                                path,
+                                field("patch.count"),
+                                "`count` belongs to `directions = \"fibonacci\"`",
+                            ));
+                        }
+                        let g = |x: &Option<GridFile>, name: &str| match x {
+                            Some(x) => x.to_grid(path, &field(&format!("patch.{name}")), a),
+                            None => Err(FileError::field(
+                                path,
+                                field(&format!("patch.{name}")),
+                                "missing (`directions = \"grid\"` needs `elevation` and \
+                                 `azimuth`)",
+                            )),
+                        };
+                        Directions::Grid {
+                            elevation: g(elevation, "elevation")?,
+                            azimuth: g(azimuth, "azimuth")?,
+                        }
+                    }
+                };
+                Patch::Approach {
+                    center: center.as_ref().map(|c| Point3::from(v(c, k))),
+                    directions,
+                }
+            }
         };
         Ok(PlacementSet {
             name: self.name.clone(),

@@ -33,7 +33,7 @@ pub mod transformed;
 pub use contact::{Contact, PointProjection};
 pub use error::GeometryError;
 pub use minkowski::MinkowskiSum;
-pub use object::{Object, ObjectContact, Part};
+pub use object::{Object, ObjectContact, Part, RayHit};
 pub use query::general::{
     round_contact, signed_distance, signed_distance_rounded, DistanceSettings,
     DistanceSettingsError,

@@ -5,7 +5,9 @@ use std::sync::Arc;
 use super::query::ball::{ball_vs_support_map, contact_from_projection};
 use super::shapes::check_non_negative;
 use super::transformed::check_pose;
-use super::{Contact, ConvexShape, GeometryError, Isometry3, Point3, PointProjection, Vector3};
+use super::{
+    Contact, ConvexShape, GeometryError, Isometry3, Point3, PointProjection, UnitVector3, Vector3,
+};
 
 /// One convex part of an object: `shape` placed at `pose` in the object frame and rounded by
 /// `rounding` (the spherical extension S^r of eq. 9).
@@ -59,6 +61,27 @@ impl Part {
             normal,
         })
     }
+}
+
+/// Relative tolerance of [`Object::first_hit`]: a ray point whose signed distance to a part is
+/// at most this times the object's bounding radius is on the part.
+pub const RAY_HIT_TOLERANCE: f64 = 1e-12;
+
+/// Newton steps per part in [`Object::first_hit`] before a ray is taken to miss the part
+/// (only a ray grazing a part tangentially converges slowly).
+pub const RAY_MAX_ITERATIONS: usize = 100;
+
+/// Where a ray first meets an object ([`Object::first_hit`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RayHit {
+    /// The ray parameter: the hit is `origin + t · dir` (length unit).
+    pub t: f64,
+    /// The hit point (object frame).
+    pub point: Point3,
+    /// Index into [`Object::parts`] of the part hit.
+    pub part: usize,
+    /// The part's outward unit normal at the hit.
+    pub normal: UnitVector3,
 }
 
 /// The signed distance of a ball to an object, with the part that attains it.
@@ -138,6 +161,63 @@ impl Object {
                     part: i,
                     contact: c,
                 };
+            }
+        }
+        best
+    }
+
+    /// The centre of the object's axis-aligned bounding box, from the support function:
+    /// cᵢ = (p(eᵢ) − p(−eᵢ)) / 2, and the box's half extents.
+    pub fn bounding_box(&self) -> (Point3, Vector3) {
+        let mut centre = Vector3::zeros();
+        let mut half = Vector3::zeros();
+        for i in 0..3 {
+            let mut e = Vector3::zeros();
+            e[i] = 1.0;
+            let (hi, lo) = (self.support_function(&e), -self.support_function(&-e));
+            centre[i] = 0.5 * (hi + lo);
+            half[i] = 0.5 * (hi - lo);
+        }
+        (Point3::from(centre), half)
+    }
+
+    /// The first point where the ray `origin + t · dir`, 0 ≤ t ≤ `t_max`, meets the object,
+    /// or `None` if it misses. `dir` must be a unit vector and `origin` outside the object.
+    ///
+    /// Exact, part by part: the signed distance f(t) of the ray point to a convex part is a
+    /// convex function of t, so Newton's method from t = 0, t ← t + f / (−f′) with
+    /// f′ = nᵀdir (n the part's outward normal at the closest point), never passes the first
+    /// root and converges to it (quadratically where the ray crosses the surface); when
+    /// f′ ≥ 0 the distance can only grow and the ray misses the part. The hit is the nearest
+    /// over the parts (ties to the lower index); it is on the part within
+    /// [`RAY_HIT_TOLERANCE`] × the bounding radius.
+    pub fn first_hit(&self, origin: &Point3, dir: &UnitVector3, t_max: f64) -> Option<RayHit> {
+        let tol = RAY_HIT_TOLERANCE * self.bounding_radius();
+        let mut best: Option<RayHit> = None;
+        for i in 0..self.parts.len() {
+            let mut t = 0.0;
+            for _ in 0..RAY_MAX_ITERATIONS {
+                let x = origin + dir.into_inner() * t;
+                let c = self.part_ball_contact(i, &x, 0.0);
+                if c.dist <= tol {
+                    if best.is_none_or(|b| t < b.t) {
+                        best = Some(RayHit {
+                            t,
+                            point: x,
+                            part: i,
+                            normal: c.normal,
+                        });
+                    }
+                    break;
+                }
+                let slope = c.normal.dot(dir);
+                if !(slope < 0.0) {
+                    break;
+                }
+                t += c.dist / -slope;
+                if !(t <= t_max) || best.is_some_and(|b| t > b.t) {
+                    break;
+                }
             }
         }
         best

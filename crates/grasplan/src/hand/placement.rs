@@ -10,8 +10,20 @@
 //!
 //! With the palm point [0, 0, h] this is the paper's p_OH = r_p − h n_p. `object_from_hand`
 //! is the isometry (R_OH, p_OH).
+//!
+//! # Approach placements
+//!
+//! [`Patch::Approach`] needs no hand-written patch: for each unit direction u of a set of
+//! directions (a Fibonacci sphere or an elevation × azimuth grid), the palm point starts at
+//! c + R u, outside the object (c the centre, R 1.01 × the largest distance from c to a corner
+//! of the object's bounding box), and moves along −u until it first touches the object
+//! ([`Object::first_hit`], exact). Then r_p is the hit, n_p = −(the object's outward normal
+//! there), o_p the projection of the object's z axis on the tangent plane (of its x axis when
+//! n_p is within [`POLE_TOLERANCE`] of ±z), normalised, and t_p = n_p × o_p. On a sphere this
+//! is exactly the sphere patch's frame at the same latitude and longitude (away from the
+//! poles). A ray that misses the object is skipped and counted.
 
-use crate::geometry::{Isometry3, Point3, UnitVector3, Vector3};
+use crate::geometry::{Isometry3, Object, Point3, UnitVector3, Vector3};
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
 use thiserror::Error;
 
@@ -46,6 +58,45 @@ pub enum PlacementError {
         /// Why.
         reason: String,
     },
+    /// No approach ray touches the object.
+    #[error("{patch}: none of the {rays} approach directions reaches the object")]
+    NoHit {
+        /// Which patch.
+        patch: String,
+        /// How many rays were cast.
+        rays: usize,
+    },
+}
+
+/// Below this |n_pᵀz| − 1 (in absolute value), an approach placement's o_p is the projection
+/// of the object's x axis instead of its z axis (the z axis is nearly normal to the surface).
+pub const POLE_TOLERANCE: f64 = 1e-6;
+
+/// How an approach patch chooses its unit directions u (object frame).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Directions {
+    /// `count` directions of the Fibonacci (golden-spiral) sphere: for k = 0..count,
+    /// u_z = 1 − (2k + 1)/count, azimuth k · π(3 − √5). Nearly uniform for any count.
+    Fibonacci {
+        /// How many directions, ≥ 1.
+        count: usize,
+    },
+    /// u = [cos e cos a, cos e sin a, sin e] for every elevation e (outer) and azimuth a.
+    Grid {
+        /// Elevation grid e [rad], in [−π/2, π/2].
+        elevation: Grid,
+        /// Azimuth grid a [rad].
+        azimuth: Grid,
+    },
+}
+
+/// The placements of a set, with the approach rays that missed the object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Enumeration {
+    /// The placements, in the set's order.
+    pub placements: Vec<Placement>,
+    /// Approach directions whose ray missed the object (0 for the other patches).
+    pub missed_rays: usize,
 }
 
 /// The largest number of values one grid may produce.
@@ -179,6 +230,15 @@ pub enum Patch {
         /// Angle grid ψ [rad].
         psi: Grid,
     },
+    /// Approach directions around the object (see the module documentation): the palm moves
+    /// along −u until it touches the object. Parameters: elevation, azimuth (of u), θ.
+    Approach {
+        /// The centre c the directions start from (object frame); `None`: the centre of the
+        /// object's bounding box. Must lie in the bounding box.
+        center: Option<Point3>,
+        /// The directions.
+        directions: Directions,
+    },
 }
 
 /// A named set of placements: a patch and the roll grid θ [rad].
@@ -209,7 +269,7 @@ pub struct Placement {
     pub object_from_hand: Isometry3,
 }
 
-/// Frame at a patch point: (r_p, o_p, t_p, n_p).
+/// Frame at a patch point: (r_p, o_p, t_p, n_p), for the sphere and disc patches.
 fn patch_frame(patch: &Patch, phi: f64, psi: f64) -> (Point3, Vector3, Vector3, Vector3) {
     match patch {
         Patch::Sphere { center, radius, .. } => {
@@ -232,7 +292,156 @@ fn patch_frame(patch: &Patch, phi: f64, psi: f64) -> (Point3, Vector3, Vector3, 
             let (ss, cs) = psi.sin_cos();
             (center + phi * (cs * u + ss * v), *o, *t, *n)
         }
+        Patch::Approach { .. } => unreachable!("approach frames come from `approach_frames`"),
     }
+}
+
+/// The palm tangents of an approach placement at inward normal `n`: o_p the normalised
+/// projection of the z axis on the tangent plane (the x axis near the poles, see
+/// [`POLE_TOLERANCE`]), t_p = n × o_p, so that o_p × t_p = n.
+pub fn approach_tangents(n: &Vector3) -> (Vector3, Vector3) {
+    let axis = if (n.z.abs() - 1.0).abs() <= POLE_TOLERANCE {
+        Vector3::x()
+    } else {
+        Vector3::z()
+    };
+    let o = (axis - n * n.dot(&axis)).normalize();
+    (o, n.cross(&o))
+}
+
+/// One approach direction with its (elevation, azimuth) [rad].
+fn approach_directions(
+    name: &str,
+    directions: &Directions,
+) -> Result<Vec<(f64, f64, Vector3)>, PlacementError> {
+    match directions {
+        &Directions::Fibonacci { count } => {
+            if count == 0 {
+                return Err(PlacementError::EmptyGrid {
+                    patch: name.into(),
+                    grid: "count",
+                    reason: "an approach patch needs at least one direction".into(),
+                });
+            }
+            if count > MAX_GRID_VALUES {
+                return Err(PlacementError::BadGrid {
+                    patch: name.into(),
+                    grid: "count",
+                    reason: format!("{count} directions exceed the limit of {MAX_GRID_VALUES}"),
+                });
+            }
+            let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
+            Ok((0..count)
+                .map(|k| {
+                    let z = 1.0 - (2.0 * k as f64 + 1.0) / count as f64;
+                    let r = (1.0 - z * z).max(0.0).sqrt();
+                    let (s, c) = (golden * k as f64).sin_cos();
+                    let u = Vector3::new(r * c, r * s, z);
+                    let elevation = z.clamp(-1.0, 1.0).asin();
+                    let azimuth = u.y.atan2(u.x).rem_euclid(std::f64::consts::TAU);
+                    (elevation, azimuth, u)
+                })
+                .collect())
+        }
+        Directions::Grid { elevation, azimuth } => {
+            let es = elevation.values(name, "elevation")?;
+            let azs = azimuth.values(name, "azimuth")?;
+            let half_pi = std::f64::consts::FRAC_PI_2 * (1.0 + 1e-12);
+            if let Some(e) = es.iter().find(|e| e.abs() > half_pi) {
+                return Err(PlacementError::BadGrid {
+                    patch: name.into(),
+                    grid: "elevation",
+                    reason: format!(
+                        "elevation {}° is outside [−90°, 90°]",
+                        e.to_degrees()
+                    ),
+                });
+            }
+            if es.len() * azs.len() > MAX_GRID_VALUES {
+                return Err(PlacementError::BadGrid {
+                    patch: name.into(),
+                    grid: "elevation × azimuth",
+                    reason: format!(
+                        "{} directions exceed the limit of {MAX_GRID_VALUES}",
+                        es.len() * azs.len()
+                    ),
+                });
+            }
+            let mut out = Vec::with_capacity(es.len() * azs.len());
+            for &e in &es {
+                for &a in &azs {
+                    let (se, ce) = e.sin_cos();
+                    let (sa, ca) = a.sin_cos();
+                    out.push((e, a, Vector3::new(ce * ca, ce * sa, se)));
+                }
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// The frames (elevation, azimuth, r_p, o_p, t_p, n_p) of an approach patch, and the number
+/// of rays that missed.
+#[allow(clippy::type_complexity)] // a private list of plain tuples, named at its one use
+fn approach_frames(
+    name: &str,
+    center: &Option<Point3>,
+    directions: &Directions,
+    object: &Object,
+) -> Result<(Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, usize), PlacementError> {
+    let (box_centre, half) = object.bounding_box();
+    let c = match center {
+        Some(c) => {
+            if !c.iter().all(|x| x.is_finite()) {
+                return Err(PlacementError::BadPatch {
+                    patch: name.into(),
+                    reason: "centre must be finite".into(),
+                });
+            }
+            let off = c - box_centre;
+            if (0..3).any(|i| off[i].abs() > half[i] * (1.0 + 1e-12)) {
+                return Err(PlacementError::BadPatch {
+                    patch: name.into(),
+                    reason: format!(
+                        "centre [{}, {}, {}] is outside the object's bounding box",
+                        c.x, c.y, c.z
+                    ),
+                });
+            }
+            *c
+        }
+        None => box_centre,
+    };
+    // The farthest bounding-box corner from c, with a margin: the start is outside.
+    let reach = Vector3::new(
+        (c.x - box_centre.x).abs() + half.x,
+        (c.y - box_centre.y).abs() + half.y,
+        (c.z - box_centre.z).abs() + half.z,
+    )
+    .norm();
+    let start_radius = 1.01 * reach + f64::MIN_POSITIVE;
+    let dirs = approach_directions(name, directions)?;
+    let mut frames = Vec::with_capacity(dirs.len());
+    let mut missed = 0;
+    for (e, a, u) in &dirs {
+        let origin = c + u * start_radius;
+        let down = UnitVector3::new_unchecked(-u);
+        match object.first_hit(&origin, &down, 2.0 * start_radius) {
+            Some(hit) => {
+                let n = -hit.normal.into_inner();
+                let (o, t) = approach_tangents(&n);
+                frames.push((*e, *a, hit.point, o, t, n));
+            }
+            None => missed += 1,
+        }
+    }
+    if frames.is_empty() {
+        return Err(PlacementError::NoHit {
+            patch: name.into(),
+            rays: dirs.len(),
+        });
+    }
+    Ok((frames, missed))
 }
 
 fn check_frame(name: &str, vecs: &[(&str, &Vector3)]) -> Result<(), PlacementError> {
@@ -248,93 +457,147 @@ fn check_frame(name: &str, vecs: &[(&str, &Vector3)]) -> Result<(), PlacementErr
 }
 
 impl PlacementSet {
-    /// Every placement of this set, in the order φ (outer), ψ, θ (inner).
+    /// Every placement of this set: sphere and disc patches in the order φ (outer), ψ, θ
+    /// (inner); approach patches in the order of their directions, then θ. `object` is the
+    /// object the palm approaches (used by approach patches only).
     pub fn placements(
         &self,
         set_index: usize,
         palm_point: &Point3,
+        object: &Object,
     ) -> Result<Vec<Placement>, PlacementError> {
+        Ok(self.enumerate(set_index, palm_point, object)?.placements)
+    }
+
+    /// [`Self::placements`], with the number of approach rays that missed the object.
+    pub fn enumerate(
+        &self,
+        set_index: usize,
+        palm_point: &Point3,
+        object: &Object,
+    ) -> Result<Enumeration, PlacementError> {
         let name = self.name.as_str();
-        let (phi, psi, names) = match &self.patch {
-            Patch::Sphere {
-                center,
-                radius,
-                phi,
-                psi,
-            } => {
-                if !(radius.is_finite() && *radius > 0.0 && center.iter().all(|c| c.is_finite())) {
-                    return Err(PlacementError::BadPatch {
-                        patch: name.into(),
-                        reason: format!("sphere radius must be finite and positive, got {radius}"),
-                    });
+        let mut missed_rays = 0;
+        #[allow(clippy::type_complexity)] // (param 0, param 1, r_p, o_p, t_p, n_p), local
+        let (frames, names): (Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, _) =
+            match &self.patch {
+                Patch::Sphere {
+                    center,
+                    radius,
+                    phi,
+                    psi,
+                } => {
+                    if !(radius.is_finite()
+                        && *radius > 0.0
+                        && center.iter().all(|c| c.is_finite()))
+                    {
+                        return Err(PlacementError::BadPatch {
+                            patch: name.into(),
+                            reason: format!(
+                                "sphere radius must be finite and positive, got {radius}"
+                            ),
+                        });
+                    }
+                    (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
                 }
-                (phi, psi, ["phi", "psi", "theta"])
-            }
-            Patch::Disc {
-                center,
-                u,
-                v,
-                o,
-                t,
-                n,
-                phi,
-                psi,
-            } => {
-                if !center.iter().all(|c| c.is_finite()) {
-                    return Err(PlacementError::BadPatch {
-                        patch: name.into(),
-                        reason: "centre must be finite".into(),
-                    });
+                Patch::Disc {
+                    center,
+                    u,
+                    v,
+                    o,
+                    t,
+                    n,
+                    phi,
+                    psi,
+                } => {
+                    if !center.iter().all(|c| c.is_finite()) {
+                        return Err(PlacementError::BadPatch {
+                            patch: name.into(),
+                            reason: "centre must be finite".into(),
+                        });
+                    }
+                    check_frame(name, &[("u", u), ("v", v), ("o", o), ("t", t), ("n", n)])?;
+                    if u.dot(v).abs() > 1e-9 || u.dot(n).abs() > 1e-9 || v.dot(n).abs() > 1e-9 {
+                        return Err(PlacementError::BadPatch {
+                            patch: name.into(),
+                            reason: "u and v must be orthogonal to each other and to n".into(),
+                        });
+                    }
+                    if o.dot(t).abs() > 1e-9 || (o.cross(t) - n).norm() > 1e-9 {
+                        return Err(PlacementError::BadPatch {
+                            patch: name.into(),
+                            reason: "(o, t, n) must be a right-handed orthonormal frame".into(),
+                        });
+                    }
+                    (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
                 }
-                check_frame(name, &[("u", u), ("v", v), ("o", o), ("t", t), ("n", n)])?;
-                if u.dot(v).abs() > 1e-9 || u.dot(n).abs() > 1e-9 || v.dot(n).abs() > 1e-9 {
-                    return Err(PlacementError::BadPatch {
-                        patch: name.into(),
-                        reason: "u and v must be orthogonal to each other and to n".into(),
-                    });
+                Patch::Approach { center, directions } => {
+                    let (frames, missed) = approach_frames(name, center, directions, object)?;
+                    missed_rays = missed;
+                    (frames, ["elevation", "azimuth", "theta"])
                 }
-                if o.dot(t).abs() > 1e-9 || (o.cross(t) - n).norm() > 1e-9 {
-                    return Err(PlacementError::BadPatch {
-                        patch: name.into(),
-                        reason: "(o, t, n) must be a right-handed orthonormal frame".into(),
-                    });
-                }
-                (phi, psi, ["phi", "psi", "theta"])
-            }
-        };
-        let phi = phi.values(name, "phi")?;
-        let psi = psi.values(name, "psi")?;
+            };
         let theta = self.theta.values(name, "theta")?;
-        let total = phi.len() * psi.len() * theta.len();
+        let total = frames.len() * theta.len();
         if total > MAX_GRID_VALUES {
             return Err(PlacementError::BadGrid {
                 patch: name.into(),
-                grid: "phi × psi × theta",
+                grid: "placements × theta",
                 reason: format!("{total} placements exceed the limit of {MAX_GRID_VALUES}"),
             });
         }
         let mut out = Vec::with_capacity(total);
+        for (f, p, r_p, o, t, n) in frames {
+            let frame = Matrix3::from_columns(&[o, t, n]);
+            for &th in &theta {
+                let roll = Rotation3::from_axis_angle(&Vector3::z_axis(), th);
+                let r_oh = Rotation3::from_matrix_unchecked(frame) * roll;
+                let rot = UnitQuaternion::from_rotation_matrix(&r_oh);
+                let p_oh = r_p - (rot * palm_point.coords);
+                out.push(Placement {
+                    set: set_index,
+                    params: [(names[0], f), (names[1], p), (names[2], th)],
+                    palm_point: r_p,
+                    palm_normal: UnitVector3::new_normalize(n),
+                    palm_tangents: (o, t),
+                    object_from_hand: Isometry3::from_parts(Translation3::from(p_oh), rot),
+                });
+            }
+        }
+        Ok(Enumeration {
+            placements: out,
+            missed_rays,
+        })
+    }
+
+    /// The frames of a sphere or disc patch over its φ × ψ grid.
+    #[allow(clippy::type_complexity)] // (φ, ψ, r_p, o_p, t_p, n_p), private
+    fn grid_frames(
+        &self,
+        phi: &Grid,
+        psi: &Grid,
+    ) -> Result<Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, PlacementError> {
+        let name = self.name.as_str();
+        let phi = phi.values(name, "phi")?;
+        let psi = psi.values(name, "psi")?;
+        if phi.len() * psi.len() > MAX_GRID_VALUES {
+            return Err(PlacementError::BadGrid {
+                patch: name.into(),
+                grid: "phi × psi",
+                reason: format!(
+                    "{} placements exceed the limit of {MAX_GRID_VALUES}",
+                    phi.len() * psi.len()
+                ),
+            });
+        }
+        let mut frames = Vec::with_capacity(phi.len() * psi.len());
         for &f in &phi {
             for &p in &psi {
                 let (r_p, o, t, n) = patch_frame(&self.patch, f, p);
-                let frame = Matrix3::from_columns(&[o, t, n]);
-                for &th in &theta {
-                    let roll = Rotation3::from_axis_angle(&Vector3::z_axis(), th);
-                    let r_oh = Rotation3::from_matrix_unchecked(frame) * roll;
-                    let rot = UnitQuaternion::from_rotation_matrix(&r_oh);
-                    let p_oh = r_p - (rot * palm_point.coords);
-                    out.push(Placement {
-                        set: set_index,
-                        params: [(names[0], f), (names[1], p), (names[2], th)],
-                        palm_point: r_p,
-                        palm_normal: UnitVector3::new_normalize(n),
-                        palm_tangents: (o, t),
-                        object_from_hand: Isometry3::from_parts(Translation3::from(p_oh), rot),
-                    });
-                }
+                frames.push((f, p, r_p, o, t, n));
             }
         }
-        Ok(out)
+        Ok(frames)
     }
 }
 
@@ -453,7 +716,7 @@ mod tests {
     #[test]
     fn bulb_grid_has_5_by_8_by_8_placements() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
             .unwrap();
         assert_eq!(pls.len(), 320);
     }
@@ -461,7 +724,7 @@ mod tests {
     #[test]
     fn sphere_patch_frame_is_right_handed_and_matches_example_1() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
             .unwrap();
         for pl in &pls {
             let (o, t) = pl.palm_tangents;
@@ -487,7 +750,7 @@ mod tests {
     #[test]
     fn pole_placements_collapse_to_distinct_roll_angles() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0))
+            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
             .unwrap();
         let dup = identical_poses(&pls, 1e-9);
         // At φ = π/2 the pose depends on ψ − θ only: 64 placements, 24 distinct poses

@@ -255,7 +255,7 @@ pub fn search_sets(
 ) -> Result<SearchResult, PlanError> {
     let mut placements = Vec::new();
     for (i, set) in sets.iter().enumerate() {
-        placements.extend(set.placements(i, &scene.hand.palm().point)?);
+        placements.extend(set.placements(i, &scene.hand.palm().point, &scene.object)?);
     }
     let total = placements.len();
     let names: Vec<String> = sets.iter().map(|s| s.name.clone()).collect();
