@@ -127,7 +127,8 @@ fn an_empty_placement_grid_is_an_error() {
         };
     }
     let err = set
-        .placements(0, &Point3::new(0.0, 0.0, 30.0), &bulb()).unwrap_err();
+        .placements(0, &Point3::new(0.0, 0.0, 30.0), &bulb())
+        .unwrap_err();
     assert!(err.to_string().contains("psi"), "{err}");
 }
 

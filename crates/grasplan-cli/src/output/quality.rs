@@ -181,9 +181,7 @@ pub fn run(
                         .rev()
                         .find(|(k, _)| k == names[i])
                         .map(|(_, x)| *x)
-                        .ok_or_else(|| {
-                            input(format!("--placement: `{}` is missing", names[i]))
-                        })?;
+                        .ok_or_else(|| input(format!("--placement: `{}` is missing", names[i])))?;
                     Ok(Grid::Values(vec![x * s]))
                 };
                 let patch = match &base.patch {

@@ -294,15 +294,16 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         .map(|(i, p)| p.to_set(path, i, 1.0, a))
         .collect::<Result<Vec<_>, _>>()?;
     for (i, set) in placement_sets.iter().enumerate() {
-        set.placements(i, &hand.palm().point, &object).map_err(|e| {
-            field_err(
-                path,
-                &text,
-                "placements",
-                format!("placements[{i}]"),
-                e.to_string(),
-            )
-        })?;
+        set.placements(i, &hand.palm().point, &object)
+            .map_err(|e| {
+                field_err(
+                    path,
+                    &text,
+                    "placements",
+                    format!("placements[{i}]"),
+                    e.to_string(),
+                )
+            })?;
     }
 
     // Search settings.

@@ -351,10 +351,7 @@ fn approach_directions(
                 return Err(PlacementError::BadGrid {
                     patch: name.into(),
                     grid: "elevation",
-                    reason: format!(
-                        "elevation {}° is outside [−90°, 90°]",
-                        e.to_degrees()
-                    ),
+                    reason: format!("elevation {}° is outside [−90°, 90°]", e.to_degrees()),
                 });
             }
             if es.len() * azs.len() > MAX_GRID_VALUES {
@@ -479,64 +476,60 @@ impl PlacementSet {
         let name = self.name.as_str();
         let mut missed_rays = 0;
         #[allow(clippy::type_complexity)] // (param 0, param 1, r_p, o_p, t_p, n_p), local
-        let (frames, names): (Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, _) =
-            match &self.patch {
-                Patch::Sphere {
-                    center,
-                    radius,
-                    phi,
-                    psi,
-                } => {
-                    if !(radius.is_finite()
-                        && *radius > 0.0
-                        && center.iter().all(|c| c.is_finite()))
-                    {
-                        return Err(PlacementError::BadPatch {
-                            patch: name.into(),
-                            reason: format!(
-                                "sphere radius must be finite and positive, got {radius}"
-                            ),
-                        });
-                    }
-                    (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
+        let (frames, names): (Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, _) = match &self
+            .patch
+        {
+            Patch::Sphere {
+                center,
+                radius,
+                phi,
+                psi,
+            } => {
+                if !(radius.is_finite() && *radius > 0.0 && center.iter().all(|c| c.is_finite())) {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: format!("sphere radius must be finite and positive, got {radius}"),
+                    });
                 }
-                Patch::Disc {
-                    center,
-                    u,
-                    v,
-                    o,
-                    t,
-                    n,
-                    phi,
-                    psi,
-                } => {
-                    if !center.iter().all(|c| c.is_finite()) {
-                        return Err(PlacementError::BadPatch {
-                            patch: name.into(),
-                            reason: "centre must be finite".into(),
-                        });
-                    }
-                    check_frame(name, &[("u", u), ("v", v), ("o", o), ("t", t), ("n", n)])?;
-                    if u.dot(v).abs() > 1e-9 || u.dot(n).abs() > 1e-9 || v.dot(n).abs() > 1e-9 {
-                        return Err(PlacementError::BadPatch {
-                            patch: name.into(),
-                            reason: "u and v must be orthogonal to each other and to n".into(),
-                        });
-                    }
-                    if o.dot(t).abs() > 1e-9 || (o.cross(t) - n).norm() > 1e-9 {
-                        return Err(PlacementError::BadPatch {
-                            patch: name.into(),
-                            reason: "(o, t, n) must be a right-handed orthonormal frame".into(),
-                        });
-                    }
-                    (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
+                (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
+            }
+            Patch::Disc {
+                center,
+                u,
+                v,
+                o,
+                t,
+                n,
+                phi,
+                psi,
+            } => {
+                if !center.iter().all(|c| c.is_finite()) {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "centre must be finite".into(),
+                    });
                 }
-                Patch::Approach { center, directions } => {
-                    let (frames, missed) = approach_frames(name, center, directions, object)?;
-                    missed_rays = missed;
-                    (frames, ["elevation", "azimuth", "theta"])
+                check_frame(name, &[("u", u), ("v", v), ("o", o), ("t", t), ("n", n)])?;
+                if u.dot(v).abs() > 1e-9 || u.dot(n).abs() > 1e-9 || v.dot(n).abs() > 1e-9 {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "u and v must be orthogonal to each other and to n".into(),
+                    });
                 }
-            };
+                if o.dot(t).abs() > 1e-9 || (o.cross(t) - n).norm() > 1e-9 {
+                    return Err(PlacementError::BadPatch {
+                        patch: name.into(),
+                        reason: "(o, t, n) must be a right-handed orthonormal frame".into(),
+                    });
+                }
+                (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
+            }
+            Patch::Approach { center, directions } => {
+                let (frames, missed) = approach_frames(name, center, directions, object)?;
+                missed_rays = missed;
+                (frames, ["elevation", "azimuth", "theta"])
+            }
+        };
         let theta = self.theta.values(name, "theta")?;
         let total = frames.len() * theta.len();
         if total > MAX_GRID_VALUES {
@@ -716,7 +709,11 @@ mod tests {
     #[test]
     fn bulb_grid_has_5_by_8_by_8_placements() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
+            .placements(
+                0,
+                &Point3::new(0.0, 0.0, 30.0),
+                &crate::geometry::paper_objects::bulb(),
+            )
             .unwrap();
         assert_eq!(pls.len(), 320);
     }
@@ -724,7 +721,11 @@ mod tests {
     #[test]
     fn sphere_patch_frame_is_right_handed_and_matches_example_1() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
+            .placements(
+                0,
+                &Point3::new(0.0, 0.0, 30.0),
+                &crate::geometry::paper_objects::bulb(),
+            )
             .unwrap();
         for pl in &pls {
             let (o, t) = pl.palm_tangents;
@@ -750,7 +751,11 @@ mod tests {
     #[test]
     fn pole_placements_collapse_to_distinct_roll_angles() {
         let pls = bulb_set()
-            .placements(0, &Point3::new(0.0, 0.0, 30.0), &crate::geometry::paper_objects::bulb())
+            .placements(
+                0,
+                &Point3::new(0.0, 0.0, 30.0),
+                &crate::geometry::paper_objects::bulb(),
+            )
             .unwrap();
         let dup = identical_poses(&pls, 1e-9);
         // At φ = π/2 the pose depends on ψ − θ only: 64 placements, 24 distinct poses
