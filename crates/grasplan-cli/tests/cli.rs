@@ -302,3 +302,39 @@ fn command_line_overrides_reach_the_report() {
     assert_eq!(r["tasks"][0]["samples"], 50);
     assert_eq!(r["feasible_count"], 80);
 }
+
+#[test]
+fn bulb_approach_plan_finds_optima_and_quality_reevaluates_one_by_its_angles() {
+    let r = plan_json(&example("bulb_approach.toml"), &[]);
+    assert_eq!(r["search"]["placements"], 800);
+    let a = &r["tasks"][0]["optimum"];
+    let q_a = a["q"].as_f64().unwrap();
+    assert!(q_a > 0.0 && q_a < 1.0, "{q_a}");
+    let p = &r["grasps"][a["grasp"].as_u64().unwrap() as usize]["placement"];
+    assert_eq!(p["set"], "around");
+    let deg = |k: &str| p[k].as_f64().unwrap().to_degrees();
+    let arg = format!(
+        "elevation={:.15},azimuth={:.15},theta={:.15}",
+        deg("elevation"),
+        deg("azimuth"),
+        deg("theta")
+    );
+    let v = json_of(
+        grasplan()
+            .arg("quality")
+            .arg(example("bulb_approach.toml"))
+            .args(["--placement", &arg, "--json"]),
+    );
+    let q = v["grasps"][0]["tasks"][0]["q"].as_f64().unwrap();
+    assert!((q - q_a).abs() <= 1e-6, "{q} vs {q_a}");
+    // The sphere patch's names do not apply to an approach set.
+    let out = grasplan()
+        .arg("quality")
+        .arg(example("bulb_approach.toml"))
+        .args(["--placement", "phi=0,psi=180,theta=0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("takes elevation, azimuth, theta"), "{err}");
+}
