@@ -173,7 +173,7 @@ fn algorithm_1_finds_feasible_grasps_on_the_bulb_from_100_fibonacci_directions()
         &object,
         &hand,
         e.placements,
-        &[set.name.clone()],
+        std::slice::from_ref(&set.name),
         &settings,
         &|_| {},
     )

@@ -211,11 +211,12 @@ impl Object {
                     break;
                 }
                 let slope = c.normal.dot(dir);
-                if !(slope < 0.0) {
+                // Not descending (or NaN): the distance cannot reach zero ahead.
+                if slope >= 0.0 || slope.is_nan() {
                     break;
                 }
                 t += c.dist / -slope;
-                if !(t <= t_max) || best.is_some_and(|b| t > b.t) {
+                if t > t_max || t.is_nan() || best.is_some_and(|b| t > b.t) {
                     break;
                 }
             }

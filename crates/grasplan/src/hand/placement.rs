@@ -377,15 +377,17 @@ fn approach_directions(
     }
 }
 
+/// A patch point before the roll: (first parameter, second parameter, r_p, o_p, t_p, n_p).
+type PatchPoint = (f64, f64, Point3, Vector3, Vector3, Vector3);
+
 /// The frames (elevation, azimuth, r_p, o_p, t_p, n_p) of an approach patch, and the number
 /// of rays that missed.
-#[allow(clippy::type_complexity)] // a private list of plain tuples, named at its one use
 fn approach_frames(
     name: &str,
     center: &Option<Point3>,
     directions: &Directions,
     object: &Object,
-) -> Result<(Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, usize), PlacementError> {
+) -> Result<(Vec<PatchPoint>, usize), PlacementError> {
     let (box_centre, half) = object.bounding_box();
     let c = match center {
         Some(c) => {
@@ -475,10 +477,7 @@ impl PlacementSet {
     ) -> Result<Enumeration, PlacementError> {
         let name = self.name.as_str();
         let mut missed_rays = 0;
-        #[allow(clippy::type_complexity)] // (param 0, param 1, r_p, o_p, t_p, n_p), local
-        let (frames, names): (Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, _) = match &self
-            .patch
-        {
+        let (frames, names): (Vec<PatchPoint>, _) = match &self.patch {
             Patch::Sphere {
                 center,
                 radius,
@@ -564,12 +563,7 @@ impl PlacementSet {
     }
 
     /// The frames of a sphere or disc patch over its φ × ψ grid.
-    #[allow(clippy::type_complexity)] // (φ, ψ, r_p, o_p, t_p, n_p), private
-    fn grid_frames(
-        &self,
-        phi: &Grid,
-        psi: &Grid,
-    ) -> Result<Vec<(f64, f64, Point3, Vector3, Vector3, Vector3)>, PlacementError> {
+    fn grid_frames(&self, phi: &Grid, psi: &Grid) -> Result<Vec<PatchPoint>, PlacementError> {
         let name = self.name.as_str();
         let phi = phi.values(name, "phi")?;
         let psi = psi.values(name, "psi")?;

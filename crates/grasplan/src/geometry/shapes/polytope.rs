@@ -128,7 +128,7 @@ fn cube_cell(d: &Vector3) -> usize {
     } else {
         (4 + usize::from(d.z < 0.0), az, d.x, d.y)
     };
-    if !(m > 0.0) {
+    if m <= 0.0 || m.is_nan() {
         return 0;
     }
     let bin = |c: f64| {
