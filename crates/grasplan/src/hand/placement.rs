@@ -83,9 +83,9 @@ pub enum Directions {
     },
     /// u = [cos e cos a, cos e sin a, sin e] for every elevation e (outer) and azimuth a.
     Grid {
-        /// Elevation grid e [rad], in [−π/2, π/2].
+        /// Elevation grid e (rad), in −π/2..=π/2.
         elevation: Grid,
-        /// Azimuth grid a [rad].
+        /// Azimuth grid a (rad).
         azimuth: Grid,
     },
 }

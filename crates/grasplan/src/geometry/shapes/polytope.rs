@@ -931,10 +931,10 @@ impl SupportMap for ConvexPolytope {
 }
 
 impl ConvexShape for ConvexPolytope {
-    /// Exact. Outside: a descent over the faces that see the query point from one near the
-    /// closest vertex (see [`Self::descend`]); a few faces are visited whatever the vertex
-    /// count. Inside (or when no face near the closest vertex sees the point): the nearest
-    /// face plane, by a vectorised scan of all face planes.
+    /// Exact. Outside: a descent over the faces that see the query point, from one near the
+    /// closest vertex; a few faces are visited whatever the vertex count. Inside (or when no
+    /// face near the closest vertex sees the point): the nearest face plane, scanning only the
+    /// face-plane clusters whose bound can beat the best distance found.
     fn local_point_signed_distance(&self, q: &Point3) -> Option<PointProjection> {
         if let Some((face, s)) = self.visible_face_near(q) {
             return Some(self.descend(face, s, q));
