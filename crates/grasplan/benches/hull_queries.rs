@@ -17,28 +17,27 @@
 //! --measurement-time 3` (release, 2-core AMD EPYC VM at 2.6 GHz shared with other builds),
 //! criterion medians in ns per query. "Before": the previous query (scan of every face plane,
 //! then of every face that sees the point), wall time; "after": the descent over visible
-//! faces and the clustered plane scan, wall and thread CPU time (the machine was busier
-//! during "after": the same build measured 115–130 ns thread CPU for the outside cases of
-//! the spheres when it was quieter).
+//! faces and the clustered plane scan, wall and thread CPU time.
 //!
 //! | hull | case | before (wall) | after (wall) | after (thread CPU) |
 //! |---|---|---|---|---|
-//! | sphere points 1000 | separated | 4869 | 215 | 201 |
-//! | sphere points 1000 | touching | 3924 | 223 | 194 |
-//! | sphere points 1000 | penetrating | 3289 | 212 | 202 |
-//! | sphere points 1000 | deep | 1745 | 975 | 529 |
-//! | ellipsoid points 1000 | separated | 7418 | 319 | 221 |
-//! | ellipsoid points 1000 | touching | 5218 | 267 | 286 |
-//! | ellipsoid points 1000 | penetrating | 4278 | 282 | 304 |
-//! | ellipsoid points 1000 | deep | 1716 | 1842 | 1100 |
-//! | UV sphere 992 | separated | 2069 | 241 | 147 |
-//! | UV sphere 992 | touching | 1624 | 245 | 165 |
-//! | UV sphere 992 | penetrating | 1440 | 252 | 167 |
-//! | UV sphere 992 | deep | 873 | 859 | 654 |
+//! | sphere points 1000 | separated | 4869 | 121 | 124 |
+//! | sphere points 1000 | touching | 3924 | 132 | 129 |
+//! | sphere points 1000 | penetrating | 3289 | 127 | 125 |
+//! | sphere points 1000 | deep | 1745 | 490 | 501 |
+//! | ellipsoid points 1000 | separated | 7418 | 186 | 187 |
+//! | ellipsoid points 1000 | touching | 5218 | 192 | 209 |
+//! | ellipsoid points 1000 | penetrating | 4278 | 207 | 204 |
+//! | ellipsoid points 1000 | deep | 1716 | 1152 | 954 |
+//! | UV sphere 992 | separated | 2069 | 118 | 112 |
+//! | UV sphere 992 | touching | 1624 | 117 | 123 |
+//! | UV sphere 992 | penetrating | 1440 | 145 | 122 |
+//! | UV sphere 992 | deep | 873 | 517 | 425 |
 //!
-//! A ball centre inside the core (`deep`: the fingertip sunk deeper than its radius) is the
-//! one case not under 1 µs on the ellipsoid: the plane-cluster bounds are loose where the
-//! offsets within a cluster differ much.
+//! A ball centre inside the core (`deep`: the fingertip sunk deeper than its radius, which
+//! the grasp search's root finding does not visit) is the slowest case, about 1 µs on the
+//! ellipsoid: the plane-cluster bounds are loose where the offsets within a cluster differ
+//! much.
 
 use std::hint::black_box;
 

@@ -337,19 +337,51 @@ impl Adjacency {
         self.plane_x[k] * r.x + self.plane_y[k] * r.y + self.plane_z[k] * r.z - self.plane_offset[k]
     }
 
-    /// The largest plane distance within cluster `c`, and the face attaining it first.
+    /// The largest plane distance within cluster `c` (lanes of 4, which vectorise).
     #[inline]
-    fn cluster_max(&self, c: usize, r: &Vector3) -> (f64, usize) {
+    fn cluster_max_value(&self, c: usize, r: &Vector3) -> f64 {
         let range = self.cluster_start[c] as usize..self.cluster_start[c + 1] as usize;
-        let mut best = (f64::NEG_INFINITY, range.start);
-        for k in range {
-            let s = self.plane_x[k] * r.x + self.plane_y[k] * r.y + self.plane_z[k] * r.z
-                - self.plane_offset[k];
-            if s > best.0 {
-                best = (s, k);
+        let (x, y, z, o) = (
+            &self.plane_x[range.clone()],
+            &self.plane_y[range.clone()],
+            &self.plane_z[range.clone()],
+            &self.plane_offset[range],
+        );
+        let mut lanes = [f64::NEG_INFINITY; 4];
+        let full = x.len() / 4 * 4;
+        for k in (0..full).step_by(4) {
+            for l in 0..4 {
+                let s = x[k + l] * r.x + y[k + l] * r.y + z[k + l] * r.z - o[k + l];
+                lanes[l] = if s > lanes[l] { s } else { lanes[l] };
             }
         }
-        best
+        for k in full..x.len() {
+            let s = x[k] * r.x + y[k] * r.y + z[k] * r.z - o[k];
+            lanes[0] = if s > lanes[0] { s } else { lanes[0] };
+        }
+        lanes[0].max(lanes[1]).max(lanes[2].max(lanes[3]))
+    }
+
+    /// The first plane of cluster `c` at distance `value` (from [`Self::cluster_max_value`]).
+    #[inline]
+    fn cluster_argmax(&self, c: usize, r: &Vector3, value: f64) -> usize {
+        let range = self.cluster_start[c] as usize..self.cluster_start[c + 1] as usize;
+        let start = range.start;
+        range
+            .into_iter()
+            .find(|&k| {
+                self.plane_x[k] * r.x + self.plane_y[k] * r.y + self.plane_z[k] * r.z
+                    - self.plane_offset[k]
+                    == value
+            })
+            .unwrap_or(start)
+    }
+
+    /// The largest plane distance within cluster `c`, and the plane attaining it first.
+    #[inline]
+    fn cluster_max(&self, c: usize, r: &Vector3) -> (f64, usize) {
+        let value = self.cluster_max_value(c, r);
+        (value, self.cluster_argmax(c, r, value))
     }
 
     /// The largest signed plane distance over all faces and a face attaining it. Exact: the
@@ -382,9 +414,9 @@ impl Adjacency {
         let margin = CLUSTER_BOUND_MARGIN * (rn + self.size);
         for (c, &b) in bounds.iter().enumerate() {
             if c != first && b + margin >= best.0 {
-                let m = self.cluster_max(c, &r);
-                if m.0 > best.0 {
-                    best = m;
+                let m = self.cluster_max_value(c, &r);
+                if m > best.0 {
+                    best = (m, self.cluster_argmax(c, &r, m));
                 }
             }
         }
