@@ -49,6 +49,10 @@ pub struct ConvexPolytope {
     adjacency: Adjacency,
 }
 
+/// Hulls with at most this many faces answer point queries by scanning every face plane
+/// (then the descent, outside), which is faster than the start-face search for them.
+const DIRECT_SCAN_FACES: usize = 32;
+
 /// Sub-bins per cube face side of the cube map of directions (start vertices, clusters).
 const START_BINS: usize = 4;
 
@@ -968,6 +972,26 @@ impl ConvexShape for ConvexPolytope {
     /// face near the closest vertex sees the point): the nearest face plane, scanning only the
     /// face-plane clusters whose bound can beat the best distance found.
     fn local_point_signed_distance(&self, q: &Point3) -> Option<PointProjection> {
+        if self.faces.len() <= DIRECT_SCAN_FACES {
+            // Few faces: scanning their planes is cheaper than finding a start face.
+            let (mut max_s, mut max_f) = (f64::NEG_INFINITY, 0);
+            for (fi, f) in self.faces.iter().enumerate() {
+                let s = f.normal.dot(&q.coords) - f.offset;
+                if s > max_s {
+                    max_s = s;
+                    max_f = fi;
+                }
+            }
+            if max_s <= 0.0 {
+                let n = self.faces[max_f].normal;
+                return Some(PointProjection {
+                    dist: max_s,
+                    point: q - n.into_inner() * max_s,
+                    normal: n,
+                });
+            }
+            return Some(self.descend(max_f, max_s, q));
+        }
         if let Some((face, s)) = self.visible_face_near(q) {
             return Some(self.descend(face, s, q));
         }
