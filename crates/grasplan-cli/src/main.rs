@@ -249,8 +249,14 @@ fn progress_bar(total_hint: u64) -> indicatif::ProgressBar {
     }
 }
 
+/// Loads a scene; its warnings (repaired meshes, unusable caches, unit mistakes) go to
+/// stderr.
 fn load(scene: &Path, common: &Common) -> Result<Scene, Failure> {
-    Ok(load_scene(scene, &overrides(common)?)?)
+    let scene = load_scene(scene, &overrides(common)?)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
 }
 
 fn run_plan(

@@ -19,6 +19,7 @@ pub mod files;
 pub mod geometry;
 pub mod hand;
 pub mod lp;
+pub mod mesh;
 pub mod plan;
 pub mod quality;
 pub mod task;

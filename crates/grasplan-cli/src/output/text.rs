@@ -88,6 +88,24 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
         scene.hand.fingers().len(),
         scene.object.parts().len()
     );
+    for m in &report.meshes {
+        let _ = writeln!(
+            out,
+            "mesh       {} ({}): {} triangles, {} part{}{}, volume error {:.2} % (covered {:.2} %, \
+             excess {:.2} %), {} {:.3} s",
+            m.name,
+            m.file,
+            m.triangles,
+            m.parts,
+            if m.parts == 1 { "" } else { "s" },
+            if m.convex { " (convex)" } else { "" },
+            100.0 * m.volume_error,
+            100.0 * m.covered_fraction,
+            100.0 * m.excess_fraction,
+            if m.cached { "from the cache in" } else { "decomposed in" },
+            m.decomposition_s
+        );
+    }
     let _ = writeln!(
         out,
         "placements {} ({} distinct hand poses); coupling tolerance {} rad",

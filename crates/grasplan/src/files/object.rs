@@ -13,6 +13,31 @@
 //! {semi_axes}, `box` {half_extents}, `polytope` {points}, `cylinder` {radius, half_height},
 //! `capsule` {radius, half_height}, `frustum` {radius_bottom, z_bottom, radius_top, z_top},
 //! `capped_ellipsoid` {a, b, z_lo, z_hi}.
+//!
+//! # Meshes
+//!
+//! Beside (or instead of) the parts, an object may list triangle meshes (`[[object.mesh]]` in
+//! a scene, `[[mesh]]` in an object file); each becomes convex parts by
+//! [`crate::mesh::load_decomposed`], named `NAME#0`, `NAME#1`, ...:
+//!
+//! ```toml
+//! [[mesh]]
+//! name = "mug"
+//! file = "meshes/mug.obj"            # .stl (binary or ASCII) or .obj, relative to this file
+//! scale = 1.0                        # optional: coordinates × scale are in this file's length unit
+//! pose = { xyz = [0, 0, 0], rpy = [0, 0, 0] }   # optional: object_from_mesh
+//! rounding = 0                       # optional: spherical extension of every part
+//! decomposition = { resolution = 64, concavity = 0.01, max_parts = 32 }    # optional
+//! ```
+//!
+//! `decomposition` takes `resolution` (voxels along the longest side, 8..=512, default 64),
+//! `concavity` (fraction of the mesh's volume, 0..=1, default 0.01), `max_parts` (default
+//! 32), `max_hull_vertices` (default 64) and `volume_grid` (columns per side of the
+//! volume-error estimate, default 128); see [`DecompositionSettings`]. The parts are cached
+//! in `.grasplan-cache/` beside the scene file (see [`crate::mesh::cache`]). A mesh that is
+//! empty, corrupt, open or not manifold is an error naming this file, the field and the mesh
+//! file; a repaired mesh (degenerate triangles dropped, orientation fixed) and a mesh of a
+//! size far from the hand's (a unit mistake) give warnings.
 
 use super::{read, FileError, LengthUnit, Units};
 use crate::geometry::object::{Object, Part};
@@ -20,9 +45,10 @@ use crate::geometry::shapes::{
     Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,
 };
 use crate::geometry::{ConvexShape, GeometryError, Isometry3, Point3, Vector3};
+use crate::mesh::{load_decomposed, CacheOutcome, DecompositionSettings};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The schema identifier of object files.
@@ -167,6 +193,101 @@ pub struct PartFile {
     pub rounding: f64,
 }
 
+fn one() -> f64 {
+    1.0
+}
+
+/// One mesh in a file (see the module doc).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshEntryFile {
+    /// Name for reports; the parts are `NAME#i`.
+    pub name: String,
+    /// The mesh file (.stl or .obj), relative to the file that names it.
+    pub file: String,
+    /// Coordinates × scale are in the declaring file's length unit.
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// `object_from_mesh`.
+    #[serde(default)]
+    pub pose: PoseFile,
+    /// Spherical extension radius of every part.
+    #[serde(default)]
+    pub rounding: f64,
+    /// Decomposition settings (defaults for those not given).
+    #[serde(default)]
+    pub decomposition: DecompositionFile,
+}
+
+/// The `decomposition` table of a mesh entry.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DecompositionFile {
+    /// See [`DecompositionSettings::resolution`].
+    pub resolution: Option<u32>,
+    /// See [`DecompositionSettings::concavity`].
+    pub concavity: Option<f64>,
+    /// See [`DecompositionSettings::max_parts`].
+    pub max_parts: Option<u32>,
+    /// See [`DecompositionSettings::max_hull_vertices`].
+    pub max_hull_vertices: Option<usize>,
+    /// See [`DecompositionSettings::volume_grid`].
+    pub volume_grid: Option<u32>,
+}
+
+impl DecompositionFile {
+    /// The settings, defaults filled in.
+    pub fn settings(&self) -> DecompositionSettings {
+        let d = DecompositionSettings::default();
+        DecompositionSettings {
+            resolution: self.resolution.unwrap_or(d.resolution),
+            concavity: self.concavity.unwrap_or(d.concavity),
+            max_parts: self.max_parts.unwrap_or(d.max_parts),
+            max_hull_vertices: self.max_hull_vertices.unwrap_or(d.max_hull_vertices),
+            volume_grid: self.volume_grid.unwrap_or(d.volume_grid),
+        }
+    }
+}
+
+/// What loading one mesh of an object gave (for the summary and the report).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshStats {
+    /// The entry's name.
+    pub name: String,
+    /// The mesh file.
+    pub file: PathBuf,
+    /// Vertices after welding.
+    pub vertices: usize,
+    /// Triangles after dropping the degenerate ones.
+    pub triangles: usize,
+    /// Whether the mesh was convex (one part, no V-HACD).
+    pub convex: bool,
+    /// Number of convex parts.
+    pub parts: usize,
+    /// The mesh's volume (length unit³, after scale).
+    pub volume: f64,
+    /// The decomposition's volume error (see [`crate::mesh::VolumeError`]).
+    pub volume_error: crate::mesh::VolumeError,
+    /// Seconds spent on the parts in this load (decomposition, or reading the cache).
+    pub decomposition_s: f64,
+    /// Whether the parts came from the cache.
+    pub cached: bool,
+    /// The half-diagonal of the mesh's bounding box (length unit), its size for the units
+    /// check.
+    pub half_size: f64,
+}
+
+/// An object built from a file, with what its meshes gave.
+#[derive(Debug, Clone)]
+pub struct BuiltObject {
+    /// The object.
+    pub object: Object,
+    /// One entry per mesh, in file order.
+    pub meshes: Vec<MeshStats>,
+    /// Non-fatal problems, each a full sentence naming the file.
+    pub warnings: Vec<String>,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectFile {
@@ -174,28 +295,53 @@ struct ObjectFile {
     #[serde(default)]
     name: Option<String>,
     units: Units,
+    #[serde(default)]
     part: Vec<PartFile>,
+    #[serde(default)]
+    mesh: Vec<MeshEntryFile>,
 }
 
-/// Builds an object from parts read from `path`, lengths scaled by `k`, angles by `a`.
-/// `prefix` names the list in errors (`object.part` or `part`).
+/// Where the parts of a file's meshes come from and go.
+#[derive(Debug, Clone, Copy)]
+pub struct MeshContext<'a> {
+    /// The directory mesh file names are relative to.
+    pub dir: &'a Path,
+    /// The decomposition cache directory (`None`: no cache).
+    pub cache_dir: Option<&'a Path>,
+}
+
+/// Builds an object from the parts and meshes read from `path`, lengths scaled by `k`, angles
+/// by `a`. `prefix` names the lists in errors (`object` in a scene, empty in an object file).
+#[allow(clippy::too_many_arguments)] // one call site per file kind; a struct would only rename them
 pub fn build_object(
     path: &Path,
     text: &str,
     parts: &[PartFile],
+    meshes: &[MeshEntryFile],
     k: f64,
     a: f64,
     prefix: &str,
-) -> Result<Object, FileError> {
-    if parts.is_empty() {
-        return Err(
-            FileError::field(path, prefix, "an object needs at least one part")
-                .with_line_of_key(text, prefix),
-        );
+    ctx: MeshContext<'_>,
+) -> Result<BuiltObject, FileError> {
+    let key = |list: &str| {
+        if prefix.is_empty() {
+            list.to_string()
+        } else {
+            format!("{prefix}.{list}")
+        }
+    };
+    if parts.is_empty() && meshes.is_empty() {
+        let list = key("part");
+        return Err(FileError::field(
+            path,
+            list.clone(),
+            "an object needs at least one part or mesh",
+        )
+        .with_line_of_key(text, &list));
     }
     let mut out = Vec::with_capacity(parts.len());
     for (i, p) in parts.iter().enumerate() {
-        let field = format!("{prefix}[{i}] (`{}`)", p.name);
+        let field = format!("{}[{i}] (`{}`)", key("part"), p.name);
         let shape = p
             .shape
             .build(k)
@@ -209,11 +355,161 @@ pub fn build_object(
         .map_err(|e| FileError::field(path, field.clone(), e.to_string()))?;
         out.push(part);
     }
-    Object::new(out).map_err(|e| FileError::field(path, prefix, e.to_string()))
+    let mut stats = Vec::with_capacity(meshes.len());
+    let mut warnings = Vec::new();
+    let list = key("mesh");
+    for (i, m) in meshes.iter().enumerate() {
+        let field = format!("{list}[{i}] (`{}`)", m.name);
+        let line = text
+            .match_indices(&format!("[[{list}]]"))
+            .nth(i)
+            .map(|(pos, _)| text[..pos].matches('\n').count() + 1);
+        let err = |sub: &str, msg: String| FileError {
+            path: path.to_path_buf(),
+            line,
+            field: Some(format!("{field}{sub}")),
+            message: msg,
+        };
+        if !(m.scale.is_finite() && m.scale > 0.0) {
+            return Err(err(
+                ".scale",
+                format!("must be finite and > 0, got {}", m.scale),
+            ));
+        }
+        let settings = m.decomposition.settings();
+        settings
+            .validate()
+            .map_err(|e| err(".decomposition", e.to_string()))?;
+        let file = ctx.dir.join(&m.file);
+        if !file.is_file() {
+            return Err(err(
+                ".file",
+                format!("mesh file {} does not exist", file.display()),
+            ));
+        }
+        let loaded = load_decomposed(&file, m.scale * k, &settings, ctx.cache_dir)
+            .map_err(|e| err(".file", e.to_string()))?;
+        let pose = m.pose.to_isometry(k, a);
+        for (j, poly) in loaded.decomposition.parts.iter().enumerate() {
+            let part = Part::new(
+                format!("{}#{j}", m.name),
+                Arc::new(poly.clone()),
+                pose,
+                m.rounding * k,
+            )
+            .map_err(|e| err("", e.to_string()))?;
+            out.push(part);
+        }
+        let n = loaded.notes;
+        let shown = file.display();
+        if n.dropped_degenerate > 0 {
+            warnings.push(format!(
+                "mesh `{}` ({shown}): dropped {} zero-area triangle(s)",
+                m.name, n.dropped_degenerate
+            ));
+        }
+        if n.flipped_for_consistency > 0 {
+            warnings.push(format!(
+                "mesh `{}` ({shown}): {} triangle(s) flipped to agree with their neighbours' orientation",
+                m.name, n.flipped_for_consistency
+            ));
+        }
+        if n.reversed_inward {
+            warnings.push(format!(
+                "mesh `{}` ({shown}): the normals pointed inward (negative volume); the mesh was flipped",
+                m.name
+            ));
+        }
+        warnings.extend(
+            loaded
+                .warnings
+                .iter()
+                .map(|w| format!("mesh `{}`: {w}", m.name)),
+        );
+        let (lo, hi) = loaded.mesh.bounds();
+        stats.push(MeshStats {
+            name: m.name.clone(),
+            file,
+            vertices: loaded.mesh.vertices.len(),
+            triangles: loaded.mesh.triangles.len(),
+            convex: loaded.decomposition.convex,
+            parts: loaded.decomposition.parts.len(),
+            volume: loaded.volume_error.mesh_volume,
+            volume_error: loaded.volume_error,
+            decomposition_s: loaded.decomposition_s,
+            cached: matches!(loaded.cache, CacheOutcome::Hit(_)),
+            half_size: 0.5 * (hi - lo).norm(),
+        });
+    }
+    let object =
+        Object::new(out).map_err(|e| FileError::field(path, key("part"), e.to_string()))?;
+    Ok(BuiltObject {
+        object,
+        meshes: stats,
+        warnings,
+    })
 }
 
-/// Loads an object file, converting lengths to `length_unit`.
-pub fn load_object(path: &Path, length_unit: LengthUnit) -> Result<Object, FileError> {
+/// The warning for a mesh whose size is far from the hand's (`reach`, same unit): at least
+/// [`UNITS_HINT_RATIO`] times larger or smaller, with the likely unit mistake named.
+pub fn units_hint(mesh: &MeshStats, reach: f64, scene_unit: LengthUnit) -> Option<String> {
+    if !(reach > 0.0 && mesh.half_size > 0.0) {
+        return None;
+    }
+    let ratio = mesh.half_size / reach;
+    if ratio < UNITS_HINT_RATIO && ratio > 1.0 / UNITS_HINT_RATIO {
+        return None;
+    }
+    let (other, factor) = match scene_unit {
+        LengthUnit::Millimetre => ("m", 1000.0),
+        LengthUnit::Metre => ("mm", 0.001),
+    };
+    let scene = scene_unit.symbol();
+    let cause = if ratio >= UNITS_HINT_RATIO {
+        // Too large: the file's numbers are in a smaller unit than the scene's.
+        match scene_unit {
+            LengthUnit::Metre => {
+                format!("the mesh may be in mm while the scene is in m: set `scale = {factor}`")
+            }
+            LengthUnit::Millimetre => {
+                "the mesh may be in a smaller unit than the scene's mm: set `scale`".to_string()
+            }
+        }
+    } else {
+        match scene_unit {
+            LengthUnit::Millimetre => format!(
+                "the mesh may be in {other} while the scene is in {scene}: set `scale = {factor}`"
+            ),
+            LengthUnit::Metre => {
+                "the mesh may be in a larger unit than the scene's m: set `scale`".to_string()
+            }
+        }
+    };
+    Some(format!(
+        "mesh `{}` ({}) is {} the hand's size (half-diagonal {:.4} {scene} vs hand reach {:.4} {scene}): {cause}",
+        mesh.name,
+        mesh.file.display(),
+        if ratio >= 1.0 {
+            format!("{ratio:.0}× larger than")
+        } else {
+            format!("{:.0}× smaller than", 1.0 / ratio)
+        },
+        mesh.half_size,
+        reach,
+    ))
+}
+
+/// A mesh at least this many times larger (or smaller) than the hand's reach draws the units
+/// warning of [`units_hint`].
+pub const UNITS_HINT_RATIO: f64 = 100.0;
+
+/// Loads an object file, converting lengths to `length_unit`; its meshes are cached in
+/// `cache_dir`.
+pub fn load_object(
+    path: &Path,
+    length_unit: LengthUnit,
+    cache_dir: Option<&Path>,
+) -> Result<BuiltObject, FileError> {
     let text = read(path)?;
     let file: ObjectFile = toml::from_str(&text).map_err(|e| FileError::toml(path, &text, &e))?;
     if file.schema != OBJECT_SCHEMA {
@@ -229,8 +525,13 @@ pub fn load_object(path: &Path, length_unit: LengthUnit) -> Result<Object, FileE
         path,
         &text,
         &file.part,
+        &file.mesh,
         file.units.length.to(length_unit),
         file.units.angle.radians(),
-        "part",
+        "",
+        MeshContext {
+            dir: path.parent().unwrap_or(Path::new(".")),
+            cache_dir,
+        },
     )
 }

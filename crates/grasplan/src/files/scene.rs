@@ -11,6 +11,9 @@
 //! [[object.part]]
 //! name = "sphere"
 //! shape = { kind = "ball", radius = 20 }
+//! [[object.mesh]]                            # and/or meshes (see `files::object`)
+//! name = "mug"
+//! file = "meshes/mug.obj"
 //!
 //! [[placements]]                             # see `files::placement`
 //! ...
@@ -39,7 +42,10 @@
 //! header `t,fx,fy,fz,mx,my,mz`}; `box` {lower, upper: six limits each}; `vertices`
 //! {vertices: list of six-component wrenches}. Forces in N, moments in N·(length unit).
 
-use super::object::{build_object, load_object, PartFile};
+use super::object::{
+    build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, MeshStats,
+    PartFile,
+};
 use super::placement::PlacementFile;
 use super::{read, FileError, LengthUnit, Units};
 use crate::contact::ContactModel;
@@ -77,6 +83,8 @@ struct ObjectSection {
     file: Option<String>,
     #[serde(default)]
     part: Vec<PartFile>,
+    #[serde(default)]
+    mesh: Vec<MeshEntryFile>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -200,6 +208,19 @@ pub struct Scene {
     pub contact: ContactSettings,
     /// The tasks, in file order.
     pub tasks: Vec<Task>,
+    /// What each mesh of the object gave (empty without meshes).
+    pub meshes: Vec<MeshStats>,
+    /// Non-fatal problems found while loading (repaired meshes, unusable caches, a mesh far
+    /// from the hand's size), each a sentence naming its file.
+    pub warnings: Vec<String>,
+}
+
+/// The decomposition cache directory beside a scene file.
+pub fn cache_dir(scene_path: &Path) -> PathBuf {
+    scene_path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(crate::mesh::cache::DIR_NAME)
 }
 
 fn field_err(
@@ -244,8 +265,14 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     let hand = super::hand::load_hand(&hand_path, unit)?;
 
     // Object.
-    let object = match (&file.object.file, file.object.part.is_empty()) {
-        (Some(f), true) => {
+    let cache = cache_dir(path);
+    let has_inline = !(file.object.part.is_empty() && file.object.mesh.is_empty());
+    let BuiltObject {
+        object,
+        meshes,
+        mut warnings,
+    } = match (&file.object.file, has_inline) {
+        (Some(f), false) => {
             let p = dir.join(f);
             if !p.is_file() {
                 return Err(field_err(
@@ -256,28 +283,42 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
                     format!("object file {} does not exist", p.display()),
                 ));
             }
-            load_object(&p, unit)?
+            load_object(&p, unit, Some(&cache))?
         }
-        (None, false) => build_object(path, &text, &file.object.part, 1.0, a, "object.part")?,
-        (Some(_), false) => {
+        (None, true) => build_object(
+            path,
+            &text,
+            &file.object.part,
+            &file.object.mesh,
+            1.0,
+            a,
+            "object",
+            MeshContext {
+                dir,
+                cache_dir: Some(&cache),
+            },
+        )?,
+        (Some(_), true) => {
             return Err(field_err(
                 path,
                 &text,
                 "object",
                 "object",
-                "give either `file` or `part` entries, not both",
+                "give either `file` or `part`/`mesh` entries, not both",
             ))
         }
-        (None, true) => {
+        (None, false) => {
             return Err(field_err(
                 path,
                 &text,
                 "object",
                 "object",
-                "an object needs `file` or at least one `[[object.part]]`",
+                "an object needs `file` or at least one `[[object.part]]` or `[[object.mesh]]`",
             ))
         }
     };
+    let reach = hand.reach();
+    warnings.extend(meshes.iter().filter_map(|m| units_hint(m, reach, unit)));
 
     // Placements.
     if file.placements.is_empty() {
@@ -406,6 +447,8 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         feasible,
         contact,
         tasks,
+        meshes,
+        warnings,
     })
 }
 

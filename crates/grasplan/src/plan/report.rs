@@ -224,8 +224,46 @@ pub struct Report {
     pub tasks: Vec<TaskReport>,
     /// The cross table.
     pub cross: Vec<CrossReport>,
-    /// Phase times (the only part that differs between runs).
+    /// Phase times (with `meshes[].decomposition_s` and `meshes[].cached`, the only parts
+    /// that differ between runs).
     pub timing: TimingReport,
+    /// The object's meshes and their decompositions (absent when the object has none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<MeshReport>,
+    /// Warnings from loading the scene (absent when there are none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// One mesh of the object: what was loaded and how well its convex parts match it.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MeshReport {
+    /// The mesh entry's name (its parts are `NAME#i`).
+    pub name: String,
+    /// The mesh file.
+    pub file: String,
+    /// Vertices (after welding).
+    pub vertices: usize,
+    /// Triangles (after dropping zero-area ones).
+    pub triangles: usize,
+    /// Whether the mesh was convex (one part, no V-HACD).
+    pub convex: bool,
+    /// Number of convex parts.
+    pub parts: usize,
+    /// The mesh's volume (length unit³).
+    pub volume: f64,
+    /// |M △ U| / |M|: the volume error of the parts' union U against the mesh M.
+    pub volume_error: f64,
+    /// |M ∩ U| / |M|.
+    pub covered_fraction: f64,
+    /// |U ∖ M| / |M|.
+    pub excess_fraction: f64,
+    /// The estimate's own quadrature error (grid volume of M vs its exact volume).
+    pub grid_volume_check: f64,
+    /// Seconds spent on the parts in this run (decomposition, or reading the cache); varies.
+    pub decomposition_s: f64,
+    /// Whether the parts came from the cache; varies.
+    pub cached: bool,
 }
 
 /// A placement parameter in the report: the set's name, or a number.
@@ -416,6 +454,26 @@ impl Report {
                 cross_s: cross,
                 total_s: total,
             },
+            meshes: scene
+                .meshes
+                .iter()
+                .map(|m| MeshReport {
+                    name: m.name.clone(),
+                    file: m.file.display().to_string(),
+                    vertices: m.vertices,
+                    triangles: m.triangles,
+                    convex: m.convex,
+                    parts: m.parts,
+                    volume: m.volume,
+                    volume_error: m.volume_error.error,
+                    covered_fraction: m.volume_error.covered_fraction,
+                    excess_fraction: m.volume_error.excess_fraction,
+                    grid_volume_check: m.volume_error.grid_volume_check,
+                    decomposition_s: m.decomposition_s,
+                    cached: m.cached,
+                })
+                .collect(),
+            warnings: scene.warnings.clone(),
         }
     }
 }

@@ -1,0 +1,633 @@
+//! Triangle meshes as objects: loading (STL binary and ASCII, OBJ), validation, volume,
+//! convex decomposition into [`ConvexPolytope`] parts, the volume error of a decomposition,
+//! and a cache of decompositions.
+//!
+//! # From a mesh file to convex parts
+//!
+//! 1. [`TriMesh::parse`] reads the file (format from the extension: `.stl` or `.obj`),
+//!    multiplies every coordinate by `scale` (the caller's length unit per mesh unit) and
+//!    validates it ([`TriMesh::from_raw`]): vertices with identical coordinates are welded,
+//!    zero-area triangles are dropped and counted, then the mesh must be closed (every edge
+//!    used by exactly two triangles) and consistently oriented; an inconsistently oriented
+//!    but orientable mesh is made consistent, and a mesh of negative signed volume (normals
+//!    inward) is flipped. What was repaired is in [`MeshNotes`].
+//! 2. [`decompose`] turns the mesh into convex parts: a convex mesh (every vertex on the
+//!    inner side of every triangle's plane within [`CONVEX_RELATIVE_TOLERANCE`]) is one part,
+//!    the hull of its vertices; any other mesh goes through V-HACD (parry's port of Mamou's
+//!    volumetric hierarchical approximate convex decomposition), with the
+//!    [`DecompositionSettings`].
+//! 3. [`volume_error`] measures how well the union of the parts matches the mesh (see
+//!    [`VolumeError`] for the estimator).
+//! 4. [`load_decomposed`] does all three with a cache ([`cache`]): the parts are stored in a
+//!    directory keyed by a hash of the mesh file's bytes, the scale and every setting, so a
+//!    second load skips V-HACD.
+//!
+//! Lengths are in the caller's unit after `scale`; the mesh frame is the frame of the file's
+//! coordinates (placing the mesh in an object is the caller's business).
+
+pub mod cache;
+mod decompose;
+mod load;
+pub mod procedural;
+mod volume;
+
+pub use decompose::{decompose, Decomposition, DecompositionSettings, CONVEX_RELATIVE_TOLERANCE};
+pub use load::MeshFormat;
+pub use volume::{volume_error, VolumeError};
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use thiserror::Error;
+
+use crate::geometry::shapes::ConvexPolytope;
+use crate::geometry::{Point3, Vector3};
+
+/// A triangle whose doubled area is at most this × (bounding-box diagonal)² is degenerate
+/// (zero area) and dropped.
+pub const DEGENERATE_RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// A problem with a mesh file. Every variant names the file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MeshError {
+    /// The file cannot be read, or its content is not a valid mesh of its format.
+    #[error("{}: cannot read the mesh: {message}", path.display())]
+    Read {
+        /// The mesh file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The extension is not one of the supported formats.
+    #[error("{}: unknown mesh format (extension `{extension}`): expected .stl or .obj", path.display())]
+    UnknownFormat {
+        /// The mesh file.
+        path: PathBuf,
+        /// The extension found.
+        extension: String,
+    },
+    /// No triangles (or none left after dropping the degenerate ones).
+    #[error("{}: the mesh is empty: {detail}", path.display())]
+    Empty {
+        /// The mesh file.
+        path: PathBuf,
+        /// Why (no triangle, or every triangle degenerate).
+        detail: String,
+    },
+    /// A vertex coordinate is NaN or infinite.
+    #[error("{}: vertex {vertex} has a non-finite coordinate {coords:?}", path.display())]
+    NonFinite {
+        /// The mesh file.
+        path: PathBuf,
+        /// Index of the vertex in the file.
+        vertex: usize,
+        /// Its coordinates (after scale).
+        coords: [f64; 3],
+    },
+    /// A triangle refers to a vertex that does not exist.
+    #[error("{}: triangle {triangle} refers to vertex {index}, but there are {vertices} vertices", path.display())]
+    IndexOutOfRange {
+        /// The mesh file.
+        path: PathBuf,
+        /// The triangle.
+        triangle: usize,
+        /// The bad index.
+        index: usize,
+        /// The number of vertices.
+        vertices: usize,
+    },
+    /// Edges used by a single triangle: the mesh does not bound a solid.
+    #[error("{}: the mesh is open: {count} boundary edge(s) (used by one triangle), e.g. the edge {:?} – {:?}", path.display(), edge[0], edge[1])]
+    Open {
+        /// The mesh file.
+        path: PathBuf,
+        /// Number of boundary edges.
+        count: usize,
+        /// One boundary edge (its end points, caller's unit).
+        edge: [[f64; 3]; 2],
+    },
+    /// Edges used by more than two triangles.
+    #[error("{}: the mesh is not manifold: {count} edge(s) used by more than two triangles, e.g. the edge {:?} – {:?} used by {triangles}", path.display(), edge[0], edge[1])]
+    NonManifold {
+        /// The mesh file.
+        path: PathBuf,
+        /// Number of such edges.
+        count: usize,
+        /// One such edge.
+        edge: [[f64; 3]; 2],
+        /// How many triangles use it.
+        triangles: usize,
+    },
+    /// The triangles cannot be oriented consistently (a Möbius-like surface).
+    #[error("{}: the mesh cannot be oriented consistently (near the edge {:?} – {:?})", path.display(), edge[0], edge[1])]
+    NotOrientable {
+        /// The mesh file.
+        path: PathBuf,
+        /// An edge where the orientation conflicts.
+        edge: [[f64; 3]; 2],
+    },
+    /// The mesh encloses no volume.
+    #[error("{}: the mesh encloses no volume (signed volume {volume:e})", path.display())]
+    ZeroVolume {
+        /// The mesh file.
+        path: PathBuf,
+        /// The signed volume found.
+        volume: f64,
+    },
+    /// A decomposition setting is out of range.
+    #[error("decomposition setting `{field}`: {message}")]
+    Setting {
+        /// The setting.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// The convex parts could not be built (a degenerate hull).
+    #[error("{}: convex decomposition failed: {message}", path.display())]
+    Decomposition {
+        /// The mesh file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// What validation repaired in a mesh.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MeshNotes {
+    /// Vertices of the file merged into another with identical coordinates.
+    pub welded_vertices: usize,
+    /// Zero-area triangles dropped.
+    pub dropped_degenerate: usize,
+    /// Triangles flipped to agree with their neighbours' orientation.
+    pub flipped_for_consistency: usize,
+    /// Whether the whole mesh was flipped because its normals pointed inward.
+    pub reversed_inward: bool,
+}
+
+/// A closed, manifold, outward-oriented triangle mesh (caller's length unit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriMesh {
+    /// The vertices, each used by at least one triangle.
+    pub vertices: Vec<Point3>,
+    /// The triangles as vertex indices, counter-clockwise seen from outside.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+fn coords(p: &Point3) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+impl TriMesh {
+    /// Reads a mesh from the bytes of `path` (the format from its extension), every
+    /// coordinate multiplied by `scale`, and validates it ([`TriMesh::from_raw`]).
+    pub fn parse(path: &Path, bytes: &[u8], scale: f64) -> Result<(Self, MeshNotes), MeshError> {
+        let format = MeshFormat::from_path(path)?;
+        let (vertices, triangles) = load::read(path, bytes, format)?;
+        let vertices: Vec<Point3> = vertices.into_iter().map(|p| p * scale).collect();
+        Self::from_raw(path, vertices, triangles)
+    }
+
+    /// Reads and validates the mesh file `path` ([`TriMesh::parse`]).
+    pub fn load(path: &Path, scale: f64) -> Result<(Self, MeshNotes), MeshError> {
+        let bytes = read_bytes(path)?;
+        Self::parse(path, &bytes, scale)
+    }
+
+    /// Validates a triangle soup (`path` names it in errors): welds vertices with identical
+    /// coordinates, drops zero-area triangles ([`DEGENERATE_RELATIVE_TOLERANCE`]), requires
+    /// a closed manifold (errors [`MeshError::Open`], [`MeshError::NonManifold`]), orients the
+    /// triangles consistently ([`MeshError::NotOrientable`] if impossible) and outward
+    /// (flipping all if the signed volume is negative).
+    pub fn from_raw(
+        path: &Path,
+        vertices: Vec<Point3>,
+        triangles: Vec<[u32; 3]>,
+    ) -> Result<(Self, MeshNotes), MeshError> {
+        let mut notes = MeshNotes::default();
+        if triangles.is_empty() {
+            return Err(MeshError::Empty {
+                path: path.to_path_buf(),
+                detail: "no triangles".into(),
+            });
+        }
+        for (i, v) in vertices.iter().enumerate() {
+            if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    path: path.to_path_buf(),
+                    vertex: i,
+                    coords: coords(v),
+                });
+            }
+        }
+        for (t, tri) in triangles.iter().enumerate() {
+            for &i in tri {
+                if i as usize >= vertices.len() {
+                    return Err(MeshError::IndexOutOfRange {
+                        path: path.to_path_buf(),
+                        triangle: t,
+                        index: i as usize,
+                        vertices: vertices.len(),
+                    });
+                }
+            }
+        }
+        // Weld identical coordinates (0.0 and −0.0 are one point).
+        let key = |p: &Point3| [p.x + 0.0, p.y + 0.0, p.z + 0.0].map(f64::to_bits);
+        let mut first: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut remap = Vec::with_capacity(vertices.len());
+        let mut welded: Vec<Point3> = Vec::new();
+        for v in &vertices {
+            let id = *first.entry(key(v)).or_insert_with(|| {
+                welded.push(*v);
+                (welded.len() - 1) as u32
+            });
+            remap.push(id);
+        }
+        notes.welded_vertices = vertices.len() - welded.len();
+        let (lo, hi) = bounds(&welded);
+        let diag = (hi - lo).norm();
+        let area_tol = DEGENERATE_RELATIVE_TOLERANCE * diag * diag;
+        let mut tris: Vec<[u32; 3]> = Vec::with_capacity(triangles.len());
+        for t in &triangles {
+            let t = t.map(|i| remap[i as usize]);
+            let [a, b, c] = t.map(|i| welded[i as usize]);
+            let doubled_area = (b - a).cross(&(c - a)).norm();
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || doubled_area <= area_tol {
+                notes.dropped_degenerate += 1;
+            } else {
+                tris.push(t);
+            }
+        }
+        if tris.is_empty() {
+            return Err(MeshError::Empty {
+                path: path.to_path_buf(),
+                detail: format!("all {} triangles have zero area", triangles.len()),
+            });
+        }
+        // Keep only used vertices, in order of first use.
+        let mut new_id = vec![u32::MAX; welded.len()];
+        let mut used = Vec::new();
+        for t in &mut tris {
+            for i in t.iter_mut() {
+                if new_id[*i as usize] == u32::MAX {
+                    new_id[*i as usize] = used.len() as u32;
+                    used.push(welded[*i as usize]);
+                }
+                *i = new_id[*i as usize];
+            }
+        }
+        let mut mesh = TriMesh {
+            vertices: used,
+            triangles: tris,
+        };
+        notes.flipped_for_consistency = mesh.orient_consistently(path)?;
+        let volume = mesh.volume();
+        let (lo, hi) = mesh.bounds();
+        let scale3 = (hi - lo).iter().fold(0.0_f64, |m, &x| m.max(x)).powi(3);
+        if volume.abs() <= 1e-9 * scale3 {
+            return Err(MeshError::ZeroVolume {
+                path: path.to_path_buf(),
+                volume,
+            });
+        }
+        if volume < 0.0 {
+            for t in &mut mesh.triangles {
+                t.swap(1, 2);
+            }
+            notes.reversed_inward = true;
+        }
+        Ok((mesh, notes))
+    }
+
+    /// Checks closedness and manifoldness, then flips triangles (breadth-first from the first
+    /// triangle of each connected piece) so that every edge is traversed once in each
+    /// direction. Returns the number of triangles flipped.
+    fn orient_consistently(&mut self, path: &Path) -> Result<usize, MeshError> {
+        let mut edges: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+        for (ti, t) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                edges.entry((a.min(b), a.max(b))).or_default().push(ti);
+            }
+        }
+        let edge_coords = |e: (u32, u32)| {
+            [
+                coords(&self.vertices[e.0 as usize]),
+                coords(&self.vertices[e.1 as usize]),
+            ]
+        };
+        let mut keys: Vec<&(u32, u32)> = edges.keys().collect();
+        keys.sort();
+        let open: Vec<_> = keys.iter().filter(|e| edges[e].len() == 1).collect();
+        if let Some(e) = open.first() {
+            return Err(MeshError::Open {
+                path: path.to_path_buf(),
+                count: open.len(),
+                edge: edge_coords(***e),
+            });
+        }
+        let over: Vec<_> = keys.iter().filter(|e| edges[e].len() > 2).collect();
+        if let Some(e) = over.first() {
+            return Err(MeshError::NonManifold {
+                path: path.to_path_buf(),
+                count: over.len(),
+                edge: edge_coords(***e),
+                triangles: edges[e].len(),
+            });
+        }
+        // Whether triangle t traverses a → b (as opposed to b → a).
+        let forward =
+            |t: &[u32; 3], a: u32, b: u32| (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b);
+        let n = self.triangles.len();
+        let mut state: Vec<Option<bool>> = vec![None; n]; // Some(flipped)
+        let mut flips = 0;
+        let mut queue = std::collections::VecDeque::new();
+        for seed in 0..n {
+            if state[seed].is_some() {
+                continue;
+            }
+            state[seed] = Some(false);
+            queue.push_back(seed);
+            while let Some(ti) = queue.pop_front() {
+                let mut t = self.triangles[ti];
+                if state[ti] == Some(true) {
+                    t.swap(1, 2);
+                }
+                for k in 0..3 {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    let key = (a.min(b), a.max(b));
+                    for &nb in &edges[&key] {
+                        if nb == ti {
+                            continue;
+                        }
+                        // The neighbour must traverse b → a; as stored, does it go a → b?
+                        let same_dir = forward(&self.triangles[nb], a, b);
+                        match state[nb] {
+                            None => {
+                                state[nb] = Some(same_dir);
+                                if same_dir {
+                                    flips += 1;
+                                }
+                                queue.push_back(nb);
+                            }
+                            Some(f) if f != same_dir => {
+                                return Err(MeshError::NotOrientable {
+                                    path: path.to_path_buf(),
+                                    edge: edge_coords(key),
+                                })
+                            }
+                            Some(_) => {}
+                        }
+                    }
+                }
+            }
+        }
+        for (t, s) in self.triangles.iter_mut().zip(&state) {
+            if *s == Some(true) {
+                t.swap(1, 2);
+            }
+        }
+        Ok(flips)
+    }
+
+    /// The signed volume by the divergence theorem, Σ a·(b × c) / 6 over the triangles
+    /// (positive for an outward-oriented closed mesh; caller's length unit cubed).
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                a.coords.dot(&b.coords.cross(&c.coords))
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+
+    /// The three corners of a triangle.
+    #[inline]
+    pub fn corners(&self, t: &[u32; 3]) -> [Point3; 3] {
+        t.map(|i| self.vertices[i as usize])
+    }
+
+    /// The axis-aligned bounding box (min corner, max corner).
+    pub fn bounds(&self) -> (Point3, Point3) {
+        bounds(&self.vertices)
+    }
+
+    /// The length of the bounding box diagonal.
+    pub fn diagonal(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        (hi - lo).norm()
+    }
+
+    /// Whether every vertex lies on the inner side of every triangle's plane, within
+    /// `relative_tolerance` × the bounding-box diagonal.
+    pub fn is_convex(&self, relative_tolerance: f64) -> bool {
+        let tol = relative_tolerance * self.diagonal();
+        self.triangles.iter().all(|t| {
+            let [a, b, c] = self.corners(t);
+            let n = (b - a).cross(&(c - a));
+            let len = n.norm();
+            if len == 0.0 {
+                return true;
+            }
+            let n: Vector3 = n / len;
+            let off = n.dot(&a.coords);
+            self.vertices.iter().all(|v| n.dot(&v.coords) - off <= tol)
+        })
+    }
+}
+
+impl TriMesh {
+    /// Writes the mesh as Wavefront OBJ text (`v` and `f` lines, 1-based indices), every
+    /// coordinate in the shortest form that reads back to the same `f64`.
+    pub fn write_obj(&self, w: &mut impl std::io::Write, comment: &str) -> std::io::Result<()> {
+        for line in comment.lines() {
+            writeln!(w, "# {line}")?;
+        }
+        for v in &self.vertices {
+            writeln!(w, "v {:e} {:e} {:e}", v.x, v.y, v.z)?;
+        }
+        for t in &self.triangles {
+            writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+        }
+        Ok(())
+    }
+
+    /// The triangles as STL facets (single precision, unit normals).
+    fn stl_triangles(&self) -> Vec<stl_io::Triangle> {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                let n = (b - a).cross(&(c - a)).normalize();
+                let f = |p: Vector3| stl_io::Vector::new([p.x as f32, p.y as f32, p.z as f32]);
+                stl_io::Triangle {
+                    normal: f(n),
+                    vertices: [f(a.coords), f(b.coords), f(c.coords)],
+                }
+            })
+            .collect()
+    }
+
+    /// Writes the mesh as binary STL (coordinates rounded to single precision).
+    pub fn write_stl_binary(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        let tris = self.stl_triangles();
+        stl_io::write_stl(w, tris.iter())
+    }
+
+    /// Writes the mesh as ASCII STL (coordinates rounded to single precision, printed so they
+    /// read back to the same single-precision values).
+    pub fn write_stl_ascii(&self, w: &mut impl std::io::Write, name: &str) -> std::io::Result<()> {
+        writeln!(w, "solid {name}")?;
+        for t in self.stl_triangles() {
+            let n = t.normal;
+            writeln!(w, "  facet normal {:e} {:e} {:e}", n[0], n[1], n[2])?;
+            writeln!(w, "    outer loop")?;
+            for p in t.vertices {
+                writeln!(w, "      vertex {:e} {:e} {:e}", p[0], p[1], p[2])?;
+            }
+            writeln!(w, "    endloop")?;
+            writeln!(w, "  endfacet")?;
+        }
+        writeln!(w, "endsolid {name}")
+    }
+}
+
+pub(crate) fn bounds(points: &[Point3]) -> (Point3, Point3) {
+    let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut hi = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Reads a file's bytes, with a [`MeshError::Read`] naming it.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
+    std::fs::read(path).map_err(|e| MeshError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// Where a decomposition came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CacheOutcome {
+    /// Read from this cache file.
+    Hit(PathBuf),
+    /// Computed, and written to this cache file.
+    Written(PathBuf),
+    /// Computed; no cache was asked for, or it could not be written (see the warnings).
+    NotCached,
+}
+
+/// A mesh, its convex parts and what it took to get them.
+#[derive(Debug, Clone)]
+pub struct DecomposedMesh {
+    /// The validated mesh.
+    pub mesh: TriMesh,
+    /// What validation repaired.
+    pub notes: MeshNotes,
+    /// The parts (and whether the mesh was convex).
+    pub decomposition: Decomposition,
+    /// How well the union of the parts matches the mesh.
+    pub volume_error: VolumeError,
+    /// Wall-clock seconds spent getting the parts in this load: V-HACD, hulls and volume
+    /// error when computed, reading the cache file on a hit.
+    pub decomposition_s: f64,
+    /// Where the parts came from.
+    pub cache: CacheOutcome,
+    /// Non-fatal problems (a corrupt or unwritable cache), for the caller to show.
+    pub warnings: Vec<String>,
+}
+
+/// Loads the mesh file `path` (coordinates × `scale`) and its convex parts, from the cache
+/// in `cache_dir` when a matching entry exists (see [`cache`]), else by [`decompose`] and
+/// [`volume_error`], then stores them there. A corrupt or mismatched cache entry is
+/// recomputed and an unwritable cache directory skipped, each with a warning; neither is an
+/// error.
+pub fn load_decomposed(
+    path: &Path,
+    scale: f64,
+    settings: &DecompositionSettings,
+    cache_dir: Option<&Path>,
+) -> Result<DecomposedMesh, MeshError> {
+    settings.validate()?;
+    let bytes = read_bytes(path)?;
+    let (mesh, notes) = TriMesh::parse(path, &bytes, scale)?;
+    let mut warnings = Vec::new();
+    let key = cache::key(&bytes, scale, settings);
+    let entry = cache_dir.map(|d| cache::entry_path(d, path, &key));
+    if let Some(file) = &entry {
+        let start = Instant::now();
+        match cache::read(file, &key) {
+            Ok(Some(hit)) => {
+                let parts = hit
+                    .parts
+                    .iter()
+                    .map(|pts| ConvexPolytope::from_points(pts))
+                    .collect::<Result<Vec<_>, _>>();
+                match parts {
+                    Ok(parts) => {
+                        return Ok(DecomposedMesh {
+                            mesh,
+                            notes,
+                            decomposition: Decomposition {
+                                parts,
+                                part_points: hit.parts,
+                                convex: hit.convex,
+                            },
+                            volume_error: hit.volume_error,
+                            decomposition_s: start.elapsed().as_secs_f64(),
+                            cache: CacheOutcome::Hit(file.clone()),
+                            warnings,
+                        })
+                    }
+                    Err(e) => warnings.push(format!(
+                        "cache file {} holds a degenerate part ({e}); recomputing",
+                        file.display()
+                    )),
+                }
+            }
+            Ok(None) => {}
+            Err(msg) => warnings.push(format!(
+                "cache file {} is unusable ({msg}); recomputing",
+                file.display()
+            )),
+        }
+    }
+    let start = Instant::now();
+    let decomposition = decompose(path, &mesh, settings)?;
+    let error = volume_error(&mesh, &decomposition.parts, settings.volume_grid);
+    let decomposition_s = start.elapsed().as_secs_f64();
+    let mut outcome = CacheOutcome::NotCached;
+    if let Some(file) = entry {
+        let stored = cache::Entry {
+            parts: decomposition.part_points.clone(),
+            convex: decomposition.convex,
+            volume_error: error,
+        };
+        match cache::write(&file, &key, &stored) {
+            Ok(()) => outcome = CacheOutcome::Written(file),
+            Err(e) => warnings.push(format!(
+                "cannot write the decomposition cache {}: {e} (the next run decomposes again)",
+                file.display()
+            )),
+        }
+    }
+    Ok(DecomposedMesh {
+        mesh,
+        notes,
+        decomposition,
+        volume_error: error,
+        decomposition_s,
+        cache: outcome,
+        warnings,
+    })
+}
