@@ -199,6 +199,9 @@ fn decode(bytes: &[u8], key: &Key) -> Result<Entry, String> {
 /// Reads the entry at `file`: `Ok(None)` if there is none, `Err(why)` if it exists but is
 /// unusable (corrupt, another version or key).
 pub fn read(file: &Path, key: &Key) -> Result<Option<Entry>, String> {
+    if !file.is_file() {
+        return Ok(None);
+    }
     match std::fs::read(file) {
         Ok(bytes) => decode(&bytes, key).map(Some),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),

@@ -25,7 +25,8 @@ pub struct DecompositionSettings {
     pub concavity: f64,
     /// The most parts V-HACD may return (≥ 1; default 32).
     pub max_parts: u32,
-    /// The most vertices a part's hull keeps (≥ 4; default 64); larger hulls are reduced by
+    /// The most vertices a V-HACD part's hull keeps (≥ 4; default 64; the one part of a
+    /// convex mesh keeps all its vertices); larger hulls are reduced by
     /// keeping, one at a time, the vertex farthest outside the hull of those kept (the
     /// reduced hull lies inside the full one, and [`super::VolumeError`] counts the loss).
     pub max_hull_vertices: usize,
@@ -117,7 +118,8 @@ pub fn decompose(
     let to_pv = |p: &Point3| PVector::new(p.x, p.y, p.z);
     if mesh.is_convex(CONVEX_RELATIVE_TOLERANCE) {
         let pts: Vec<PVector> = mesh.vertices.iter().map(to_pv).collect();
-        let (part, input) = build_part(&pts, settings.max_hull_vertices)
+        // The mesh's own hull, never reduced: it is the mesh.
+        let (part, input) = build_part(&pts, usize::MAX)
             .ok_or_else(|| fail("the hull of the convex mesh is degenerate".into()))?;
         return Ok(Decomposition {
             parts: vec![part],
