@@ -68,7 +68,7 @@ fn mug_plan_finds_an_optimum_and_reports_its_mesh_then_reads_the_cache() {
     let e = m["volume_error"].as_f64().unwrap();
     assert!(e > 0.0 && e < 0.2, "{m}");
     assert!(m["covered_fraction"].as_f64().unwrap() > 0.99, "{m}");
-    assert!(first["grasps"].as_array().unwrap().len() > 0);
+    assert!(!first["grasps"].as_array().unwrap().is_empty());
     let q = first["tasks"][0]["optimum"]["q"].as_f64().unwrap();
     assert!(q > 0.0 && q < 1.0, "Q = {q}");
     // Every contact is on a part of the mug.

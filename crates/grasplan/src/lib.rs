@@ -6,12 +6,14 @@
 //!
 //! 1. [`geometry`]: convex shapes through support functions, objects as unions of (rounded)
 //!    convex parts, and the signed L2 distance ρ of Section 3.1.
-//! 2. [`lp`]: a small dense simplex for the σ_min linear programme; it knows only matrices.
-//! 3. [`hand`]: hands as data (kinematic chains, fingertips, coupling) and palm placements.
-//! 4. [`contact`]: contact models, tangent bases and wrench generators (grasp matrix, eq. 21).
-//! 5. [`task`]: external wrench tasks: trajectories in time and wrench polytopes.
-//! 6. [`feasible`]: Algorithm 1, every grasp the hand can reach.
-//! 7. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
+//! 2. [`mesh`]: triangle meshes (STL, OBJ) validated and decomposed into convex parts, with
+//!    the volume error of the decomposition and a cache of decompositions.
+//! 3. [`lp`]: a small dense simplex for the σ_min linear programme; it knows only matrices.
+//! 4. [`hand`]: hands as data (kinematic chains, fingertips, coupling) and palm placements.
+//! 5. [`contact`]: contact models, tangent bases and wrench generators (grasp matrix, eq. 21).
+//! 6. [`task`]: external wrench tasks: trajectories in time and wrench polytopes.
+//! 7. [`feasible`]: Algorithm 1, every grasp the hand can reach.
+//! 8. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
 
 pub mod contact;
 pub mod feasible;

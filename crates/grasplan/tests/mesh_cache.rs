@@ -166,3 +166,13 @@ fn changing_the_mesh_the_scale_or_a_setting_changes_the_key() {
     assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 2);
     drop(dir);
 }
+
+#[test]
+fn decomposition_is_deterministic() {
+    let (_dir, mesh, _) = setup();
+    let s = DecompositionSettings::default();
+    let a = load_decomposed(&mesh, 1.0, &s, None).unwrap();
+    let b = load_decomposed(&mesh, 1.0, &s, None).unwrap();
+    assert_eq!(a.cache, CacheOutcome::NotCached);
+    assert_same_parts(&a, &b);
+}
