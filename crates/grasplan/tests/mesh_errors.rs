@@ -347,3 +347,90 @@ fn repaired_mesh_in_a_scene_gives_a_warning() {
     assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
     assert!(s.warnings[0].contains("inward") && s.warnings[0].contains("inward.obj"));
 }
+
+#[test]
+fn non_orientable_closed_surface_is_an_error() {
+    // The six-vertex projective plane: closed, every edge in two triangles, not orientable.
+    let dir = tempfile::tempdir().unwrap();
+    let v = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.1, 0.2],
+        [0.3, 1.0, 0.1],
+        [0.2, 0.4, 1.0],
+        [0.9, 0.8, 0.7],
+        [0.1, 0.9, 0.6],
+    ];
+    let t: Vec<[usize; 3]> = [
+        [1, 2, 4],
+        [1, 2, 6],
+        [1, 3, 4],
+        [1, 3, 5],
+        [1, 5, 6],
+        [2, 3, 5],
+        [2, 3, 6],
+        [2, 4, 5],
+        [3, 4, 6],
+        [4, 5, 6],
+    ]
+    .iter()
+    .map(|x| x.map(|i| i - 1))
+    .collect();
+    let p = write_text(dir.path(), "rp2.obj", &obj_text(&v, &t));
+    let e = load(&p).unwrap_err();
+    assert!(matches!(e, MeshError::NotOrientable { .. }), "{e:?}");
+    assert!(e.to_string().contains("rp2.obj") && e.to_string().contains("oriented"));
+}
+
+#[test]
+fn obj_polygons_are_triangulated() {
+    let dir = tempfile::tempdir().unwrap();
+    let (v, _) = cube();
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let mut text = String::new();
+    for p in &v {
+        text += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for q in &quads {
+        text += &format!("f {} {} {} {}\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
+    }
+    let (m, _) = load(&write_text(dir.path(), "quads.obj", &text)).unwrap();
+    assert_eq!(m.triangles.len(), 12);
+    assert!((m.volume() - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn object_file_meshes_are_relative_to_the_object_file_and_in_its_units() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("objects")).unwrap();
+    // A 40 mm box written in cm numbers (4 × 4 × 4), in an object file in m with scale 0.01.
+    write_obj(
+        &dir.path().join("objects"),
+        "box.obj",
+        &cuboid(nalgebra::Vector3::new(2.0, 2.0, 2.0)).unwrap(),
+    );
+    std::fs::write(
+        dir.path().join("objects/box.object.toml"),
+        "schema = \"grasplan-object/1\"\nunits = { length = \"m\", angle = \"deg\" }\n\
+         [[mesh]]\nname = \"box\"\nfile = \"box.obj\"\nscale = 0.01\n",
+    )
+    .unwrap();
+    let p = scene(dir.path(), "mm", "name = \"unused\"\nfile = \"unused.obj\"");
+    let text = std::fs::read_to_string(&p).unwrap().replace(
+        "[[object.mesh]]\nname = \"unused\"\nfile = \"unused.obj\"",
+        "[object]\nfile = \"objects/box.object.toml\"",
+    );
+    std::fs::write(&p, text).unwrap();
+    let s = load_scene(&p, &SceneOverrides::default()).unwrap();
+    // 2 (cm numbers) × 0.01 (m) = 0.02 m = 20 mm half extent.
+    let x = s.object.support_function(&nalgebra::Vector3::x());
+    assert!((x - 20.0).abs() < 1e-9, "{x}");
+    assert_eq!(s.meshes[0].name, "box");
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+}

@@ -14,6 +14,10 @@ use crate::geometry::{Point3, Vector3};
 /// STL's single precision).
 pub const CONVEX_RELATIVE_TOLERANCE: f64 = 1e-6;
 
+/// A mesh whose hull's volume exceeds its own by more than this fraction is taken as not
+/// convex without the plane test of [`TriMesh::is_convex`].
+const CONVEX_VOLUME_MARGIN: f64 = 1e-3;
+
 /// Settings of the convex decomposition. Every one enters the cache key.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DecompositionSettings {
@@ -116,7 +120,13 @@ pub fn decompose(
         message,
     };
     let to_pv = |p: &Point3| PVector::new(p.x, p.y, p.z);
-    if mesh.is_convex(CONVEX_RELATIVE_TOLERANCE) {
+    // A quick reject before the O(vertices × triangles) plane test: a mesh whose hull has
+    // clearly more volume than the mesh is not convex (a mesh passing the plane test differs
+    // from its hull by about its area × the tolerance, far below this margin).
+    let all: Vec<PVector> = mesh.vertices.iter().map(to_pv).collect();
+    let clearly_concave = hull_vertices(&all)
+        .is_some_and(|(_, hull_volume)| hull_volume > (1.0 + CONVEX_VOLUME_MARGIN) * mesh.volume());
+    if !clearly_concave && mesh.is_convex(CONVEX_RELATIVE_TOLERANCE) {
         let pts: Vec<PVector> = mesh.vertices.iter().map(to_pv).collect();
         // The mesh's own hull, never reduced: it is the mesh.
         let (part, input) = build_part(&pts, usize::MAX)
