@@ -105,9 +105,9 @@ pub struct Decomposition {
 /// hull of the mesh's surface pieces inside that part's voxels (parry's "exact" hulls),
 /// falling back to the hull of the part's voxels when those pieces are flat (a part with
 /// neither is left out). Each part's hull vertices are found by parry's hull (reduced to
-/// `max_hull_vertices`), then built into a [`ConvexPolytope`] and checked
-/// ([`consistent`]): every hull vertex inside every face plane and the face polygons
-/// enclosing the hull's volume. [`Decomposition::part_points`] keeps the exact input of each
+/// `max_hull_vertices`), then built into a [`ConvexPolytope`] and checked: every hull vertex
+/// inside every face plane, and the face polygons enclosing the hull's volume (an ordering of
+/// the points that fails is replaced by another). [`Decomposition::part_points`] keeps the exact input of each
 /// part, so the part rebuilt from it (the cache) is bit-identical.
 pub fn decompose(
     path: &Path,
