@@ -150,7 +150,7 @@ impl<'a> PlanData<'a> {
         }
         let mut placements = Vec::new();
         for (i, set) in scene.placement_sets.iter().enumerate() {
-            placements.extend(set.placements(i, &scene.hand.palm().point)?);
+            placements.extend(set.placements(i, &scene.hand.palm().point, &scene.object)?);
         }
         let fingers = scene.hand.fingers();
         for g in &report.grasps {
