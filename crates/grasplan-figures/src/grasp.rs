@@ -437,11 +437,32 @@ pub fn draw_grasp(
         canvas.text([x + 17.0, y], label, 12.0, TEXT, Anchor::Start);
         x += 30.0 + crate::canvas::text_width(label, 12.0);
     };
+    // A decomposed mesh's parts (`NAME#i`) share one key entry, with their count.
+    let mut entries: Vec<(usize, String, usize)> = Vec::new();
     for (i, m) in view.object.iter().enumerate() {
+        match m.name.rsplit_once('#') {
+            Some((mesh, k)) if k.parse::<usize>().is_ok() => {
+                match entries
+                    .iter_mut()
+                    .find(|(_, name, n)| *n > 0 && name == mesh)
+                {
+                    Some(e) => e.2 += 1,
+                    None => entries.push((i, mesh.to_string(), 1)),
+                }
+            }
+            _ => entries.push((i, m.name.clone(), 0)),
+        }
+    }
+    for (i, name, parts) in entries {
+        let label = if parts > 0 {
+            format!("{name} ({parts} convex parts)")
+        } else {
+            name
+        };
         key(
             &mut canvas,
             PART_COLORS[i % PART_COLORS.len()],
-            &m.name,
+            &label,
             false,
         );
     }

@@ -369,7 +369,9 @@ pub fn part_mesh(part: &Part, directions: &[Vector3]) -> Result<MeshView, Error>
         .map(|d| part.shape.support_point(&part.pose, d) + d * part.rounding)
         .collect();
     let spacing = POINT_SPACING * (part.shape.bounding_radius() + part.rounding);
-    hull_mesh(&part.name, &thinned(&points, spacing))
+    // A part thinner than the spacing (a slab of a decomposed mesh's wall) would thin to a
+    // flat point set: it keeps every support point instead.
+    hull_mesh(&part.name, &thinned(&points, spacing)).or_else(|_| hull_mesh(&part.name, &points))
 }
 
 /// The mesh of a fingertip in its link frame.

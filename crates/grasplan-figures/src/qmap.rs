@@ -92,7 +92,7 @@ enum Layout {
         values: [Vec<f64>; 3],
         at: Vec<usize>,
     },
-    /// Placements drawn as markers over the last two parameters.
+    /// Placements drawn as markers over the first two parameters, the best over the last.
     Scatter { idx: Vec<usize> },
 }
 
@@ -342,13 +342,16 @@ fn draw_scatter(
     lo: f64,
     hi: f64,
 ) {
+    // One marker per value pair of the first two parameters (for approach placements: one
+    // direction, elevation up and azimuth across), showing its best cell over the last one
+    // (the roll θ): a grasp that holds (its least Q) before one that cannot, before none.
     let axes = crate::plot::Axes {
         x0: LEFT,
         y0: top + 10.0,
         w: 2.0 * PANEL_W + PANEL_GAP,
         h: SCATTER_H - 20.0,
         x_range: range(data, idx, 1),
-        y_range: range(data, idx, 2),
+        y_range: range(data, idx, 0),
     };
     let Some(&first) = idx.first() else {
         c.text(
@@ -372,12 +375,49 @@ fn draw_scatter(
     axes.draw(
         c,
         &format!("{} [{}]", param_symbol(names[1]), unit(1)),
-        &format!("{} [{}]", param_symbol(names[2]), unit(2)),
+        &format!("{} [{}]", param_symbol(names[0]), unit(0)),
         &xt,
     );
+    c.text(
+        [axes.x0 + axes.w + 16.0, axes.y0 + 12.0],
+        format!(
+            "one marker per ({}, {}): its best Q over {}",
+            param_symbol(names[0]),
+            param_symbol(names[1]),
+            param_symbol(names[2])
+        ),
+        12.0,
+        TEXT,
+        Anchor::Start,
+    );
+    let rank = |cell: &Cell| match *cell {
+        Cell::Holds { q, .. } => (0, q),
+        Cell::CannotHold => (1, 0.0),
+        Cell::Infeasible => (2, 0.0),
+    };
+    // Best placement per pair, in the order the pairs first appear (deterministic).
+    let mut best: Vec<((u64, u64), usize)> = Vec::new();
     for &p in idx {
         let par = &data.placements[p].params;
-        let at = [axes.px(par[1].1), axes.py(par[2].1)];
+        let key = (par[0].1.to_bits(), par[1].1.to_bits());
+        match best.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, b)) => {
+                let (rn, qn) = rank(&map.cells[p]);
+                let (rb, qb) = rank(&map.cells[*b]);
+                if rn < rb || (rn == rb && qn < qb) {
+                    *b = p;
+                }
+            }
+            None => best.push((key, p)),
+        }
+    }
+    let optimum_pair = map.optimum.map(|o| {
+        let par = &data.placements[o].params;
+        (par[0].1.to_bits(), par[1].1.to_bits())
+    });
+    for &(key, p) in &best {
+        let par = &data.placements[p].params;
+        let at = [axes.px(par[1].1), axes.py(par[0].1)];
         let (fill, r) = match map.cells[p] {
             Cell::Infeasible => (INFEASIBLE, 3.0),
             Cell::CannotHold => (CANNOT_HOLD, 4.0),
@@ -389,7 +429,7 @@ fn draw_scatter(
             fill: Some(Fill::solid(fill)),
             stroke: Some(Stroke::solid(Rgb(120, 120, 120), 0.5)),
         });
-        if map.optimum == Some(p) {
+        if optimum_pair == Some(key) {
             c.push(Shape::Circle {
                 center: at,
                 radius: 8.0,

@@ -226,7 +226,7 @@ fn a_task_no_grasp_holds_still_gets_every_figure() {
         .all(|c| !matches!(c, Cell::Holds { .. })));
     let dir = tempfile::tempdir().unwrap();
     let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
-    assert_eq!(files.len(), 1 + 4 * 5 * 2);
+    assert_eq!(files.len(), 2 + 4 * 5 * 2); // view.json, view.html, 5 drawings × (SVG, PNG) per task
     assert!(dir.path().join("qmap-twist.png").is_file());
     assert!(dir.path().join("grasp-twist-side.svg").is_file());
     // The other tasks' optima cannot hold "twist": their σ series say so, sample by sample.
@@ -249,7 +249,7 @@ fn an_empty_plan_still_gets_every_figure() {
     assert!(report.grasps.is_empty());
     let dir = tempfile::tempdir().unwrap();
     let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
-    assert_eq!(files.len(), 1 + 2 * 5 * 2);
+    assert_eq!(files.len(), 2 + 2 * 5 * 2);
     assert!(files.iter().all(|f| f.is_file()));
 }
 
@@ -315,4 +315,60 @@ fn placements_off_a_grid_are_drawn_as_a_scatter() {
         .count();
     // Only the colour bar (50 steps, two facets each): no grid cells.
     assert_eq!(facets, 100);
+}
+
+/// Regression: a part thinner than the support points' spacing (a slab of a decomposed
+/// mesh's wall) thinned to a flat point set and could not be drawn.
+#[test]
+fn a_thin_slab_part_is_tessellated_with_its_thickness() {
+    use grasplan::geometry::object::Part;
+    use grasplan::geometry::shapes::Cuboid;
+    use grasplan::geometry::Isometry3;
+    use grasplan_figures::model::{fibonacci_directions, part_mesh};
+    let slab = Part::new(
+        "slab",
+        std::sync::Arc::new(Cuboid::new(Vector3::new(20.0, 20.0, 0.4)).unwrap()),
+        Isometry3::identity(),
+        0.0,
+    )
+    .unwrap();
+    let mesh = part_mesh(&slab, &fibonacci_directions(400)).unwrap();
+    let (lo, hi) = mesh
+        .vertices
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), v| {
+            (lo.min(v[2]), hi.max(v[2]))
+        });
+    assert!(
+        (lo + 0.4).abs() < 1e-12 && (hi - 0.4).abs() < 1e-12,
+        "z in [{lo}, {hi}]"
+    );
+    assert!(mesh.triangles.len() >= 12);
+}
+
+/// Approach placements (a Fibonacci set of directions × θ) are drawn as a map of directions:
+/// one marker per direction (elevation up, azimuth across) with its best Q over θ.
+#[test]
+fn approach_placements_are_drawn_one_marker_per_direction() {
+    use grasplan_figures::canvas::Shape;
+    let scene = load_scene(&example("bulb_approach.toml"), &SceneOverrides::default()).unwrap();
+    let (scene, _, report) = planned(scene);
+    let data = PlanData::new(&scene, &report).unwrap();
+    let mut directions: Vec<(u64, u64)> = data
+        .placements
+        .iter()
+        .map(|p| (p.params[0].1.to_bits(), p.params[1].1.to_bits()))
+        .collect();
+    directions.sort();
+    directions.dedup();
+    assert!(directions.len() < data.placements.len());
+    let map = qmap_data(&data, 0);
+    let canvas = grasplan_figures::qmap::draw_qmap(&data, &map);
+    let circles = canvas
+        .shapes
+        .iter()
+        .filter(|s| matches!(s, Shape::Circle { .. }))
+        .count();
+    // One marker per direction, the optimum's ring, and the key's ring.
+    assert_eq!(circles, directions.len() + 2);
 }
