@@ -102,6 +102,28 @@ pub struct Object {
     /// Per part: its pose is the identity (the paper's objects), so queries skip the
     /// frame changes.
     identity_pose: Vec<bool>,
+    /// Per part: a ball (centre, radius) in the object frame that contains the rounded part
+    /// (about its bounding box), for culling in [`Object::ball_contact`].
+    bounds: Vec<(Point3, f64)>,
+}
+
+/// Objects with at least this many parts cull parts by their bounding balls in
+/// [`Object::ball_contact`]; smaller ones (the paper's) scan every part.
+pub const CULL_MIN_PARTS: usize = 4;
+
+/// The centre and half extents of a part's axis-aligned bounding box (object frame), from
+/// its support function (rounding included).
+fn part_box(part: &Part) -> (Point3, Vector3) {
+    let mut centre = Vector3::zeros();
+    let mut half = Vector3::zeros();
+    for i in 0..3 {
+        let mut e = Vector3::zeros();
+        e[i] = 1.0;
+        let (hi, lo) = (part.support_function(&e), -part.support_function(&-e));
+        centre[i] = 0.5 * (hi + lo);
+        half[i] = 0.5 * (hi - lo);
+    }
+    (Point3::from(centre), half)
 }
 
 impl Object {
@@ -114,9 +136,18 @@ impl Object {
             .iter()
             .map(|p| p.pose == Isometry3::identity())
             .collect();
+        let bounds = parts
+            .iter()
+            .map(|p| {
+                let (c, h) = part_box(p);
+                // Outward rounding of the radius: the ball must contain the box.
+                (c, h.norm() * (1.0 + 1e-12))
+            })
+            .collect();
         Ok(Self {
             parts,
             identity_pose,
+            bounds,
         })
     }
 
@@ -150,6 +181,9 @@ impl Object {
     /// [`ball_vs_support_map`]. Ties go to the
     /// lower part index. No allocation.
     pub fn ball_contact(&self, center: &Point3, radius: f64) -> ObjectContact {
+        if self.parts.len() >= CULL_MIN_PARTS {
+            return self.ball_contact_culled(center, radius);
+        }
         let mut best = ObjectContact {
             part: 0,
             contact: self.part_ball_contact(0, center, radius),
@@ -157,6 +191,45 @@ impl Object {
         for i in 1..self.parts.len() {
             let c = self.part_ball_contact(i, center, radius);
             if c.dist < best.contact.dist {
+                best = ObjectContact {
+                    part: i,
+                    contact: c,
+                };
+            }
+        }
+        best
+    }
+
+    /// [`Object::ball_contact`] for many parts, with the same result: the signed distance of
+    /// a point to a set inside the ball (c, R) is at least |p − c| − R (outside and inside
+    /// alike), so a part whose bound exceeds the best distance found cannot be the minimum,
+    /// nor tie with it. The part with the least bound is evaluated first, then the others in
+    /// index order; ties go to the lower index, as in the plain scan.
+    fn ball_contact_culled(&self, center: &Point3, radius: f64) -> ObjectContact {
+        let bound = |i: usize| {
+            let (c, r) = &self.bounds[i];
+            (center - c).norm() - r - radius
+        };
+        let mut first = 0;
+        let mut first_bound = bound(0);
+        for i in 1..self.parts.len() {
+            let b = bound(i);
+            if b < first_bound {
+                first = i;
+                first_bound = b;
+            }
+        }
+        let mut best = ObjectContact {
+            part: first,
+            contact: self.part_ball_contact(first, center, radius),
+        };
+        for i in 0..self.parts.len() {
+            // NaN bounds are evaluated (never culled).
+            if i == first || bound(i) > best.contact.dist {
+                continue;
+            }
+            let c = self.part_ball_contact(i, center, radius);
+            if c.dist < best.contact.dist || (c.dist == best.contact.dist && i < best.part) {
                 best = ObjectContact {
                     part: i,
                     contact: c,
