@@ -175,6 +175,12 @@ pub fn decompose(
 /// Relative tolerance (× the hull's bounding-box diagonal) of the [`consistent`] check.
 const CONSISTENCY_RELATIVE_TOLERANCE: f64 = 1e-8;
 
+/// The [`consistent`] check's volume tolerance, as a fraction of the hull's volume, on top of
+/// the diagonal-based one: faces that are flat only to single precision (a tessellated face
+/// of a binary STL) enclose a volume that differs from parry's by about 1e-7 of it, while a
+/// wrongly built hull differs by percents.
+const CONSISTENCY_VOLUME_FRACTION: f64 = 1e-6;
+
 /// The hull of `points` as a checked polytope and the exact point list it was built from.
 /// `None` if the points span no volume.
 fn build_part(points: &[PVector], max_vertices: usize) -> Option<(ConvexPolytope, Vec<Point3>)> {
@@ -256,7 +262,8 @@ pub(crate) fn consistent(part: &ConvexPolytope, points: &[Point3], volume: f64) 
             .all(|f| f.normal.dot(&p.coords) - f.offset <= tol)
     });
     inside
-        && (polytope_volume(part) - volume).abs() <= CONSISTENCY_RELATIVE_TOLERANCE * diag.powi(3)
+        && (polytope_volume(part) - volume).abs()
+            <= CONSISTENCY_RELATIVE_TOLERANCE * diag.powi(3) + CONSISTENCY_VOLUME_FRACTION * volume
 }
 
 /// The volume enclosed by a polytope's face polygons.

@@ -585,6 +585,50 @@ fn hull_triangles(pts: &[Point3], tol: f64) -> Result<Vec<Tri>, GeometryError> {
     Ok(faces.into_iter().flatten().collect())
 }
 
+/// The start of the error of a hull that failed its own check.
+const UNRELIABLE: &str = "the hull of these points could not be built reliably";
+
+/// The hull of `points` by parry's quickhull: its vertices (identical ones merged) and
+/// outward triangles, or `None` if parry finds no hull with an interior.
+fn parry_hull(points: &[Point3]) -> Option<(Vec<Point3>, Vec<Tri>)> {
+    use parry3d_f64::math::Vector as PVector;
+    let pv: Vec<PVector> = points.iter().map(|p| PVector::new(p.x, p.y, p.z)).collect();
+    let (v, t) = parry3d_f64::transformation::try_convex_hull(&pv).ok()?;
+    // Identical vertices under different indices would hide shared edges from the face merge.
+    let mut index: HashMap<[u64; 3], usize> = HashMap::new();
+    let mut pts: Vec<Point3> = Vec::with_capacity(v.len());
+    let remap: Vec<usize> = v
+        .iter()
+        .map(|p| {
+            *index
+                .entry([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                .or_insert_with(|| {
+                    pts.push(Point3::new(p.x, p.y, p.z));
+                    pts.len() - 1
+                })
+        })
+        .collect();
+    if pts.len() < 4 {
+        return None;
+    }
+    let centroid =
+        Point3::from(pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64);
+    let tris: Vec<Tri> = t
+        .iter()
+        .map(|&[a, b, c]| [remap[a as usize], remap[b as usize], remap[c as usize]])
+        .filter(|[a, b, c]| a != b && b != c && a != c)
+        .map(|[a, b, c]| {
+            let tri = make_tri(&pts, a, b, c);
+            if tri.n.dot(&(centroid - pts[a])) > 0.0 {
+                make_tri(&pts, a, c, b)
+            } else {
+                tri
+            }
+        })
+        .collect();
+    (tris.len() >= 4).then_some((pts, tris))
+}
+
 /// Orders coplanar points counter-clockwise around `normal` and drops those inside the polygon
 /// or on its sides (Andrew's monotone chain in the face plane).
 fn order_face(pts: &[Point3], ids: &[usize], normal: &Vector3, tol: f64) -> Vec<usize> {
@@ -658,7 +702,28 @@ impl ConvexPolytope {
         }
         let tol = HULL_RELATIVE_TOLERANCE * scale;
         let tris = hull_triangles(points, tol)?;
+        match Self::assemble(points, &tris, points, tol) {
+            // The incremental construction lost convexity on nearly coplanar points (e.g. the
+            // tessellated flat faces of a mesh in single precision): parry's quickhull of the
+            // same points, checked the same way.
+            Err(GeometryError::DegeneratePolytope { reason }) if reason.contains(UNRELIABLE) => {
+                match parry_hull(points) {
+                    Some((hull_points, tris)) => Self::assemble(&hull_points, &tris, points, tol),
+                    None => Err(degenerate(&reason)),
+                }
+            }
+            other => other,
+        }
+    }
 
+    /// The polytope of hull triangles `tris` over `points`: coplanar neighbours merged into
+    /// polygonal faces, then checked against every `input` point.
+    fn assemble(
+        points: &[Point3],
+        tris: &[Tri],
+        input: &[Point3],
+        tol: f64,
+    ) -> Result<Self, GeometryError> {
         // Merge adjacent coplanar triangles into polygonal faces (union-find on shared edges).
         let mut parent: Vec<usize> = (0..tris.len()).collect();
         fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -705,28 +770,9 @@ impl ConvexPolytope {
         let mut vertices = Vec::new();
         let mut faces = Vec::new();
         let mut face_vertices = Vec::new();
-        for r in roots {
-            let group = &groups[&r];
-            let mut ids: Vec<usize> = group.iter().flat_map(|&ti| tris[ti].v).collect();
-            ids.sort_unstable();
-            ids.dedup();
-            // Area-weighted normal of the group.
-            let mut nsum = Vector3::zeros();
-            for &ti in group {
-                let [a, b, c] = tris[ti].v;
-                nsum += (points[b] - points[a]).cross(&(points[c] - points[a]));
-            }
-            let normal = nsum.normalize();
-            let ordered = order_face(points, &ids, &normal, tol);
-            if ordered.len() < 3 {
-                continue;
-            }
-            let offset = ordered
-                .iter()
-                .map(|&i| normal.dot(&points[i].coords))
-                .fold(f64::NEG_INFINITY, f64::max);
+        let mut push_face = |ordered: &[usize], normal: Vector3, offset: f64| {
             let start = face_vertices.len();
-            for &i in &ordered {
+            for &i in ordered {
                 let next = vertices.len();
                 let id = *remap.entry(i).or_insert(next);
                 if id == next {
@@ -740,6 +786,58 @@ impl ConvexPolytope {
                 start,
                 len: ordered.len(),
             });
+        };
+        for r in roots {
+            let group = &groups[&r];
+            let mut ids: Vec<usize> = group.iter().flat_map(|&ti| tris[ti].v).collect();
+            ids.sort_unstable();
+            ids.dedup();
+            // Area-weighted normal of the group.
+            let mut nsum = Vector3::zeros();
+            for &ti in group {
+                let [a, b, c] = tris[ti].v;
+                nsum += (points[b] - points[a]).cross(&(points[c] - points[a]));
+            }
+            // A group of zero area (slivers of coincident points) bounds nothing.
+            let nlen = nsum.norm();
+            if !(nlen > 0.0 && nlen.is_finite()) {
+                continue;
+            }
+            let normal = nsum / nlen;
+            let ordered = order_face(points, &ids, &normal, tol);
+            if ordered.len() < 3 {
+                continue;
+            }
+            // A group is one face only if its triangles tile the convex polygon of its
+            // vertices. A group that does not (a fragment of a face that is flat only to
+            // rounding, e.g. a tessellated face of a mesh in single precision) keeps its
+            // triangles as faces: its polygon would overlap the neighbouring fragments.
+            let polygon_area = 0.5
+                * (1..ordered.len() - 1)
+                    .map(|k| {
+                        let (a, b, c) = (
+                            points[ordered[0]],
+                            points[ordered[k]],
+                            points[ordered[k + 1]],
+                        );
+                        (b - a).cross(&(c - a)).dot(&normal)
+                    })
+                    .sum::<f64>();
+            let group_area = 0.5 * nsum.norm();
+            if polygon_area > group_area * (1.0 + 1e-9) + tol * tol {
+                for &ti in group {
+                    let t = &tris[ti];
+                    if t.n.norm_squared() > 0.0 && t.n.iter().all(|c| c.is_finite()) {
+                        push_face(&t.v, t.n, t.off);
+                    }
+                }
+                continue;
+            }
+            let offset = ordered
+                .iter()
+                .map(|&i| normal.dot(&points[i].coords))
+                .fold(f64::NEG_INFINITY, f64::max);
+            push_face(&ordered, normal, offset);
         }
         if faces.len() < 4 {
             return Err(degenerate("hull has fewer than 4 faces"));
@@ -747,13 +845,13 @@ impl ConvexPolytope {
         // The incremental construction is not robust to every nearly coplanar input: check
         // that the result is the hull (no input point beyond a face) rather than return a
         // wrong one.
-        for (pi, p) in points.iter().enumerate() {
+        for (pi, p) in input.iter().enumerate() {
             for f in &faces {
                 let beyond = f.normal.dot(&p.coords) - f.offset;
                 if beyond > HULL_CHECK_FACTOR * tol {
                     return Err(degenerate(&format!(
-                        "the hull of these points could not be built reliably: point {pi} lies \
-                         {beyond:e} beyond a hull face (nearly coplanar points?)"
+                        "{UNRELIABLE}: point {pi} lies {beyond:e} beyond a hull face (nearly \
+                         coplanar points?)"
                     )));
                 }
             }
