@@ -145,33 +145,69 @@ pub fn grasp_legend(data: &PlanData, task: usize, viewpoint: &grasp::Viewpoint) 
     }
 }
 
-/// Every drawing of the plan, by file stem: the grasp pictures, σ plots and Q maps.
-pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)>, Error> {
-    let stems = task_stems(data.report);
-    let per_task = (0..data.report.tasks.len())
-        .into_par_iter()
-        .map(|ti| {
-            let mut out = Vec::new();
+/// One drawing of a task: a viewpoint of its grasp picture, its σ plot or its Q map.
+#[derive(Debug, Clone, Copy)]
+enum Figure {
+    Grasp(&'static grasp::Viewpoint),
+    Sigma,
+    Qmap,
+}
+
+/// The drawings of every task, in file order: (task, figure).
+fn figure_list(tasks: usize) -> Vec<(usize, Figure)> {
+    (0..tasks)
+        .flat_map(|ti| {
+            grasp::VIEWPOINTS
+                .iter()
+                .map(Figure::Grasp)
+                .chain([Figure::Sigma, Figure::Qmap])
+                .map(move |f| (ti, f))
+        })
+        .collect()
+}
+
+/// Draws one figure of task `ti`, with its file stem.
+fn draw_figure(
+    data: &PlanData,
+    view: &ViewData,
+    stems: &[String],
+    ti: usize,
+    figure: Figure,
+) -> Result<(String, Canvas), Error> {
+    Ok(match figure {
+        Figure::Grasp(vp) => {
             let optimum = view.tasks[ti].grasps.first();
-            for vp in &grasp::VIEWPOINTS {
-                let cam = grasp::grasp_camera(view, optimum, vp);
-                let legend = grasp_legend(data, ti, vp);
-                out.push((
-                    format!("grasp-{}-{}", stems[ti], vp.name),
-                    grasp::draw_grasp(view, optimum, &cam, &legend),
-                ));
-            }
+            let cam = grasp::grasp_camera(view, optimum, vp);
+            let legend = grasp_legend(data, ti, vp);
+            (
+                format!("grasp-{}-{}", stems[ti], vp.name),
+                grasp::draw_grasp(view, optimum, &cam, &legend),
+            )
+        }
+        Figure::Sigma => {
             let plot = sigma::sigma_plot_data(data, ti)?;
-            out.push((
+            (
                 format!("sigma-{}", stems[ti]),
                 sigma::draw_sigma(data, &plot),
-            ));
+            )
+        }
+        Figure::Qmap => {
             let map = qmap::qmap_data(data, ti);
-            out.push((format!("qmap-{}", stems[ti]), qmap::draw_qmap(data, &map)));
-            Ok(out)
-        })
-        .collect::<Result<Vec<_>, Error>>()?;
-    Ok(per_task.into_iter().flatten().collect())
+            (format!("qmap-{}", stems[ti]), qmap::draw_qmap(data, &map))
+        }
+    })
+}
+
+/// Every drawing of the plan, by file stem: the grasp pictures, σ plots and Q maps (drawn
+/// in parallel; the first error in file order is returned).
+pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)>, Error> {
+    let stems = task_stems(data.report);
+    figure_list(data.report.tasks.len())
+        .into_par_iter()
+        .map(|(ti, f)| draw_figure(data, view, &stems, ti, f))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect()
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
@@ -205,36 +241,54 @@ pub fn render_all(
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Error> {
-    let data = PlanData::new(scene, report)?;
-    let view = model::view_data(&data, options.best_n)?;
+    // The meshes need no Q: they are tessellated while Q of every grasp is computed.
+    let (data, meshes) = rayon::join(
+        || PlanData::new(scene, report),
+        || model::scene_meshes(scene),
+    );
+    let data = data?;
+    let view = model::view_data_with(&data, meshes?, options.best_n)?;
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
         path: dir.to_path_buf(),
         source,
     })?;
-    let drawings = drawings(&data, &view)?;
-    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    let view_json = serde_json::to_string(&view).expect("view data serialises") + "\n";
-    files.push((dir.join("view.json"), view_json.into_bytes()));
-    files.push((dir.join("view.html"), html::view_html(&view).into_bytes()));
-    let rendered: Vec<Vec<(PathBuf, Vec<u8>)>> = drawings
-        .par_iter()
-        .map(|(stem, canvas)| {
-            let mut v = vec![(
-                dir.join(format!("{stem}.svg")),
-                canvas.to_svg().into_bytes(),
-            )];
-            if options.png {
-                v.push((
-                    dir.join(format!("{stem}.png")),
-                    canvas.to_png(options.png_compression),
-                ));
-            }
-            v
-        })
-        .collect();
-    files.extend(rendered.into_iter().flatten());
-    files
-        .par_iter()
-        .try_for_each(|(path, bytes)| write_atomically(path, bytes))?;
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+    let stems = task_stems(data.report);
+    // Every figure is drawn, turned into SVG and PNG and written as one job; view.json and
+    // view.html are one more.
+    let write = |name: String, bytes: &[u8]| -> Result<PathBuf, Error> {
+        let path = dir.join(name);
+        write_atomically(&path, bytes)?;
+        Ok(path)
+    };
+    let (pages, figures) = rayon::join(
+        || -> Result<Vec<PathBuf>, Error> {
+            let view_json = serde_json::to_string(&view).expect("view data serialises") + "\n";
+            let html = html::view_html(&view);
+            Ok(vec![
+                write("view.json".into(), view_json.as_bytes())?,
+                write("view.html".into(), html.as_bytes())?,
+            ])
+        },
+        || {
+            figure_list(report.tasks.len())
+                .into_par_iter()
+                .map(|(ti, f)| -> Result<Vec<PathBuf>, Error> {
+                    let (stem, canvas) = draw_figure(&data, &view, &stems, ti, f)?;
+                    let mut paths = vec![write(format!("{stem}.svg"), canvas.to_svg().as_bytes())?];
+                    if options.png {
+                        paths.push(write(
+                            format!("{stem}.png"),
+                            &canvas.to_png(options.png_compression),
+                        )?);
+                    }
+                    Ok(paths)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    let mut files = pages?;
+    for f in figures {
+        files.extend(f?);
+    }
+    Ok(files)
 }

@@ -481,25 +481,61 @@ pub fn hand_view(
     }
 }
 
+/// The meshes of a scene that do not depend on the plan: the object's parts (in the object
+/// frame) and the fingertips (in their link frames), in scene order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneMeshes {
+    /// One mesh per object part.
+    pub object: Vec<MeshView>,
+    /// One mesh per finger's tip, in its link frame.
+    pub tips: Vec<MeshView>,
+}
+
+/// Tessellates the scene's parts and fingertips, in parallel (the first error in scene
+/// order is returned).
+pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
+    let dirs = fibonacci_directions(PART_DIRECTIONS);
+    let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
+    let (object, tips) = rayon::join(
+        || {
+            scene
+                .object
+                .parts()
+                .par_iter()
+                .map(|p| part_mesh(p, &dirs))
+                .collect::<Vec<_>>()
+        },
+        || {
+            scene
+                .hand
+                .fingers()
+                .par_iter()
+                .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
+                .collect::<Vec<_>>()
+        },
+    );
+    Ok(SceneMeshes {
+        object: object.into_iter().collect::<Result<_, _>>()?,
+        tips: tips.into_iter().collect::<Result<_, _>>()?,
+    })
+}
+
 /// The drawable scene: the object, and for every task its best `best_n` grasps (the
 /// optimum first) with the hand at their poses.
 pub fn view_data(data: &PlanData, best_n: usize) -> Result<ViewData, Error> {
+    view_data_with(data, scene_meshes(data.scene)?, best_n)
+}
+
+/// [`view_data`] from the scene's meshes, computed beforehand ([`scene_meshes`], which
+/// needs no Q and so can run alongside [`PlanData::new`]).
+pub fn view_data_with(
+    data: &PlanData,
+    meshes: SceneMeshes,
+    best_n: usize,
+) -> Result<ViewData, Error> {
     let scene = data.scene;
     let report = data.report;
-    let dirs = fibonacci_directions(PART_DIRECTIONS);
-    let object = scene
-        .object
-        .parts()
-        .iter()
-        .map(|p| part_mesh(p, &dirs))
-        .collect::<Result<Vec<_>, _>>()?;
-    let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
-    let tips = scene
-        .hand
-        .fingers()
-        .iter()
-        .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
-        .collect::<Result<Vec<_>, _>>()?;
+    let SceneMeshes { object, tips } = meshes;
     let frictionless = report.settings.contact_model == "frictionless";
     let half_angle = if frictionless {
         0.0
