@@ -441,8 +441,23 @@ impl Canvas {
 
     /// The drawing rasterised (anti-aliased), as RGB rows of `width` pixels.
     pub fn to_rgb(&self) -> Vec<u8> {
-        let mut pixmap = tiny_skia::Pixmap::new(self.width.max(1), self.height.max(1))
-            .expect("a canvas of positive size");
+        let mut rgba = Vec::new();
+        let mut rgb = Vec::new();
+        self.rasterise(&mut rgba, &mut rgb);
+        rgb
+    }
+
+    /// Paints the drawing into `rgba` (premultiplied RGBA, resized to the canvas) and
+    /// leaves its RGB rows in `rgb` (resized likewise). The buffers' earlier contents do not
+    /// matter: the background covers every pixel.
+    fn rasterise(&self, rgba: &mut Vec<u8>, rgb: &mut Vec<u8>) {
+        let (w, h) = (self.width.max(1), self.height.max(1));
+        let n = w as usize * h as usize;
+        // Buffers kept from an earlier drawing are reused as they are (no zeroing).
+        rgba.resize(n * 4, 0);
+        rgb.resize(n * 3, 0);
+        let mut pixmap =
+            tiny_skia::PixmapMut::from_bytes(rgba, w, h).expect("a canvas of positive size");
         let bg = self.background;
         pixmap.fill(tiny_skia::Color::from_rgba8(bg.0, bg.1, bg.2, 255));
         for shape in &self.shapes {
@@ -487,18 +502,27 @@ impl Canvas {
             }
         }
         // Every pixel is opaque (opaque background), so premultiplied = straight RGB.
-        let data = pixmap.data();
-        let mut rgb = vec![0u8; data.len() / 4 * 3];
-        for (d, p) in rgb.chunks_exact_mut(3).zip(data.chunks_exact(4)) {
-            d.copy_from_slice(&p[..3]);
-        }
-        rgb
+        rgba_to_rgb(&rgba[..n * 4], &mut rgb[..n * 3]);
     }
 
     /// The drawing as a PNG file (8-bit RGB).
     pub fn to_png(&self, compression: PngCompression) -> Vec<u8> {
-        let rgb = self.to_rgb();
-        let mut out = Vec::new();
+        thread_local! {
+            /// The pixel buffers of the thread's last drawing, reused by the next one.
+            static BUFFERS: std::cell::RefCell<(Vec<u8>, Vec<u8>)> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        }
+        BUFFERS.with(|b| {
+            let mut b = b.borrow_mut();
+            let (rgba, rgb) = &mut *b;
+            self.rasterise(rgba, rgb);
+            self.encode_png(rgb, compression)
+        })
+    }
+
+    /// Encodes RGB rows of this canvas's size as a PNG file.
+    fn encode_png(&self, rgb: &[u8], compression: PngCompression) -> Vec<u8> {
+        let mut out = Vec::with_capacity(rgb.len() / 16);
         {
             let mut enc = png::Encoder::new(&mut out, self.width.max(1), self.height.max(1));
             enc.set_color(png::ColorType::Rgb);
@@ -516,10 +540,31 @@ impl Canvas {
             }
             // Writing into memory cannot fail but for a bad header, which the sizes exclude.
             let mut w = enc.write_header().expect("a valid PNG header");
-            w.write_image_data(&rgb)
+            w.write_image_data(rgb)
                 .expect("PNG data of the header's size");
         }
         out
+    }
+}
+
+/// Premultiplied opaque RGBA pixels to RGB, four pixels (16 bytes to 12) at a time.
+fn rgba_to_rgb(rgba: &[u8], rgb: &mut [u8]) {
+    let mut src = rgba.chunks_exact(16);
+    let mut dst = rgb.chunks_exact_mut(12);
+    for (s, d) in (&mut src).zip(&mut dst) {
+        let word = |k: usize| u32::from_le_bytes([s[k], s[k + 1], s[k + 2], s[k + 3]]);
+        let (a, b, c, e) = (word(0), word(4), word(8), word(12));
+        // r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3
+        d[0..4].copy_from_slice(&((a & 0x00ff_ffff) | (b << 24)).to_le_bytes());
+        d[4..8].copy_from_slice(&(((b >> 8) & 0xffff) | (c << 16)).to_le_bytes());
+        d[8..12].copy_from_slice(&(((c >> 16) & 0xff) | (e << 8)).to_le_bytes());
+    }
+    for (s, d) in src
+        .remainder()
+        .chunks_exact(4)
+        .zip(dst.into_remainder().chunks_exact_mut(3))
+    {
+        d.copy_from_slice(&s[..3]);
     }
 }
 
@@ -573,7 +618,7 @@ fn paint(color: Rgb, opacity: f64) -> tiny_skia::Paint<'static> {
 }
 
 fn paint_path(
-    pixmap: &mut tiny_skia::Pixmap,
+    pixmap: &mut tiny_skia::PixmapMut,
     path: &tiny_skia::Path,
     fill: Option<Fill>,
     stroke: Option<Stroke>,
@@ -626,7 +671,7 @@ fn ceil_i64(v: f64) -> i64 {
 
 /// Fills the pixels whose centres lie in the triangle (either orientation), opaque, row by
 /// row.
-fn fill_triangle(pixmap: &mut tiny_skia::Pixmap, p: &[[f64; 2]; 3], color: Rgb) {
+fn fill_triangle(pixmap: &mut tiny_skia::PixmapMut, p: &[[f64; 2]; 3], color: Rgb) {
     let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
     if !p.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
         return;
@@ -721,7 +766,7 @@ fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<Glyph
 }
 
 fn draw_text(
-    pixmap: &mut tiny_skia::Pixmap,
+    pixmap: &mut tiny_skia::PixmapMut,
     at: [f64; 2],
     text: &str,
     size: f64,
@@ -851,5 +896,42 @@ mod tests {
         let dec = png::Decoder::new(std::io::Cursor::new(png));
         let reader = dec.read_info().unwrap();
         assert_eq!((reader.info().width, reader.info().height), (7, 5));
+    }
+
+    #[test]
+    fn rgba_to_rgb_drops_alpha_of_every_pixel_including_the_remainder() {
+        let rgba: Vec<u8> = (0..7u8).flat_map(|p| [p, 10 + p, 20 + p, 255]).collect();
+        let mut rgb = vec![0u8; 21];
+        rgba_to_rgb(&rgba, &mut rgb);
+        let expect: Vec<u8> = (0..7u8).flat_map(|p| [p, 10 + p, 20 + p]).collect();
+        assert_eq!(rgb, expect);
+    }
+
+    fn decoded(png: Vec<u8>) -> Vec<u8> {
+        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
+        buf
+    }
+
+    #[test]
+    fn pngs_drawn_one_after_another_on_a_thread_keep_nothing_of_the_previous_one() {
+        // A large drawing, then a smaller one with another background: the reused pixel
+        // buffers must not show through.
+        let mut big = Canvas::new(64, 48);
+        big.rect(0.0, 0.0, 64.0, 48.0, Some(Fill::solid(Rgb(0, 0, 0))), None);
+        let mut small = Canvas::new(13, 7);
+        small.background = Rgb(10, 200, 30);
+        small.push(Shape::Facet {
+            points: [[0.0, 0.0], [13.0, 0.0], [0.0, 7.0]],
+            color: Rgb(250, 1, 2),
+        });
+        for c in [&big, &small, &big, &small] {
+            assert_eq!(decoded(c.to_png(PngCompression::Fast)), c.to_rgb());
+        }
+        assert_eq!(&small.to_rgb()[12 * 3..13 * 3], &[10, 200, 30]);
     }
 }
