@@ -37,7 +37,9 @@ impl Rgb {
     }
 
     fn hex(self) -> String {
-        format!("#{:02x}{:02x}{:02x}", self.0, self.1, self.2)
+        let mut s = String::with_capacity(7);
+        push_hex(&mut s, self);
+        s
     }
 }
 
@@ -174,6 +176,19 @@ pub struct Canvas {
     pub background: Rgb,
     /// Shapes, back to front.
     pub shapes: Vec<Shape>,
+}
+
+/// The group around a run of facets: their outline's width and join.
+const FACET_GROUP: &str = "<g stroke-width=\"0.7\" stroke-linejoin=\"round\">\n";
+
+/// Appends a colour as `#rrggbb`.
+fn push_hex(s: &mut String, c: Rgb) {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    s.push('#');
+    for v in [c.0, c.1, c.2] {
+        s.push(DIGITS[(v >> 4) as usize] as char);
+        s.push(DIGITS[(v & 15) as usize] as char);
+    }
 }
 
 /// Appends a coordinate with one decimal (a tenth of a pixel), without "-0.0".
@@ -355,7 +370,12 @@ impl Canvas {
             self.height,
             self.background.hex()
         );
+        let mut in_facets = false;
         for shape in &self.shapes {
+            if in_facets && !matches!(shape, Shape::Facet { .. }) {
+                s.push_str("</g>\n");
+                in_facets = false;
+            }
             match shape {
                 Shape::Polygon {
                     points,
@@ -371,12 +391,25 @@ impl Canvas {
                     );
                 }
                 Shape::Facet { points, color } => {
-                    let hex = color.hex();
-                    let _ = writeln!(
-                        s,
-                        "<polygon points=\"{}\" fill=\"{hex}\" stroke=\"{hex}\" stroke-width=\"0.7\" stroke-linejoin=\"round\"/>",
-                        points_attr(points),
-                    );
+                    // A run of facets shares its stroke width and join in one group.
+                    if !in_facets {
+                        s.push_str(FACET_GROUP);
+                        in_facets = true;
+                    }
+                    s.push_str("<polygon points=\"");
+                    for (i, p) in points.iter().enumerate() {
+                        if i > 0 {
+                            s.push(' ');
+                        }
+                        push_num(&mut s, p[0]);
+                        s.push(',');
+                        push_num(&mut s, p[1]);
+                    }
+                    s.push_str("\" fill=\"");
+                    push_hex(&mut s, *color);
+                    s.push_str("\" stroke=\"");
+                    push_hex(&mut s, *color);
+                    s.push_str("\"/>\n");
                 }
                 Shape::Polyline { points, stroke } => {
                     let _ = writeln!(
@@ -434,6 +467,9 @@ impl Canvas {
                     );
                 }
             }
+        }
+        if in_facets {
+            s.push_str("</g>\n");
         }
         s.push_str("</svg>\n");
         s
@@ -933,5 +969,29 @@ mod tests {
             assert_eq!(decoded(c.to_png(PngCompression::Fast)), c.to_rgb());
         }
         assert_eq!(&small.to_rgb()[12 * 3..13 * 3], &[10, 200, 30]);
+    }
+
+    #[test]
+    fn svg_groups_runs_of_facets_with_their_outline_width() {
+        let mut c = Canvas::new(10, 10);
+        let facet = |color| Shape::Facet {
+            points: [[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]],
+            color,
+        };
+        c.push(facet(Rgb(255, 0, 16)));
+        c.push(facet(Rgb(1, 2, 3)));
+        c.line([0.0, 0.0], [1.0, 1.0], Stroke::solid(Rgb(1, 2, 3), 1.0));
+        c.push(facet(Rgb(171, 205, 239)));
+        let svg = c.to_svg();
+        assert_eq!(svg.matches(FACET_GROUP).count(), 2);
+        assert_eq!(svg.matches("</g>").count(), 2);
+        assert!(svg.contains(
+            "<polygon points=\"0.0,0.0 5.0,0.0 0.0,5.0\" fill=\"#ff0010\" stroke=\"#ff0010\"/>"
+        ));
+        assert!(svg.contains("fill=\"#abcdef\""));
+        // The line is outside the groups.
+        let line = svg.find("<polyline").unwrap();
+        let first_close = svg.find("</g>").unwrap();
+        assert!(first_close < line && line < svg.rfind(FACET_GROUP).unwrap());
     }
 }
