@@ -17,7 +17,7 @@ use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::quality_settings;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
-use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::quality::{q, GraspEvaluator, Quality, QualitySettings};
 use rayon::prelude::*;
 
 /// Directions sampled on the sphere to tessellate an object part.
@@ -180,19 +180,39 @@ impl<'a> PlanData<'a> {
             .map(|g| report_contacts(scene, g))
             .collect::<Result<Vec<_>, _>>()?;
         let settings = figure_quality_settings(scene, false);
+        // The tasks whose Q of every grasp the report does not carry.
+        let missing: Vec<usize> = report
+            .tasks
+            .iter()
+            .enumerate()
+            .filter(|(_, tr)| !matches!(&tr.q_by_grasp, Some(v) if v.len() == contacts.len()))
+            .map(|(i, _)| i)
+            .collect();
+        // One evaluator per grasp serves every missing task (each Q starts cold, as `q` does).
+        let computed: Vec<Vec<Option<f64>>> = if missing.is_empty() {
+            Vec::new()
+        } else {
+            contacts
+                .par_iter()
+                .map(|c| {
+                    let mut ev = GraspEvaluator::new(c, &settings)?;
+                    missing
+                        .iter()
+                        .map(|&ti| ev.quality(&scene.tasks[ti]).map(|x| x.value()))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(Error::from)?
+        };
         let q = report
             .tasks
             .iter()
-            .zip(&scene.tasks)
-            .map(|(tr, task)| match &tr.q_by_grasp {
-                Some(v) if v.len() == contacts.len() => Ok(v.clone()),
-                _ => contacts
-                    .par_iter()
-                    .map(|c| q(c, &settings, task).map(|x| x.value()))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(Error::from),
+            .enumerate()
+            .map(|(ti, tr)| match missing.iter().position(|&m| m == ti) {
+                Some(k) => computed.iter().map(|per_grasp| per_grasp[k]).collect(),
+                None => tr.q_by_grasp.clone().unwrap_or_default(),
             })
-            .collect::<Result<Vec<_>, Error>>()?;
+            .collect();
         Ok(PlanData {
             scene,
             report,
