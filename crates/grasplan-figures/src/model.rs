@@ -17,7 +17,7 @@ use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::quality_settings;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
-use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::quality::{q, GraspEvaluator, Quality, QualitySettings};
 use rayon::prelude::*;
 
 /// Directions sampled on the sphere to tessellate an object part.
@@ -180,19 +180,39 @@ impl<'a> PlanData<'a> {
             .map(|g| report_contacts(scene, g))
             .collect::<Result<Vec<_>, _>>()?;
         let settings = figure_quality_settings(scene, false);
+        // The tasks whose Q of every grasp the report does not carry.
+        let missing: Vec<usize> = report
+            .tasks
+            .iter()
+            .enumerate()
+            .filter(|(_, tr)| !matches!(&tr.q_by_grasp, Some(v) if v.len() == contacts.len()))
+            .map(|(i, _)| i)
+            .collect();
+        // One evaluator per grasp serves every missing task (each Q starts cold, as `q` does).
+        let computed: Vec<Vec<Option<f64>>> = if missing.is_empty() {
+            Vec::new()
+        } else {
+            contacts
+                .par_iter()
+                .map(|c| {
+                    let mut ev = GraspEvaluator::new(c, &settings)?;
+                    missing
+                        .iter()
+                        .map(|&ti| ev.quality(&scene.tasks[ti]).map(|x| x.value()))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(Error::from)?
+        };
         let q = report
             .tasks
             .iter()
-            .zip(&scene.tasks)
-            .map(|(tr, task)| match &tr.q_by_grasp {
-                Some(v) if v.len() == contacts.len() => Ok(v.clone()),
-                _ => contacts
-                    .par_iter()
-                    .map(|c| q(c, &settings, task).map(|x| x.value()))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(Error::from),
+            .enumerate()
+            .map(|(ti, tr)| match missing.iter().position(|&m| m == ti) {
+                Some(k) => computed.iter().map(|per_grasp| per_grasp[k]).collect(),
+                None => tr.q_by_grasp.clone().unwrap_or_default(),
             })
-            .collect::<Result<Vec<_>, Error>>()?;
+            .collect();
         Ok(PlanData {
             scene,
             report,
@@ -481,25 +501,61 @@ pub fn hand_view(
     }
 }
 
+/// The meshes of a scene that do not depend on the plan: the object's parts (in the object
+/// frame) and the fingertips (in their link frames), in scene order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneMeshes {
+    /// One mesh per object part.
+    pub object: Vec<MeshView>,
+    /// One mesh per finger's tip, in its link frame.
+    pub tips: Vec<MeshView>,
+}
+
+/// Tessellates the scene's parts and fingertips, in parallel (the first error in scene
+/// order is returned).
+pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
+    let dirs = fibonacci_directions(PART_DIRECTIONS);
+    let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
+    let (object, tips) = rayon::join(
+        || {
+            scene
+                .object
+                .parts()
+                .par_iter()
+                .map(|p| part_mesh(p, &dirs))
+                .collect::<Vec<_>>()
+        },
+        || {
+            scene
+                .hand
+                .fingers()
+                .par_iter()
+                .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
+                .collect::<Vec<_>>()
+        },
+    );
+    Ok(SceneMeshes {
+        object: object.into_iter().collect::<Result<_, _>>()?,
+        tips: tips.into_iter().collect::<Result<_, _>>()?,
+    })
+}
+
 /// The drawable scene: the object, and for every task its best `best_n` grasps (the
 /// optimum first) with the hand at their poses.
 pub fn view_data(data: &PlanData, best_n: usize) -> Result<ViewData, Error> {
+    view_data_with(data, scene_meshes(data.scene)?, best_n)
+}
+
+/// [`view_data`] from the scene's meshes, computed beforehand ([`scene_meshes`], which
+/// needs no Q and so can run alongside [`PlanData::new`]).
+pub fn view_data_with(
+    data: &PlanData,
+    meshes: SceneMeshes,
+    best_n: usize,
+) -> Result<ViewData, Error> {
     let scene = data.scene;
     let report = data.report;
-    let dirs = fibonacci_directions(PART_DIRECTIONS);
-    let object = scene
-        .object
-        .parts()
-        .iter()
-        .map(|p| part_mesh(p, &dirs))
-        .collect::<Result<Vec<_>, _>>()?;
-    let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
-    let tips = scene
-        .hand
-        .fingers()
-        .iter()
-        .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
-        .collect::<Result<Vec<_>, _>>()?;
+    let SceneMeshes { object, tips } = meshes;
     let frictionless = report.settings.contact_model == "frictionless";
     let half_angle = if frictionless {
         0.0
