@@ -12,7 +12,7 @@ use crate::error::Error;
 use crate::view::{ContactView, GraspView, HandView, MeshView, TaskView, ViewData, VIEW_SCHEMA};
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
 use grasplan::files::scene::Scene;
-use grasplan::geometry::{ConvexPolytope, Isometry3, Part, Point3, Vector3};
+use grasplan::geometry::{fibonacci_directions, ConvexPolytope, Isometry3, Part, Point3, Vector3};
 use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::quality_settings;
@@ -314,19 +314,6 @@ pub fn placement_label(scene: &Scene, p: &Placement) -> String {
         scene.placement_sets[p.set].name,
         params.join(", ")
     )
-}
-
-/// `n` unit directions spread evenly on the sphere (a Fibonacci lattice).
-pub fn fibonacci_directions(n: usize) -> Vec<Vector3> {
-    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-    (0..n)
-        .map(|i| {
-            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
-            let r = (1.0 - z * z).max(0.0).sqrt();
-            let a = golden * i as f64;
-            Vector3::new(r * a.cos(), r * a.sin(), z)
-        })
-        .collect()
 }
 
 /// The hull of `points`, named `name`: faces of up to 4 corners fanned from a corner, larger

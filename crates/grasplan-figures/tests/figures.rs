@@ -321,10 +321,11 @@ fn placements_off_a_grid_are_drawn_as_a_scatter() {
 /// mesh's wall) thinned to a flat point set and could not be drawn.
 #[test]
 fn a_thin_slab_part_is_tessellated_with_its_thickness() {
+    use grasplan::geometry::fibonacci_directions;
     use grasplan::geometry::object::Part;
     use grasplan::geometry::shapes::Cuboid;
     use grasplan::geometry::Isometry3;
-    use grasplan_figures::model::{fibonacci_directions, part_mesh};
+    use grasplan_figures::model::part_mesh;
     let slab = Part::new(
         "slab",
         std::sync::Arc::new(Cuboid::new(Vector3::new(20.0, 20.0, 0.4)).unwrap()),

@@ -27,6 +27,7 @@ pub mod paper_objects;
 pub mod query;
 pub mod rounded;
 pub mod shapes;
+pub mod sphere_points;
 pub mod support;
 pub mod transformed;
 
@@ -44,6 +45,7 @@ pub use shapes::{
     Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,
     PolytopeFace,
 };
+pub use sphere_points::{fibonacci_direction, fibonacci_directions};
 pub use support::{ConvexShape, SupportMap};
 pub use transformed::Transformed;
 

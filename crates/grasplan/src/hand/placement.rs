@@ -330,14 +330,10 @@ fn approach_directions(
                     reason: format!("{count} directions exceed the limit of {MAX_GRID_VALUES}"),
                 });
             }
-            let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
             Ok((0..count)
                 .map(|k| {
-                    let z = 1.0 - (2.0 * k as f64 + 1.0) / count as f64;
-                    let r = (1.0 - z * z).max(0.0).sqrt();
-                    let (s, c) = (golden * k as f64).sin_cos();
-                    let u = Vector3::new(r * c, r * s, z);
-                    let elevation = z.clamp(-1.0, 1.0).asin();
+                    let u = crate::geometry::fibonacci_direction(k, count);
+                    let elevation = u.z.clamp(-1.0, 1.0).asin();
                     let azimuth = u.y.atan2(u.x).rem_euclid(std::f64::consts::TAU);
                     (elevation, azimuth, u)
                 })

@@ -75,13 +75,12 @@ pub fn support_formula_distance(
 
     // Stage 1: Fibonacci lattice.
     let n = settings.samples.max(12);
+    // The lattice with its pole on the y axis (the shared lattice's axes permuted).
     let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
     let samples: Vec<(f64, Vector3)> = (0..n)
         .map(|i| {
-            let y = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
-            let r = (1.0 - y * y).max(0.0).sqrt();
-            let phi = golden * i as f64;
-            let z = Vector3::new(r * phi.cos(), y, r * phi.sin());
+            let u = crate::geometry::fibonacci_direction(i, n);
+            let z = Vector3::new(u.x, u.z, u.y);
             (f(&z), z)
         })
         .collect();
