@@ -232,26 +232,10 @@ fn thread_pool_of(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> 
         .map_err(Failure::Other)
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
+/// Writes `text` to `path` atomically ([`grasplan::atomic_file::write`]).
 fn write_atomically(path: &Path, text: &str) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("cannot rename {} to {}", tmp.display(), path.display())
-    })?;
-    Ok(())
+    grasplan::atomic_file::write(path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Writes `text` to stdout. A closed pipe (`grasplan plan … | head`) ends the output

@@ -14,7 +14,10 @@
 //! 6. [`task`]: external wrench tasks: trajectories in time and wrench polytopes.
 //! 7. [`feasible`]: Algorithm 1, every grasp the hand can reach.
 //! 8. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
+//!
+//! [`atomic_file`] (writing a file whole or not at all) stands below them all.
 
+pub mod atomic_file;
 pub mod contact;
 pub mod feasible;
 pub mod files;

@@ -21,7 +21,6 @@
 //! half-written entry. A file that is truncated, has a wrong checksum, a wrong version or a
 //! wrong key is reported as unusable (the caller recomputes); it is never an error.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::{DecompositionSettings, VolumeError};
@@ -209,21 +208,11 @@ pub fn read(file: &Path, key: &Key) -> Result<Option<Entry>, String> {
     }
 }
 
-/// Writes the entry to `file` atomically (a temporary file beside it, then a rename),
-/// creating its directory if needed.
+/// Writes the entry to `file` atomically ([`crate::atomic_file::write`]), creating its
+/// directory if needed.
 pub fn write(file: &Path, key: &Key, entry: &Entry) -> std::io::Result<()> {
-    let dir = file.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("entry");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(&encode(key, entry))?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, file)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
     }
-    result
+    crate::atomic_file::write(file, &encode(key, entry))
 }
