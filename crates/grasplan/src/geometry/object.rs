@@ -111,15 +111,15 @@ pub struct Object {
 /// [`Object::ball_contact`]; smaller ones (the paper's) scan every part.
 pub const CULL_MIN_PARTS: usize = 4;
 
-/// The centre and half extents of a part's axis-aligned bounding box (object frame), from
-/// its support function (rounding included).
-fn part_box(part: &Part) -> (Point3, Vector3) {
+/// The centre and half extents of the axis-aligned bounding box of a convex set with
+/// support function `h`: cᵢ = (h(eᵢ) − h(−eᵢ)) / 2, halfᵢ = (h(eᵢ) + h(−eᵢ)) / 2.
+fn support_box(h: impl Fn(&Vector3) -> f64) -> (Point3, Vector3) {
     let mut centre = Vector3::zeros();
     let mut half = Vector3::zeros();
     for i in 0..3 {
         let mut e = Vector3::zeros();
         e[i] = 1.0;
-        let (hi, lo) = (part.support_function(&e), -part.support_function(&-e));
+        let (hi, lo) = (h(&e), -h(&-e));
         centre[i] = 0.5 * (hi + lo);
         half[i] = 0.5 * (hi - lo);
     }
@@ -139,7 +139,7 @@ impl Object {
         let bounds = parts
             .iter()
             .map(|p| {
-                let (c, h) = part_box(p);
+                let (c, h) = support_box(|d| p.support_function(d));
                 // Outward rounding of the radius: the ball must contain the box.
                 (c, h.norm() * (1.0 + 1e-12))
             })
@@ -242,16 +242,7 @@ impl Object {
     /// The centre of the object's axis-aligned bounding box, from the support function:
     /// cᵢ = (p(eᵢ) − p(−eᵢ)) / 2, and the box's half extents.
     pub fn bounding_box(&self) -> (Point3, Vector3) {
-        let mut centre = Vector3::zeros();
-        let mut half = Vector3::zeros();
-        for i in 0..3 {
-            let mut e = Vector3::zeros();
-            e[i] = 1.0;
-            let (hi, lo) = (self.support_function(&e), -self.support_function(&-e));
-            centre[i] = 0.5 * (hi + lo);
-            half[i] = 0.5 * (hi - lo);
-        }
-        (Point3::from(centre), half)
+        support_box(|d| self.support_function(d))
     }
 
     /// The first point where the ray `origin + t · dir`, 0 ≤ t ≤ `t_max`, meets the object,
