@@ -585,8 +585,25 @@ fn hull_triangles(pts: &[Point3], tol: f64) -> Result<Vec<Tri>, GeometryError> {
     Ok(faces.into_iter().flatten().collect())
 }
 
-/// The start of the error of a hull that failed its own check.
-const UNRELIABLE: &str = "the hull of these points could not be built reliably";
+/// Why [`ConvexPolytope::assemble`] gave no polytope.
+enum AssemblyError {
+    /// The triangles bound no volume (an input error).
+    Degenerate(GeometryError),
+    /// The triangles are not the hull: an input point lies beyond a face (the message says
+    /// which). Another construction may succeed.
+    NotTheHull(String),
+}
+
+impl AssemblyError {
+    fn into_geometry(self) -> GeometryError {
+        match self {
+            AssemblyError::Degenerate(e) => e,
+            AssemblyError::NotTheHull(why) => degenerate(&format!(
+                "the hull of these points could not be built reliably: {why}"
+            )),
+        }
+    }
+}
 
 /// The hull of `points` by parry's quickhull: its vertices (identical ones merged) and
 /// outward triangles, or `None` if parry finds no hull with an interior.
@@ -706,13 +723,12 @@ impl ConvexPolytope {
             // The incremental construction lost convexity on nearly coplanar points (e.g. the
             // tessellated flat faces of a mesh in single precision): parry's quickhull of the
             // same points, checked the same way.
-            Err(GeometryError::DegeneratePolytope { reason }) if reason.contains(UNRELIABLE) => {
-                match parry_hull(points) {
-                    Some((hull_points, tris)) => Self::assemble(&hull_points, &tris, points, tol),
-                    None => Err(degenerate(&reason)),
-                }
-            }
-            other => other,
+            Err(first @ AssemblyError::NotTheHull(_)) => match parry_hull(points) {
+                Some((hull_points, tris)) => Self::assemble(&hull_points, &tris, points, tol)
+                    .map_err(AssemblyError::into_geometry),
+                None => Err(first.into_geometry()),
+            },
+            other => other.map_err(AssemblyError::into_geometry),
         }
     }
 
@@ -723,7 +739,7 @@ impl ConvexPolytope {
         tris: &[Tri],
         input: &[Point3],
         tol: f64,
-    ) -> Result<Self, GeometryError> {
+    ) -> Result<Self, AssemblyError> {
         // Merge adjacent coplanar triangles into polygonal faces (union-find on shared edges).
         let mut parent: Vec<usize> = (0..tris.len()).collect();
         fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -840,7 +856,9 @@ impl ConvexPolytope {
             push_face(&ordered, normal, offset);
         }
         if faces.len() < 4 {
-            return Err(degenerate("hull has fewer than 4 faces"));
+            return Err(AssemblyError::Degenerate(degenerate(
+                "hull has fewer than 4 faces",
+            )));
         }
         // The incremental construction is not robust to every nearly coplanar input: check
         // that the result is the hull (no input point beyond a face) rather than return a
@@ -849,9 +867,9 @@ impl ConvexPolytope {
             for f in &faces {
                 let beyond = f.normal.dot(&p.coords) - f.offset;
                 if beyond > HULL_CHECK_FACTOR * tol {
-                    return Err(degenerate(&format!(
-                        "{UNRELIABLE}: point {pi} lies {beyond:e} beyond a hull face (nearly \
-                         coplanar points?)"
+                    return Err(AssemblyError::NotTheHull(format!(
+                        "point {pi} lies {beyond:e} beyond a hull face (nearly coplanar \
+                         points?)"
                     )));
                 }
             }
