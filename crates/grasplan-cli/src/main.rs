@@ -307,16 +307,38 @@ fn run_plan(
             Phase::Optimum => "optimum",
         });
     };
-    let result = if feasible_only {
-        pool.install(|| grasplan::plan::feasible_only(&scene, &progress))
-    } else {
-        pool.install(|| plan(&scene, PlanOptions { all_q }, &progress))
-    }
-    .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
+    // The figures need Q of every grasp (computed alongside Algorithm 3) and the scene's
+    // meshes (tessellated while the plan runs); the report shows Q of every grasp only
+    // with --all-q.
+    let (result, meshes) = pool.install(|| {
+        rayon::join(
+            || {
+                if feasible_only {
+                    grasplan::plan::feasible_only(&scene, &progress)
+                } else {
+                    let all_q = all_q || figures.is_some();
+                    plan(&scene, PlanOptions { all_q }, &progress)
+                }
+            },
+            || figures.map(|_| grasplan_figures::model::scene_meshes(&scene)),
+        )
+    });
+    let result = result
+        .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
     pb.finish_and_clear();
-    let report = grasplan::plan::report::Report::new(&scene, &result);
-    let value = output::json::report_value(&report, feasible_only);
-    emit_json(common, &value)?;
+    let mut report = grasplan::plan::report::Report::new(&scene, &result);
+    let figure_q: Vec<_> = if all_q {
+        Vec::new()
+    } else {
+        report
+            .tasks
+            .iter_mut()
+            .map(|t| t.q_by_grasp.take())
+            .collect()
+    };
+    if common.json || common.out.is_some() {
+        emit_json(common, &output::json::report_value(&report, feasible_only))?;
+    }
     if !common.json {
         print_out(&output::text::summary(
             &scene,
@@ -326,8 +348,16 @@ fn run_plan(
         ))?;
     }
     if let Some((dir, png)) = figures {
-        let files =
-            pool.install(|| output::figures::write(&scene, &report, dir, png.compression()))?;
+        for (t, q) in report.tasks.iter_mut().zip(figure_q) {
+            if q.is_some() {
+                t.q_by_grasp = q;
+            }
+        }
+        let meshes = meshes.transpose().map_err(|e| {
+            Failure::Other(anyhow::anyhow!(e).context(format!("figures in {}", dir.display())))
+        })?;
+        let files = pool
+            .install(|| output::figures::write(&scene, &report, meshes, dir, png.compression()))?;
         if !common.json {
             print_out(&output::figures::summary_line(&files, dir))?;
         }

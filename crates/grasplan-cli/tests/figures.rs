@@ -226,3 +226,40 @@ fn an_empty_plan_writes_its_figures_and_exits_3() {
     );
     assert_eq!(names(tmp.path()).len(), 22);
 }
+
+/// `--figures` computes Q of every grasp for the Q maps, but the report is the plan's: the
+/// same as without `--figures` (timing aside), with `q_by_grasp` only under `--all-q`.
+#[test]
+fn figures_do_not_change_the_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let out = grasplan()
+            .arg("plan")
+            .arg(example("bulb.toml"))
+            .arg("--json")
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    let dir = tmp.path().join("f");
+    let dir = dir.to_str().unwrap();
+    let plain = run(&[]);
+    let with_figures = run(&["--figures", dir]);
+    assert_eq!(plain, with_figures);
+    assert!(plain["tasks"][0]
+        .get("q_by_grasp")
+        .is_none_or(|q| q.is_null()));
+    let all_q = run(&["--figures", dir, "--all-q"]);
+    assert_eq!(
+        all_q["tasks"][0]["q_by_grasp"].as_array().map(|a| a.len()),
+        plain["feasible_count"].as_u64().map(|n| n as usize)
+    );
+}

@@ -228,13 +228,31 @@ pub fn render_all(
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Error> {
-    // The meshes need no Q: they are tessellated while Q of every grasp is computed.
-    let (data, meshes) = rayon::join(
-        || PlanData::new(scene, report),
-        || model::scene_meshes(scene),
-    );
-    let data = data?;
-    let view = model::view_data_with(&data, meshes?, options.best_n)?;
+    render_all_with(scene, report, None, dir, options)
+}
+
+/// [`render_all`] with the scene's meshes tessellated beforehand ([`model::scene_meshes`]
+/// needs no report, so `grasplan plan --figures` tessellates while it plans); `None`
+/// tessellates them here. The files are the same either way.
+pub fn render_all_with(
+    scene: &Scene,
+    report: &Report,
+    meshes: Option<model::SceneMeshes>,
+    dir: &Path,
+    options: &RenderOptions,
+) -> Result<Vec<PathBuf>, Error> {
+    let (data, meshes) = match meshes {
+        Some(m) => (PlanData::new(scene, report)?, m),
+        None => {
+            // The meshes need no Q: they are tessellated while Q of every grasp is computed.
+            let (data, meshes) = rayon::join(
+                || PlanData::new(scene, report),
+                || model::scene_meshes(scene),
+            );
+            (data?, meshes?)
+        }
+    };
+    let view = model::view_data_with(&data, meshes, options.best_n)?;
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
         path: dir.to_path_buf(),
         source,

@@ -15,9 +15,10 @@ use grasplan::files::scene::Scene;
 use grasplan::geometry::{fibonacci_directions, ConvexPolytope, Isometry3, Part, Point3, Vector3};
 use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
-use grasplan::plan::quality_settings;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
-use grasplan::quality::{q, GraspEvaluator, Quality, QualitySettings};
+use grasplan::plan::{all_qualities, quality_settings};
+use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::task::Task;
 use rayon::prelude::*;
 
 /// Directions sampled on the sphere to tessellate an object part.
@@ -188,28 +189,22 @@ impl<'a> PlanData<'a> {
             .filter(|(_, tr)| !matches!(&tr.q_by_grasp, Some(v) if v.len() == contacts.len()))
             .map(|(i, _)| i)
             .collect();
-        // One evaluator per grasp serves every missing task (each Q starts cold, as `q` does).
+        // Q as `plan --all-q` computes it (one evaluator per grasp for every missing task).
         let computed: Vec<Vec<Option<f64>>> = if missing.is_empty() {
             Vec::new()
         } else {
-            contacts
-                .par_iter()
-                .map(|c| {
-                    let mut ev = GraspEvaluator::new(c, &settings)?;
-                    missing
-                        .iter()
-                        .map(|&ti| ev.quality(&scene.tasks[ti]).map(|x| x.value()))
-                        .collect::<Result<Vec<_>, _>>()
-                })
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(Error::from)?
+            let tasks: Vec<&Task> = missing.iter().map(|&ti| &scene.tasks[ti]).collect();
+            all_qualities(&contacts, &settings, &tasks)?
+                .iter()
+                .map(|by_grasp| by_grasp.iter().map(|q| q.value()).collect())
+                .collect()
         };
         let q = report
             .tasks
             .iter()
             .enumerate()
             .map(|(ti, tr)| match missing.iter().position(|&m| m == ti) {
-                Some(k) => computed.iter().map(|per_grasp| per_grasp[k]).collect(),
+                Some(k) => computed[k].clone(),
                 None => tr.q_by_grasp.clone().unwrap_or_default(),
             })
             .collect();

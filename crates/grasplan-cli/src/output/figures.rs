@@ -9,13 +9,15 @@ use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::{Report, REPORT_SCHEMA};
 use grasplan::task::TaskKind;
-use grasplan_figures::{render_all, Error, PngCompression, RenderOptions};
+use grasplan_figures::model::SceneMeshes;
+use grasplan_figures::{render_all_with, Error, PngCompression, RenderOptions};
 use std::path::{Path, PathBuf};
 
 /// Writes every figure of `report` into `dir`.
 pub fn write(
     scene: &Scene,
     report: &Report,
+    meshes: Option<SceneMeshes>,
     dir: &Path,
     png_compression: PngCompression,
 ) -> Result<Vec<PathBuf>, Failure> {
@@ -23,7 +25,7 @@ pub fn write(
         png_compression,
         ..RenderOptions::default()
     };
-    render_all(scene, report, dir, &options).map_err(|e| match e {
+    render_all_with(scene, report, meshes, dir, &options).map_err(|e| match e {
         Error::Mismatch(_) => Failure::Input(anyhow!(e)),
         other => Failure::Other(anyhow!(other).context(format!("figures in {}", dir.display()))),
     })
@@ -131,7 +133,7 @@ pub fn render(
         )));
     }
     let files = pool
-        .install(|| write(&scene, &report, dir, png_compression))
+        .install(|| write(&scene, &report, None, dir, png_compression))
         .map_err(|f| match f {
             Failure::Input(e) => Failure::Input(e.context(format!(
                 "{} and {}",

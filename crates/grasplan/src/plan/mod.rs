@@ -8,7 +8,10 @@ use crate::contact::{ContactError, GraspContact};
 use crate::feasible::{search, FeasibleError, FeasibleGrasp, SearchResult};
 use crate::files::scene::{ContactSettings, Scene};
 use crate::hand::placement::PlacementError;
-use crate::quality::{optimal_grasp, q, OptimumReport, Quality, QualityError, QualitySettings};
+use crate::quality::{
+    optimal_grasp, q, GraspEvaluator, OptimumReport, Quality, QualityError, QualitySettings,
+};
+use crate::task::Task;
 use rayon::prelude::*;
 use std::time::Instant;
 use thiserror::Error;
@@ -76,9 +79,10 @@ pub struct TaskResult {
 pub struct Timing {
     /// Algorithm 1.
     pub feasible: f64,
-    /// Algorithm 3, per task.
+    /// Algorithm 3, every task. Q of every grasp (`all_q`) runs alongside it; only
+    /// `total` includes any wait for it.
     pub optimum: f64,
-    /// The cross table (and `all_q`).
+    /// The cross table.
     pub cross: f64,
     /// The whole plan.
     pub total: f64,
@@ -155,31 +159,52 @@ pub fn plan(
         .map(|g| grasp_contacts(g, &scene.contact))
         .collect::<Result<Vec<_>, _>>()?;
 
-    let t1 = Instant::now();
-    let mut tasks = Vec::with_capacity(scene.tasks.len());
-    for (i, task) in scene.tasks.iter().enumerate() {
-        progress(Phase::Optimum, i, scene.tasks.len());
-        let report = optimal_grasp(&candidates, &settings, task)?;
-        let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
-            grasp: o.index,
-            q: o.q,
-            critical_index: o.critical_index,
-        });
-        tasks.push(TaskResult {
-            name: task.name().to_string(),
-            optimum,
-            report,
-            q_by_grasp: None,
-        });
-    }
-    progress(Phase::Optimum, scene.tasks.len(), scene.tasks.len());
-    let t_optimum = t1.elapsed().as_secs_f64();
-
-    let t2 = Instant::now();
     let serial = QualitySettings {
         parallel: false,
         ..settings
     };
+    // Algorithm 3 is mostly serial (only Step 4's solves spread over the pool), so Q of
+    // every grasp (`all_q`) runs alongside it on the other threads.
+    let t1 = Instant::now();
+    let (optima, all_q) = rayon::join(
+        || -> Result<(Vec<TaskResult>, f64), QualityError> {
+            let mut tasks = Vec::with_capacity(scene.tasks.len());
+            for (i, task) in scene.tasks.iter().enumerate() {
+                progress(Phase::Optimum, i, scene.tasks.len());
+                let report = optimal_grasp(&candidates, &settings, task)?;
+                let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
+                    grasp: o.index,
+                    q: o.q,
+                    critical_index: o.critical_index,
+                });
+                tasks.push(TaskResult {
+                    name: task.name().to_string(),
+                    optimum,
+                    report,
+                    q_by_grasp: None,
+                });
+            }
+            progress(Phase::Optimum, scene.tasks.len(), scene.tasks.len());
+            Ok((tasks, t1.elapsed().as_secs_f64()))
+        },
+        || -> Result<Option<Vec<Vec<Quality>>>, QualityError> {
+            options
+                .all_q
+                .then(|| {
+                    let tasks: Vec<&Task> = scene.tasks.iter().collect();
+                    all_qualities(&candidates, &serial, &tasks)
+                })
+                .transpose()
+        },
+    );
+    let (mut tasks, t_optimum) = optima?;
+    if let Some(by_grasp) = all_q? {
+        for (tr, qs) in tasks.iter_mut().zip(by_grasp) {
+            tr.q_by_grasp = Some(qs);
+        }
+    }
+
+    let t2 = Instant::now();
     let cross = tasks
         .iter()
         .map(|tr| {
@@ -195,16 +220,6 @@ pub fn plan(
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, QualityError>>()?;
-    if options.all_q {
-        for (tr, task) in tasks.iter_mut().zip(&scene.tasks) {
-            tr.q_by_grasp = Some(
-                candidates
-                    .par_iter()
-                    .map(|c| q(c, &serial, task))
-                    .collect::<Result<Vec<_>, _>>()?,
-            );
-        }
-    }
     let t_cross = t2.elapsed().as_secs_f64();
     Ok(PlanResult {
         search: result,
@@ -217,6 +232,29 @@ pub fn plan(
             total: start.elapsed().as_secs_f64(),
         },
     })
+}
+
+/// Q of every candidate under every task (`by_task[task][candidate]`), the candidates in
+/// parallel, one evaluator per candidate for all tasks (each Q starts cold at k = 0, so the
+/// values are those of [`q`]).
+pub fn all_qualities(
+    candidates: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    tasks: &[&Task],
+) -> Result<Vec<Vec<Quality>>, QualityError> {
+    let by_candidate = candidates
+        .par_iter()
+        .map(|c| {
+            let mut ev = GraspEvaluator::new(c, settings)?;
+            tasks
+                .iter()
+                .map(|t| ev.quality(t))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((0..tasks.len())
+        .map(|ti| by_candidate.iter().map(|qs| qs[ti].clone()).collect())
+        .collect())
 }
 
 /// Runs Algorithm 1 alone (`grasplan feasible`): a [`PlanResult`] without tasks.

@@ -6,7 +6,7 @@ use crate::contact::{
     WrenchGenerators,
 };
 use crate::lp::{LpError, SigmaOutcome, SigmaProblem, SigmaSolver, SimplexSettings};
-use crate::task::Task;
+use crate::task::{Task, TaskSample};
 
 /// σ_min of one wrench.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,6 +69,58 @@ impl LinearSolver {
     }
 }
 
+/// A sample is skipped only when its bound is below the running maximum by this relative
+/// margin, far above the solver's tolerance (about 1e-11 relative), so that a skipped
+/// sample cannot hold the maximum.
+const SKIP_MARGIN: f64 = 1e-9;
+
+/// Tasks with fewer samples are scanned in full (the bound costs twelve solves per grasp).
+const SKIP_MIN_SAMPLES: usize = 32;
+
+/// The stride of the first, coarse pass of [`GraspEvaluator::quality_bounded`]'s skipping
+/// scan.
+const SKIP_STRIDE: usize = 16;
+
+/// An upper bound of σ_min(w + d) − σ_min(w) for any change d of the external wrench.
+///
+/// σ_min is the gauge of the grasp's wrench set: positively homogeneous (σ(λw) = λσ(w),
+/// λ ≥ 0) and subadditive (σ(w + d) ≤ σ(w) + σ(d): the sum of the two force systems
+/// equilibrates w + d, stays in the cones, and its largest normalised normal force is at
+/// most the sum of the two). Writing d = Σ_i |d_i| (±e_i),
+///
+/// ```text
+///   σ(w + d) ≤ σ(w) + Σ_i |d_i| σ(sign(d_i) e_i),
+/// ```
+///
+/// with the twelve constants σ(±e_i) solved once per grasp
+/// ([`GraspEvaluator::sigma_bound`]). A direction that cannot be equilibrated has σ = ∞ and
+/// the bound is infinite whenever d has a component along it. Units: e_i is one newton
+/// (i < 3) or one moment unit of the scene (i ≥ 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaBound {
+    /// σ_min(+e_i).
+    pub plus: [f64; 6],
+    /// σ_min(−e_i).
+    pub minus: [f64; 6],
+}
+
+impl SigmaBound {
+    /// The bound Σ_i |d_i| σ(sign(d_i) e_i) of σ_min(d) (components d_i = 0 add nothing,
+    /// even along a direction that cannot be equilibrated).
+    pub fn sigma_upper(&self, d: &Wrench) -> f64 {
+        let mut u = 0.0;
+        for i in 0..6 {
+            let di = d[i];
+            if di > 0.0 {
+                u += di * self.plus[i];
+            } else if di < 0.0 {
+                u -= di * self.minus[i];
+            }
+        }
+        u
+    }
+}
+
 /// Result of a quality evaluation that may stop early once σ_min reaches a bound.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Bounded {
@@ -86,6 +138,8 @@ pub struct GraspEvaluator {
     record_sigmas: bool,
     warm: bool,
     counts: SolveCounts,
+    /// The constants of [`SigmaBound`], once solved.
+    bound: Option<SigmaBound>,
 }
 
 /// How the σ_min solves of a [`GraspEvaluator`] went (LP models only; the exact cone
@@ -100,6 +154,8 @@ pub struct SolveCounts {
     pub warm_zero_pivot: usize,
     /// Dual simplex pivots in all solves.
     pub pivots: usize,
+    /// Samples not solved because [`SigmaBound`] proved them below Q (exact cone only).
+    pub skipped: usize,
 }
 
 impl GraspEvaluator {
@@ -125,6 +181,7 @@ impl GraspEvaluator {
             record_sigmas: settings.record_sigmas,
             warm: false,
             counts: SolveCounts::default(),
+            bound: None,
         })
     }
 
@@ -173,6 +230,120 @@ impl GraspEvaluator {
         Ok(out)
     }
 
+    /// The constants of [`SigmaBound`] for this grasp: σ_min of the twelve unit external
+    /// wrenches ±e_i (cold solves; `f64::INFINITY` where one cannot be equilibrated),
+    /// solved on the first call and kept.
+    pub fn sigma_bound(&mut self) -> Result<SigmaBound, QualityError> {
+        if let Some(b) = self.bound {
+            return Ok(b);
+        }
+        let mut plus = [0.0; 6];
+        let mut minus = [0.0; 6];
+        for i in 0..6 {
+            for (sign, out) in [(1.0, &mut plus[i]), (-1.0, &mut minus[i])] {
+                let mut e = Wrench::zeros();
+                e[i] = sign;
+                *out = self.sigma_cold(&e)?.sigma().unwrap_or(f64::INFINITY);
+            }
+        }
+        self.warm = false;
+        let b = SigmaBound { plus, minus };
+        self.bound = Some(b);
+        Ok(b)
+    }
+
+    /// Whether Q along a task of `samples` samples is found without solving every sample:
+    /// only for the exact cone (each solve an interior-point run; the LP's warm starts make
+    /// a solve along the task cheaper than the bound pays back), without σ of every sample,
+    /// for tasks long enough to repay the twelve solves of [`SigmaBound`], and for grasps
+    /// in force closure (every σ(±e_i) finite), so that every sample is proven to be
+    /// equilibrated and the outcome is that of the full scan.
+    fn skips_samples(&mut self, samples: usize) -> Result<Option<SigmaBound>, QualityError> {
+        if self.record_sigmas
+            || samples < SKIP_MIN_SAMPLES
+            || !matches!(self.backend, Backend::Cone { .. })
+        {
+            return Ok(None);
+        }
+        let b = self.sigma_bound()?;
+        Ok(b.plus
+            .iter()
+            .chain(&b.minus)
+            .all(|c| c.is_finite())
+            .then_some(b))
+    }
+
+    /// Q along `samples` for a grasp in force closure, solving only the samples that
+    /// [`SigmaBound`] cannot prove to be below the running maximum: every
+    /// [`SKIP_STRIDE`]-th sample and the last first, then, inside each gap, a sample whose
+    /// bounds from the nearest solved samples on both sides both exceed the maximum so far.
+    /// A skipped sample's σ_min is below the final Q, so Q and the critical sample (the
+    /// lowest k with σ_min,k = Q) are those of the full scan, bit for bit (every exact-cone
+    /// solve is independent of the ones before). Stops at the first σ_min ≥ `bound`.
+    fn quality_skipping(
+        &mut self,
+        samples: &[TaskSample],
+        sb: &SigmaBound,
+        bound: f64,
+    ) -> Result<Bounded, QualityError> {
+        let n = samples.len();
+        let mut sigma = vec![f64::NAN; n];
+        let mut best = f64::NEG_INFINITY;
+        let mut critical = 0;
+        let mut coarse: Vec<usize> = (0..n).step_by(SKIP_STRIDE).collect();
+        if coarse.last() != Some(&(n - 1)) {
+            coarse.push(n - 1);
+        }
+        for &k in &coarse {
+            let s = self.equilibrated(&samples[k].wrench)?;
+            if s >= bound {
+                return Ok(Bounded::AtLeastBound);
+            }
+            sigma[k] = s;
+            if s > best || (s == best && k < critical) {
+                best = s;
+                critical = k;
+            }
+        }
+        for gap in coarse.windows(2) {
+            let (mut left, right) = (gap[0], gap[1]);
+            for k in gap[0] + 1..right {
+                let w = &samples[k].wrench;
+                let from_left = sigma[left] + sb.sigma_upper(&(w - samples[left].wrench));
+                let from_right = sigma[right] + sb.sigma_upper(&(w - samples[right].wrench));
+                if from_left.min(from_right) <= best * (1.0 - SKIP_MARGIN) {
+                    self.counts.skipped += 1;
+                    continue;
+                }
+                let s = self.equilibrated(w)?;
+                if s >= bound {
+                    return Ok(Bounded::AtLeastBound);
+                }
+                sigma[k] = s;
+                left = k;
+                if s > best || (s == best && k < critical) {
+                    best = s;
+                    critical = k;
+                }
+            }
+        }
+        Ok(Bounded::Done(Quality::Holds {
+            q: best,
+            critical_index: critical,
+            sigmas: None,
+        }))
+    }
+
+    /// σ_min of `w_ext` for a grasp in force closure, where every wrench can be
+    /// equilibrated (a solver that says otherwise has failed).
+    fn equilibrated(&mut self, w_ext: &Wrench) -> Result<f64, QualityError> {
+        self.sigma_cold(w_ext)?.sigma().ok_or_else(|| {
+            QualityError::Solver(
+                "a wrench of a grasp in force closure was reported as not equilibrated".into(),
+            )
+        })
+    }
+
     /// Q(G) along `task`: cold start at k = 0, warm starts after (Algorithm 2).
     pub fn quality(&mut self, task: &Task) -> Result<Quality, QualityError> {
         match self.quality_bounded(task, f64::INFINITY)? {
@@ -190,6 +361,9 @@ impl GraspEvaluator {
         let samples = task.samples();
         if samples.is_empty() {
             return Err(QualityError::EmptyTask);
+        }
+        if let Some(sb) = self.skips_samples(samples.len())? {
+            return self.quality_skipping(samples, &sb, bound);
         }
         let mut sigmas = self
             .record_sigmas

@@ -20,7 +20,7 @@ mod evaluator;
 mod optimum;
 pub mod reference;
 
-pub use evaluator::{GraspEvaluator, SigmaMin, SolveCounts};
+pub use evaluator::{GraspEvaluator, SigmaBound, SigmaMin, SolveCounts};
 pub use optimum::{optimal_grasp, Optimum, OptimumReport};
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};

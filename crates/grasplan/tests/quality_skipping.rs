@@ -1,0 +1,210 @@
+//! The bound σ_min(w + d) ≤ σ_min(w) + Σ|d_i| σ_min(±e_i) ([`SigmaBound`]) and the exact
+//! cone's scan that skips the samples it proves to be below Q: the same Q, critical sample
+//! and outcome as the scan of every sample, with fewer solves.
+
+#[path = "quality_fixtures/mod.rs"]
+mod quality_fixtures;
+
+use grasplan::contact::{ContactModel, GraspContact, TangentBasis, Wrench};
+use grasplan::geometry::{Point3, Vector3};
+use grasplan::quality::{GraspEvaluator, Quality, QualitySettings};
+use grasplan::task::Task;
+use quality_fixtures::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn exact(record_sigmas: bool) -> QualitySettings {
+    QualitySettings {
+        model: ContactModel::ExactCone,
+        tangent_basis: TangentBasis::Centroid,
+        record_sigmas,
+        parallel: false,
+    }
+}
+
+fn linear() -> QualitySettings {
+    QualitySettings {
+        tangent_basis: TangentBasis::Centroid,
+        ..paper_settings()
+    }
+}
+
+/// The bound holds for random grasps, wrenches and changes, for the LP and the exact cone.
+#[test]
+fn the_bound_is_an_upper_bound_of_sigma_of_a_changed_wrench() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut checked = 0;
+    for trial in 0..40 {
+        let g = random_grasp(&mut rng, 3 + trial % 3);
+        for settings in [linear(), exact(false)] {
+            let mut ev = GraspEvaluator::new(&g, &settings).unwrap();
+            let b = ev.sigma_bound().unwrap();
+            for _ in 0..6 {
+                let w = random_wrench(&mut rng, 5.0);
+                let size = rng.random_range(0.01..3.0);
+                let d = random_wrench(&mut rng, size);
+                let (Some(s0), Some(s1)) = (
+                    ev.sigma_cold(&w).unwrap().sigma(),
+                    ev.sigma_cold(&(w + d)).unwrap().sigma(),
+                ) else {
+                    continue;
+                };
+                let upper = s0 + b.sigma_upper(&d);
+                assert!(
+                    s1 <= upper * (1.0 + 1e-7) + 1e-9,
+                    "trial {trial}: σ(w + d) = {s1} > σ(w) + bound(d) = {upper}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} pairs could be equilibrated");
+}
+
+/// The bound of a pure component is exactly σ of that unit wrench scaled, and a zero
+/// component adds nothing even along a direction that cannot be equilibrated.
+#[test]
+fn the_bound_is_exact_on_the_axes_and_ignores_zero_components() {
+    let g = bulb_grasp_a();
+    let mut ev = GraspEvaluator::new(&g, &linear()).unwrap();
+    let b = ev.sigma_bound().unwrap();
+    for i in 0..6 {
+        let mut d = Wrench::zeros();
+        d[i] = -2.5;
+        let s = ev.sigma_cold(&d).unwrap().sigma().unwrap();
+        assert!(
+            (b.sigma_upper(&d) - s).abs() <= 1e-9 * s.max(1.0),
+            "axis {i}"
+        );
+    }
+    // Two frictionless pinching fingers: only ±x can be equilibrated.
+    let pinch = vec![
+        GraspContact::new(Point3::new(-1.0, 0.0, 0.0), Vector3::x(), 0.0, 10.0).unwrap(),
+        GraspContact::new(Point3::new(1.0, 0.0, 0.0), -Vector3::x(), 0.0, 10.0).unwrap(),
+    ];
+    let mut ev = GraspEvaluator::new(&pinch, &exact(false)).unwrap();
+    let b = ev.sigma_bound().unwrap();
+    assert!(b.plus[1].is_infinite() && b.minus[5].is_infinite());
+    let d = Wrench::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    assert!(
+        (b.sigma_upper(&d) - 0.3).abs() < 1e-6,
+        "{}",
+        b.sigma_upper(&d)
+    );
+    assert!(b
+        .sigma_upper(&Wrench::new(3.0, 1e-3, 0.0, 0.0, 0.0, 0.0))
+        .is_infinite());
+}
+
+fn assert_same(fast: &Quality, full: &Quality, what: &str) {
+    match (fast, full) {
+        (
+            Quality::Holds {
+                q: a,
+                critical_index: ka,
+                ..
+            },
+            Quality::Holds {
+                q: b,
+                critical_index: kb,
+                ..
+            },
+        ) => {
+            assert_eq!(a.to_bits(), b.to_bits(), "{what}: Q {a} vs {b}");
+            assert_eq!(ka, kb, "{what}: critical sample");
+        }
+        (a, b) => assert_eq!(a, b, "{what}"),
+    }
+}
+
+/// The exact cone's Q along the paper's bulb trajectories and random smooth ones: bit for
+/// bit the full scan's, with the critical sample, and most samples skipped.
+#[test]
+fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
+    for i in 0..3 {
+        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let f: Vec<String> = (0..6)
+            .map(|j| {
+                let s = if j < 3 { 1.0 } else { 20.0 };
+                format!(
+                    "{} * sin({} * t + {}) + {}",
+                    s * a[j],
+                    1.0 + j as f64 * 0.7,
+                    i as f64,
+                    s * 0.3 * a[(j + 1) % 6]
+                )
+            })
+            .collect();
+        let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
+        tasks.push(Task::from_formulas(format!("random {i}"), refs, 5.0, 200).unwrap());
+    }
+    let grasps = [bulb_grasp_a(), bulb_grasp_b()];
+    let (mut skipped, mut samples) = (0, 0);
+    for (gi, g) in grasps.iter().enumerate() {
+        let mut fast = GraspEvaluator::new(g, &exact(false)).unwrap();
+        let mut full = GraspEvaluator::new(g, &exact(true)).unwrap();
+        let mut grasp_samples = 0;
+        for t in &tasks {
+            let what = format!("grasp {gi}, task {}", t.name());
+            assert_same(&fast.quality(t).unwrap(), &full.quality(t).unwrap(), &what);
+            grasp_samples += t.samples().len();
+        }
+        // Every sample is solved or skipped; the twelve constants are solved once.
+        let c = fast.solve_counts();
+        assert_eq!(c.solves + c.skipped, grasp_samples + 12, "grasp {gi}");
+        assert_eq!(full.solve_counts().skipped, 0);
+        skipped += c.skipped;
+        samples += grasp_samples;
+    }
+    assert!(
+        skipped * 2 > samples,
+        "only {skipped} of {samples} samples skipped"
+    );
+}
+
+/// A grasp not in force closure is scanned in full: "cannot hold" names the same first
+/// failing sample.
+#[test]
+fn exact_cone_without_force_closure_reports_the_same_first_failing_sample() {
+    // Three frictionless contacts on the bulb's sphere cannot resist every wrench.
+    let g: Vec<GraspContact> = bulb_grasp_a()
+        .into_iter()
+        .map(|c| GraspContact::new(c.position, c.inward_normal.into_inner(), 0.0, 10.0).unwrap())
+        .collect();
+    let t = bulb_task(1.0);
+    let mut fast = GraspEvaluator::new(&g, &exact(false)).unwrap();
+    let mut full = GraspEvaluator::new(&g, &exact(true)).unwrap();
+    let (a, b) = (fast.quality(&t).unwrap(), full.quality(&t).unwrap());
+    assert!(matches!(a, Quality::CannotHold { .. }), "{a:?}");
+    assert_eq!(a, b);
+    assert_eq!(fast.solve_counts().skipped, 0);
+}
+
+/// Algorithm 3 with the exact cone finds the optimum of the full scan of every candidate.
+#[test]
+fn exact_cone_algorithm_3_finds_the_full_scans_optimum() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut grasps = vec![bulb_grasp_a(), bulb_grasp_b()];
+    for _ in 0..4 {
+        grasps.push(random_grasp(&mut rng, 4));
+    }
+    let t = bulb_task(1.0).map_wrenches(|w| w * 0.2);
+    let best = grasps
+        .iter()
+        .enumerate()
+        .filter_map(|(i, g)| {
+            GraspEvaluator::new(g, &exact(true))
+                .unwrap()
+                .quality(&t)
+                .unwrap()
+                .value()
+                .map(|q| (i, q))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .expect("some grasp holds the task");
+    let report = grasplan::quality::optimal_grasp(&grasps, &exact(false), &t).unwrap();
+    let o = report.optimum.unwrap();
+    assert_eq!((o.index, o.q.to_bits()), (best.0, best.1.to_bits()));
+}
