@@ -16,7 +16,7 @@ use grasplan::geometry::{fibonacci_directions, ConvexPolytope, Isometry3, Part, 
 use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
-use grasplan::plan::{all_qualities, quality_settings};
+use grasplan::plan::{all_scans, quality_settings};
 use grasplan::quality::{q, Quality, QualitySettings};
 use grasplan::task::Task;
 use rayon::prelude::*;
@@ -194,9 +194,9 @@ impl<'a> PlanData<'a> {
             Vec::new()
         } else {
             let tasks: Vec<&Task> = missing.iter().map(|&ti| &scene.tasks[ti]).collect();
-            all_qualities(&contacts, &settings, &tasks)?
+            all_scans(&contacts, &settings, &tasks)?
                 .iter()
-                .map(|by_grasp| by_grasp.iter().map(|q| q.value()).collect())
+                .map(|by_grasp| by_grasp.iter().map(|s| s.quality.value()).collect())
                 .collect()
         };
         let q = report

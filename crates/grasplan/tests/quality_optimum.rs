@@ -1,10 +1,14 @@
 //! Algorithm 3 returns exactly the exhaustive optimum (lowest index among equal Q), with
-//! Step 4's pruning, serially and in parallel.
+//! Step 4's pruning, serially and in parallel; replayed on scans of every candidate it gives
+//! the same report.
 
 mod quality_fixtures;
 
 use grasplan::contact::GraspContact;
-use grasplan::quality::{optimal_grasp, q, Quality, QualitySettings};
+use grasplan::contact::{ContactModel, TangentBasis};
+use grasplan::quality::{
+    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, Quality, QualitySettings, TaskScan,
+};
 use grasplan::task::Task;
 use quality_fixtures::*;
 use rand::{Rng, SeedableRng};
@@ -27,6 +31,13 @@ fn exhaustive(
         }
     }
     best
+}
+
+fn scans(grasps: &[Vec<GraspContact>], s: &QualitySettings, task: &Task) -> Vec<TaskScan> {
+    grasps
+        .iter()
+        .map(|g| GraspEvaluator::new(g, s).unwrap().scan(task).unwrap())
+        .collect()
 }
 
 #[test]
@@ -61,6 +72,12 @@ fn algorithm_3_returns_the_exhaustive_optimum_on_random_candidate_sets() {
             report,
             optimal_grasp(&grasps, &parallel, &task).unwrap(),
             "set {set}: parallel differs"
+        );
+        assert_eq!(
+            report,
+            optimal_grasp_from_scans(&grasps, &serial, &task, &scans(&grasps, &serial, &task))
+                .unwrap(),
+            "set {set}: the replay on scans differs"
         );
         let want = exhaustive(&grasps, &serial, &task);
         match (&report.optimum, want) {
@@ -102,4 +119,64 @@ fn no_candidate_that_holds_gives_no_optimum() {
     let r = optimal_grasp(&grasps, &QualitySettings::default(), &task).unwrap();
     assert_eq!(r.optimum, None);
     assert_eq!(r.full_evaluations, 4);
+}
+
+/// Along the bulb's trajectories (K = 500) over rotated copies of the paper's grasps, with
+/// the LP and the exact cone (whose scans skip samples), the replay on scans reports what
+/// Algorithm 3 reports: optimum, Q bit for bit, counts.
+#[test]
+fn the_replay_on_scans_reports_what_algorithm_3_reports_along_trajectories() {
+    let rotated = |g: &[GraspContact], a: f64| -> Vec<GraspContact> {
+        let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), a);
+        g.iter()
+            .map(|c| {
+                GraspContact::new(
+                    grasplan::geometry::Point3::from(rot * c.position.coords),
+                    rot * c.inward_normal.into_inner(),
+                    c.mu,
+                    c.f_max,
+                )
+                .unwrap()
+            })
+            .collect()
+    };
+    let mut grasps = Vec::new();
+    for base in [bulb_grasp_a(), bulb_grasp_b()] {
+        for i in 0..6 {
+            grasps.push(rotated(&base, i as f64 * 0.3));
+        }
+    }
+    // A duplicate ties the incumbent exactly: Step 4 must fall back to the cold solve.
+    grasps.push(grasps[6].clone());
+    for model in [
+        ContactModel::LinearizedFriction { edges: 10 },
+        ContactModel::ExactCone,
+    ] {
+        let s = QualitySettings {
+            model,
+            tangent_basis: TangentBasis::Centroid,
+            ..QualitySettings::default()
+        };
+        for sign in [1.0, -1.0] {
+            let task = bulb_task(sign);
+            let report = optimal_grasp(&grasps, &s, &task).unwrap();
+            let replay =
+                optimal_grasp_from_scans(&grasps, &s, &task, &scans(&grasps, &s, &task)).unwrap();
+            assert_eq!(replay, report, "{model:?}, task {sign}");
+            assert!(report.pruned > 0, "{report:?}");
+        }
+    }
+}
+
+#[test]
+fn scans_of_the_wrong_shape_are_errors() {
+    let grasps = vec![bulb_grasp_a(), bulb_grasp_b()];
+    let s = paper_settings();
+    let task = bulb_task(1.0);
+    let mut sc = scans(&grasps, &s, &task);
+    sc[1].sigmas.pop();
+    let e = optimal_grasp_from_scans(&grasps, &s, &task, &sc).unwrap_err();
+    assert!(e.to_string().contains("candidate 1"), "{e}");
+    let e = optimal_grasp_from_scans(&grasps, &s, &task, &sc[..1]).unwrap_err();
+    assert!(e.to_string().contains("1 scans for 2 candidates"), "{e}");
 }

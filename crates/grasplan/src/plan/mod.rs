@@ -9,7 +9,8 @@ use crate::feasible::{search, FeasibleError, FeasibleGrasp, SearchResult};
 use crate::files::scene::{ContactSettings, Scene};
 use crate::hand::placement::PlacementError;
 use crate::quality::{
-    optimal_grasp, q, GraspEvaluator, OptimumReport, Quality, QualityError, QualitySettings,
+    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, OptimumReport, Quality,
+    QualityError, QualitySettings, TaskScan,
 };
 use crate::task::Task;
 use rayon::prelude::*;
@@ -79,8 +80,8 @@ pub struct TaskResult {
 pub struct Timing {
     /// Algorithm 1.
     pub feasible: f64,
-    /// Algorithm 3, every task. Q of every grasp (`all_q`) runs alongside it; only
-    /// `total` includes any wait for it.
+    /// Algorithm 3, every task (with `all_q`: the scans of every grasp and Algorithm 3
+    /// replayed on them).
     pub optimum: f64,
     /// The cross table.
     pub cross: f64,
@@ -163,46 +164,39 @@ pub fn plan(
         parallel: false,
         ..settings
     };
-    // Algorithm 3 is mostly serial (only Step 4's solves spread over the pool), so Q of
-    // every grasp (`all_q`) runs alongside it on the other threads.
     let t1 = Instant::now();
-    let (optima, all_q) = rayon::join(
-        || -> Result<(Vec<TaskResult>, f64), QualityError> {
-            let mut tasks = Vec::with_capacity(scene.tasks.len());
-            for (i, task) in scene.tasks.iter().enumerate() {
-                progress(Phase::Optimum, i, scene.tasks.len());
-                let report = optimal_grasp(&candidates, &settings, task)?;
-                let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
-                    grasp: o.index,
-                    q: o.q,
-                    critical_index: o.critical_index,
-                });
-                tasks.push(TaskResult {
-                    name: task.name().to_string(),
-                    optimum,
-                    report,
-                    q_by_grasp: None,
-                });
-            }
-            progress(Phase::Optimum, scene.tasks.len(), scene.tasks.len());
-            Ok((tasks, t1.elapsed().as_secs_f64()))
-        },
-        || -> Result<Option<Vec<Vec<Quality>>>, QualityError> {
-            options
-                .all_q
-                .then(|| {
-                    let tasks: Vec<&Task> = scene.tasks.iter().collect();
-                    all_qualities(&candidates, &serial, &tasks)
-                })
-                .transpose()
-        },
-    );
-    let (mut tasks, t_optimum) = optima?;
-    if let Some(by_grasp) = all_q? {
-        for (tr, qs) in tasks.iter_mut().zip(by_grasp) {
-            tr.q_by_grasp = Some(qs);
-        }
+    // With Q of every grasp wanted (`all_q`), every grasp is scanned along every task (in
+    // parallel) and Algorithm 3 is replayed on the scans: the same optima and counts
+    // without its solves. Otherwise Algorithm 3 runs as such.
+    let scans = if options.all_q {
+        let tasks: Vec<&Task> = scene.tasks.iter().collect();
+        Some(all_scans(&candidates, &serial, &tasks)?)
+    } else {
+        None
+    };
+    let mut tasks = Vec::with_capacity(scene.tasks.len());
+    for (i, task) in scene.tasks.iter().enumerate() {
+        progress(Phase::Optimum, i, scene.tasks.len());
+        let report = match &scans {
+            Some(by_task) => optimal_grasp_from_scans(&candidates, &settings, task, &by_task[i])?,
+            None => optimal_grasp(&candidates, &settings, task)?,
+        };
+        let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
+            grasp: o.index,
+            q: o.q,
+            critical_index: o.critical_index,
+        });
+        tasks.push(TaskResult {
+            name: task.name().to_string(),
+            optimum,
+            report,
+            q_by_grasp: scans
+                .as_ref()
+                .map(|by_task| by_task[i].iter().map(|s| s.quality.clone()).collect()),
+        });
     }
+    progress(Phase::Optimum, scene.tasks.len(), scene.tasks.len());
+    let t_optimum = t1.elapsed().as_secs_f64();
 
     let t2 = Instant::now();
     let cross = tasks
@@ -234,27 +228,33 @@ pub fn plan(
     })
 }
 
-/// Q of every candidate under every task (`by_task[task][candidate]`), the candidates in
-/// parallel, one evaluator per candidate for all tasks (each Q starts cold at k = 0, so the
-/// values are those of [`q`]).
-pub fn all_qualities(
+/// Every candidate scanned along every task ([`GraspEvaluator::scan`]:
+/// `by_task[task][candidate]`), the candidates in parallel, one evaluator per candidate for
+/// all tasks (each scan starts cold at k = 0, so its Q is that of [`q`]).
+pub fn all_scans(
     candidates: &[Vec<GraspContact>],
     settings: &QualitySettings,
     tasks: &[&Task],
-) -> Result<Vec<Vec<Quality>>, QualityError> {
+) -> Result<Vec<Vec<TaskScan>>, QualityError> {
     let by_candidate = candidates
         .par_iter()
         .map(|c| {
             let mut ev = GraspEvaluator::new(c, settings)?;
             tasks
                 .iter()
-                .map(|t| ev.quality(t))
+                .map(|t| ev.scan(t))
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok((0..tasks.len())
-        .map(|ti| by_candidate.iter().map(|qs| qs[ti].clone()).collect())
-        .collect())
+    let mut by_task: Vec<Vec<TaskScan>> = (0..tasks.len())
+        .map(|_| Vec::with_capacity(candidates.len()))
+        .collect();
+    for scans in by_candidate {
+        for (ti, s) in scans.into_iter().enumerate() {
+            by_task[ti].push(s);
+        }
+    }
+    Ok(by_task)
 }
 
 /// Runs Algorithm 1 alone (`grasplan feasible`): a [`PlanResult`] without tasks.

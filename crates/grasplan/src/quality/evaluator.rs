@@ -121,6 +121,18 @@ impl SigmaBound {
     }
 }
 
+/// One grasp's Q along a task with σ_min of every sample it solved
+/// ([`GraspEvaluator::scan`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskScan {
+    /// Q as [`GraspEvaluator::quality`] finds it without σ of every sample.
+    pub quality: Quality,
+    /// σ_min,k of every sample (one per sample): NaN where the scan skipped the sample (the
+    /// exact cone's bound proved it below Q), at the first sample that cannot be
+    /// equilibrated and after it.
+    pub sigmas: Vec<f64>,
+}
+
 /// Result of a quality evaluation that may stop early once σ_min reaches a bound.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Bounded {
@@ -254,15 +266,11 @@ impl GraspEvaluator {
 
     /// Whether Q along a task of `samples` samples is found without solving every sample:
     /// only for the exact cone (each solve an interior-point run; the LP's warm starts make
-    /// a solve along the task cheaper than the bound pays back), without σ of every sample,
-    /// for tasks long enough to repay the twelve solves of [`SigmaBound`], and for grasps
+    /// a solve along the task cheaper than the bound pays back), for tasks long enough to repay the twelve solves of [`SigmaBound`], and for grasps
     /// in force closure (every σ(±e_i) finite), so that every sample is proven to be
     /// equilibrated and the outcome is that of the full scan.
     fn skips_samples(&mut self, samples: usize) -> Result<Option<SigmaBound>, QualityError> {
-        if self.record_sigmas
-            || samples < SKIP_MIN_SAMPLES
-            || !matches!(self.backend, Backend::Cone { .. })
-        {
+        if samples < SKIP_MIN_SAMPLES || !matches!(self.backend, Backend::Cone { .. }) {
             return Ok(None);
         }
         let b = self.sigma_bound()?;
@@ -285,6 +293,7 @@ impl GraspEvaluator {
         samples: &[TaskSample],
         sb: &SigmaBound,
         bound: f64,
+        record: Option<&mut Vec<f64>>,
     ) -> Result<Bounded, QualityError> {
         let n = samples.len();
         let mut sigma = vec![f64::NAN; n];
@@ -327,6 +336,9 @@ impl GraspEvaluator {
                 }
             }
         }
+        if let Some(r) = record {
+            *r = sigma;
+        }
         Ok(Bounded::Done(Quality::Holds {
             q: best,
             critical_index: critical,
@@ -358,16 +370,56 @@ impl GraspEvaluator {
         task: &Task,
         bound: f64,
     ) -> Result<Bounded, QualityError> {
+        if !self.record_sigmas {
+            return self.run(task, bound, None, true);
+        }
+        let mut sigmas = Vec::with_capacity(task.samples().len());
+        Ok(match self.run(task, bound, Some(&mut sigmas), false)? {
+            Bounded::Done(Quality::Holds {
+                q, critical_index, ..
+            }) => Bounded::Done(Quality::Holds {
+                q,
+                critical_index,
+                sigmas: Some(sigmas),
+            }),
+            other => other,
+        })
+    }
+
+    /// Q along `task` as [`GraspEvaluator::quality`] finds it without σ of every sample
+    /// (the exact cone skipping samples), with σ_min of each sample it solved: the record
+    /// that [`super::optimal_grasp_from_scans`] replays Algorithm 3 on.
+    pub fn scan(&mut self, task: &Task) -> Result<TaskScan, QualityError> {
+        let mut sigmas = Vec::with_capacity(task.samples().len());
+        match self.run(task, f64::INFINITY, Some(&mut sigmas), true)? {
+            Bounded::Done(quality) => {
+                sigmas.resize(task.samples().len(), f64::NAN);
+                Ok(TaskScan { quality, sigmas })
+            }
+            Bounded::AtLeastBound => unreachable!("no finite σ reaches an infinite bound"),
+        }
+    }
+
+    /// The scan behind [`GraspEvaluator::quality_bounded`] and [`GraspEvaluator::scan`]:
+    /// σ_min of each solved sample goes to `record` (NaN for a skipped one); samples are
+    /// skipped only when `may_skip` (and [`GraspEvaluator::skips_samples`] allows it). The
+    /// returned quality carries no σ's.
+    fn run(
+        &mut self,
+        task: &Task,
+        bound: f64,
+        mut record: Option<&mut Vec<f64>>,
+        may_skip: bool,
+    ) -> Result<Bounded, QualityError> {
         let samples = task.samples();
         if samples.is_empty() {
             return Err(QualityError::EmptyTask);
         }
-        if let Some(sb) = self.skips_samples(samples.len())? {
-            return self.quality_skipping(samples, &sb, bound);
+        if may_skip {
+            if let Some(sb) = self.skips_samples(samples.len())? {
+                return self.quality_skipping(samples, &sb, bound, record);
+            }
         }
-        let mut sigmas = self
-            .record_sigmas
-            .then(|| Vec::with_capacity(samples.len()));
         let mut q = f64::NEG_INFINITY;
         let mut critical = 0;
         self.warm = false;
@@ -386,7 +438,7 @@ impl GraspEvaluator {
                         q = sigma;
                         critical = k;
                     }
-                    if let Some(v) = sigmas.as_mut() {
+                    if let Some(v) = record.as_mut() {
                         v.push(sigma);
                     }
                 }
@@ -395,7 +447,7 @@ impl GraspEvaluator {
         Ok(Bounded::Done(Quality::Holds {
             q,
             critical_index: critical,
-            sigmas,
+            sigmas: None,
         }))
     }
 }

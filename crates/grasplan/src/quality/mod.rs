@@ -20,8 +20,8 @@ mod evaluator;
 mod optimum;
 pub mod reference;
 
-pub use evaluator::{GraspEvaluator, SigmaBound, SigmaMin, SolveCounts};
-pub use optimum::{optimal_grasp, Optimum, OptimumReport};
+pub use evaluator::{GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan};
+pub use optimum::{optimal_grasp, optimal_grasp_from_scans, Optimum, OptimumReport, REPLAY_MARGIN};
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};
 use crate::task::Task;

@@ -1,8 +1,8 @@
 //! Algorithm 3: the globally optimal grasp among candidates, with the pruning of Step 4.
 
-use super::evaluator::Bounded;
+use super::evaluator::{Bounded, TaskScan};
 use super::{GraspEvaluator, Quality, QualityError, QualitySettings, SigmaMin};
-use crate::contact::GraspContact;
+use crate::contact::{GraspContact, Wrench};
 use crate::task::Task;
 use rayon::prelude::*;
 
@@ -45,13 +45,143 @@ pub fn optimal_grasp(
     settings: &QualitySettings,
     task: &Task,
 ) -> Result<OptimumReport, QualityError> {
-    if task.samples().is_empty() {
-        return Err(QualityError::EmptyTask);
+    let quiet = QualitySettings {
+        record_sigmas: false,
+        ..*settings
+    };
+    search(
+        grasps,
+        settings,
+        task,
+        |_, bound, ev| ev.get()?.quality_bounded(task, bound),
+        |_, w, _, inc, ev| prune_keep(ev.get()?.sigma_cold(w)?, inc),
+        &quiet,
+    )
+}
+
+/// Algorithm 3 replayed on scans that every candidate has already had
+/// ([`GraspEvaluator::scan`], `scans[i]` of `grasps[i]` along `task`), as when Q of every
+/// grasp is wanted anyway (`plan --all-q`, the figures' Q maps): the same optimum, and the
+/// same counts, as [`optimal_grasp`], with almost no solve.
+///
+/// - Steps 2 and 5 (a candidate's Q, stopped once some σ_min,k ≥ Q̂): the scan is the same
+///   sequence of solves as the evaluation, so its σ's decide bit for bit: stopped early
+///   when a recorded σ_min,k ≥ Q̂ (before the first sample that cannot be equilibrated),
+///   else the scan's outcome.
+/// - Step 4 (one cold solve at the incumbent's k̂ per remaining candidate): the scan's
+///   σ_min,k̂ is a warm-started solve of the same LP, equal to the cold one to the solver's
+///   tolerance (about 1e-10 relative). It decides when it is farther than
+///   [`REPLAY_MARGIN`] (relative) from Q̂; otherwise, and where the scan has no σ at k̂
+///   (skipped, or at or after a failing sample), the cold solve is made, as Algorithm 3
+///   makes it.
+///
+/// # Errors
+/// As [`optimal_grasp`]; a scan of another length than the task is a
+/// [`QualityError::Lp`] naming the candidate.
+pub fn optimal_grasp_from_scans(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    scans: &[TaskScan],
+) -> Result<OptimumReport, QualityError> {
+    let k = task.samples().len();
+    if scans.len() != grasps.len() {
+        return Err(QualityError::Lp(format!(
+            "{} scans for {} candidates",
+            scans.len(),
+            grasps.len()
+        )));
+    }
+    if let Some(i) = scans.iter().position(|s| s.sigmas.len() != k) {
+        return Err(QualityError::Lp(format!(
+            "the scan of candidate {i} has {} σ's for a task of {k} samples",
+            scans[i].sigmas.len()
+        )));
     }
     let quiet = QualitySettings {
         record_sigmas: false,
         ..*settings
     };
+    search(
+        grasps,
+        settings,
+        task,
+        |idx, bound, _| Ok(replay_evaluation(&scans[idx], bound)),
+        |j, w, k_hat, inc, ev| {
+            let s = scans[j].sigmas[k_hat];
+            if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
+                Ok(s < inc.q)
+            } else {
+                prune_keep(ev.get()?.sigma_cold(w)?, inc)
+            }
+        },
+        &quiet,
+    )
+}
+
+/// Step 4's recorded σ decides only when it is farther than this (relative) from Q̂: four
+/// orders of magnitude above the difference between a warm-started and a cold solve.
+pub const REPLAY_MARGIN: f64 = 1e-6;
+
+/// What `quality_bounded(task, bound)` returns, read from a scan.
+fn replay_evaluation(scan: &TaskScan, bound: f64) -> Bounded {
+    let end = match scan.quality {
+        Quality::CannotHold {
+            first_failing_index,
+        } => first_failing_index,
+        Quality::Holds { .. } => scan.sigmas.len(),
+    };
+    if scan.sigmas[..end].iter().any(|&s| s >= bound) {
+        Bounded::AtLeastBound
+    } else {
+        Bounded::Done(scan.quality.clone())
+    }
+}
+
+/// Step 4's verdict on a candidate from its σ at the incumbent's k̂: kept when strictly below
+/// Q̂.
+fn prune_keep(s: SigmaMin, inc: &Optimum) -> Result<bool, QualityError> {
+    Ok(match s {
+        SigmaMin::CannotEquilibrate => false,
+        SigmaMin::Equilibrated { sigma } => sigma < inc.q,
+    })
+}
+
+/// A candidate's evaluator, built with the search's settings on first use and kept.
+struct Slot<'a> {
+    ev: &'a mut Option<GraspEvaluator>,
+    contacts: &'a [GraspContact],
+    settings: &'a QualitySettings,
+}
+
+impl Slot<'_> {
+    fn get(&mut self) -> Result<&mut GraspEvaluator, QualityError> {
+        if self.ev.is_none() {
+            *self.ev = Some(GraspEvaluator::new(self.contacts, self.settings)?);
+        }
+        Ok(self.ev.as_mut().expect("just built"))
+    }
+}
+
+/// Algorithm 3's loop, with the evaluation of Steps 2/5 (`evaluate(candidate, Q̂, its
+/// evaluator)`) and Step 4's test (`keep(candidate, w_k̂, k̂, incumbent, its evaluator)`)
+/// given. The evaluator argument builds the candidate's evaluator (with `quiet` settings)
+/// on its first call and returns it; it is kept for later steps.
+fn search<E, K>(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    mut evaluate: E,
+    keep: K,
+    quiet: &QualitySettings,
+) -> Result<OptimumReport, QualityError>
+where
+    E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
+    K: Fn(usize, &Wrench, usize, &Optimum, &mut Slot<'_>) -> Result<bool, QualityError> + Sync,
+{
+    if task.samples().is_empty() {
+        return Err(QualityError::EmptyTask);
+    }
     let mut report = OptimumReport {
         optimum: None,
         candidates: grasps.len(),
@@ -68,12 +198,18 @@ pub fn optimal_grasp(
         // Steps 2 / 5: evaluate the next remaining candidate in index order.
         let idx = remaining.remove(0);
         let bound = incumbent.as_ref().map_or(f64::INFINITY, |o| o.q);
-        let mut ev = match evaluators[idx].take() {
-            Some(ev) => ev,
-            None => GraspEvaluator::new(&grasps[idx], &quiet)?,
-        };
         report.full_evaluations += 1;
-        let improved = match ev.quality_bounded(task, bound)? {
+        let mut slot = evaluators[idx].take();
+        let outcome = evaluate(
+            idx,
+            bound,
+            &mut Slot {
+                ev: &mut slot,
+                contacts: &grasps[idx],
+                settings: quiet,
+            },
+        )?;
+        let improved = match outcome {
             Bounded::AtLeastBound => {
                 report.stopped_early += 1;
                 false
@@ -105,29 +241,32 @@ pub fn optimal_grasp(
         for &j in &remaining {
             in_play[j] = true;
         }
-        let keep = |(j, slot): (usize, &mut Option<GraspEvaluator>)| -> Result<bool, QualityError> {
-            if slot.is_none() {
-                *slot = Some(GraspEvaluator::new(&grasps[j], &quiet)?);
-            }
-            let ev = slot.as_mut().expect("just built");
-            Ok(match ev.sigma_cold(&w)? {
-                SigmaMin::CannotEquilibrate => false,
-                SigmaMin::Equilibrated { sigma } => sigma < inc.q,
-            })
+        let test = |(j, slot): (usize, &mut Option<GraspEvaluator>)| -> Result<bool, QualityError> {
+            keep(
+                j,
+                &w,
+                inc.critical_index,
+                inc,
+                &mut Slot {
+                    ev: slot,
+                    contacts: &grasps[j],
+                    settings: quiet,
+                },
+            )
         };
         let flags: Vec<bool> = if settings.parallel {
             evaluators
                 .par_iter_mut()
                 .enumerate()
                 .filter(|(j, _)| in_play[*j])
-                .map(keep)
+                .map(test)
                 .collect::<Result<_, _>>()?
         } else {
             evaluators
                 .iter_mut()
                 .enumerate()
                 .filter(|(j, _)| in_play[*j])
-                .map(keep)
+                .map(test)
                 .collect::<Result<_, _>>()?
         };
         let before = remaining.len();
