@@ -3,13 +3,14 @@
 //! the bundled DejaVu Sans (`fonts/`, Bitstream Vera licence) with ab_glyph, so PNGs look the
 //! same on a machine without system fonts.
 
+mod raster;
+
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
-use std::collections::HashMap;
 use std::fmt::Write as _;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::OnceLock;
 
 /// The bundled font (DejaVu Sans), used for the PNG text.
-pub const FONT_TTF: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+pub const FONT_TTF: &[u8] = include_bytes!("../../fonts/DejaVuSans.ttf");
 
 /// The font family the SVG names (DejaVu Sans first, the PNG's font).
 const SVG_FONT_FAMILY: &str = "DejaVu Sans, Verdana, Arial, sans-serif";
@@ -477,25 +478,18 @@ impl Canvas {
 
     /// The drawing rasterised (anti-aliased), as RGB rows of `width` pixels.
     pub fn to_rgb(&self) -> Vec<u8> {
-        let mut rgba = Vec::new();
         let mut rgb = Vec::new();
-        self.rasterise(&mut rgba, &mut rgb);
+        self.rasterise(&mut rgb, &mut raster::Scratch::default());
         rgb
     }
 
-    /// Paints the drawing into `rgba` (premultiplied RGBA, resized to the canvas) and
-    /// leaves its RGB rows in `rgb` (resized likewise). The buffers' earlier contents do not
-    /// matter: the background covers every pixel.
-    fn rasterise(&self, rgba: &mut Vec<u8>, rgb: &mut Vec<u8>) {
-        let (w, h) = (self.width.max(1), self.height.max(1));
-        let n = w as usize * h as usize;
-        // Buffers kept from an earlier drawing are reused as they are (no zeroing).
-        rgba.resize(n * 4, 0);
-        rgb.resize(n * 3, 0);
-        let mut pixmap =
-            tiny_skia::PixmapMut::from_bytes(rgba, w, h).expect("a canvas of positive size");
-        let bg = self.background;
-        pixmap.fill(tiny_skia::Color::from_rgba8(bg.0, bg.1, bg.2, 255));
+    /// Paints the drawing into `rgb` (resized to the canvas, 3 bytes a pixel). The buffer's
+    /// earlier contents do not matter: the background covers every pixel.
+    fn rasterise(&self, rgb: &mut Vec<u8>, scratch: &mut raster::Scratch) {
+        let (w, h) = (self.width.max(1) as usize, self.height.max(1) as usize);
+        // A buffer kept from an earlier drawing is reused as it is (no zeroing).
+        rgb.resize(w * h * 3, 0);
+        let mut px = raster::Pixels::new(w, h, &mut rgb[..], scratch, self.background);
         for shape in &self.shapes {
             match shape {
                 Shape::Polygon {
@@ -503,28 +497,33 @@ impl Canvas {
                     fill,
                     stroke,
                 } => {
-                    if let Some(path) = polygon_path(points, true) {
-                        paint_path(&mut pixmap, &path, *fill, *stroke);
+                    if let Some(f) = fill {
+                        px.fill_polygon(points, f.color, f.opacity);
+                    }
+                    if let Some(s) = stroke {
+                        px.stroke(points, true, s.width, s.dash, s.color, s.opacity);
                     }
                 }
-                Shape::Facet { points, color } => fill_triangle(&mut pixmap, points, *color),
-                Shape::Polyline { points, stroke } => {
-                    if let Some(path) = polygon_path(points, false) {
-                        paint_path(&mut pixmap, &path, None, Some(*stroke));
-                    }
-                }
+                Shape::Facet { points, color } => px.fill_triangle(points, *color),
+                Shape::Polyline { points, stroke } => px.stroke(
+                    points,
+                    false,
+                    stroke.width,
+                    stroke.dash,
+                    stroke.color,
+                    stroke.opacity,
+                ),
                 Shape::Circle {
                     center,
                     radius,
                     fill,
                     stroke,
                 } => {
-                    if let Some(path) = tiny_skia::PathBuilder::from_circle(
-                        center[0] as f32,
-                        center[1] as f32,
-                        *radius as f32,
-                    ) {
-                        paint_path(&mut pixmap, &path, *fill, *stroke);
+                    if let Some(f) = fill {
+                        px.fill_disc(*center, *radius, f.color, f.opacity);
+                    }
+                    if let Some(s) = stroke {
+                        px.stroke_circle(*center, *radius, s.width, s.color, s.opacity);
                     }
                 }
                 Shape::Text {
@@ -534,24 +533,22 @@ impl Canvas {
                     color,
                     anchor,
                     vertical,
-                } => draw_text(&mut pixmap, *at, text, *size, *color, *anchor, *vertical),
+                } => px.text(*at, text, *size, *color, *anchor, *vertical),
             }
         }
-        // Every pixel is opaque (opaque background), so premultiplied = straight RGB.
-        rgba_to_rgb(&rgba[..n * 4], &mut rgb[..n * 3]);
     }
 
     /// The drawing as a PNG file (8-bit RGB).
     pub fn to_png(&self, compression: PngCompression) -> Vec<u8> {
         thread_local! {
-            /// The pixel buffers of the thread's last drawing, reused by the next one.
-            static BUFFERS: std::cell::RefCell<(Vec<u8>, Vec<u8>)> =
-                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+            /// The pixel and mask buffers of the thread's last drawing, reused by the next one.
+            static BUFFERS: std::cell::RefCell<(Vec<u8>, raster::Scratch)> =
+                std::cell::RefCell::new((Vec::new(), raster::Scratch::default()));
         }
         BUFFERS.with(|b| {
             let mut b = b.borrow_mut();
-            let (rgba, rgb) = &mut *b;
-            self.rasterise(rgba, rgb);
+            let (rgb, scratch) = &mut *b;
+            self.rasterise(rgb, scratch);
             self.encode_png(rgb, compression)
         })
     }
@@ -583,27 +580,6 @@ impl Canvas {
     }
 }
 
-/// Premultiplied opaque RGBA pixels to RGB, four pixels (16 bytes to 12) at a time.
-fn rgba_to_rgb(rgba: &[u8], rgb: &mut [u8]) {
-    let mut src = rgba.chunks_exact(16);
-    let mut dst = rgb.chunks_exact_mut(12);
-    for (s, d) in (&mut src).zip(&mut dst) {
-        let word = |k: usize| u32::from_le_bytes([s[k], s[k + 1], s[k + 2], s[k + 3]]);
-        let (a, b, c, e) = (word(0), word(4), word(8), word(12));
-        // r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3
-        d[0..4].copy_from_slice(&((a & 0x00ff_ffff) | (b << 24)).to_le_bytes());
-        d[4..8].copy_from_slice(&(((b >> 8) & 0xffff) | (c << 16)).to_le_bytes());
-        d[8..12].copy_from_slice(&(((c >> 16) & 0xff) | (e << 8)).to_le_bytes());
-    }
-    for (s, d) in src
-        .remainder()
-        .chunks_exact(4)
-        .zip(dst.into_remainder().chunks_exact_mut(3))
-    {
-        d.copy_from_slice(&s[..3]);
-    }
-}
-
 /// Width of `text` at `size` in the bundled font [px].
 pub fn text_width(text: &str, size: f64) -> f64 {
     let f = font();
@@ -626,244 +602,6 @@ fn px_scale(size: f64) -> PxScale {
     let f = font();
     let em = f.units_per_em().unwrap_or(2048.0);
     PxScale::from((size as f32) * f.height_unscaled() / em)
-}
-
-fn polygon_path(points: &[[f64; 2]], close: bool) -> Option<tiny_skia::Path> {
-    let (first, rest) = points.split_first()?;
-    let mut pb = tiny_skia::PathBuilder::new();
-    pb.move_to(first[0] as f32, first[1] as f32);
-    for p in rest {
-        pb.line_to(p[0] as f32, p[1] as f32);
-    }
-    if close {
-        pb.close();
-    }
-    pb.finish()
-}
-
-fn paint(color: Rgb, opacity: f64) -> tiny_skia::Paint<'static> {
-    let mut p = tiny_skia::Paint::default();
-    p.set_color_rgba8(
-        color.0,
-        color.1,
-        color.2,
-        (opacity.clamp(0.0, 1.0) * 255.0).round() as u8,
-    );
-    p.anti_alias = true;
-    p
-}
-
-fn paint_path(
-    pixmap: &mut tiny_skia::PixmapMut,
-    path: &tiny_skia::Path,
-    fill: Option<Fill>,
-    stroke: Option<Stroke>,
-) {
-    let id = tiny_skia::Transform::identity();
-    if let Some(f) = fill {
-        pixmap.fill_path(
-            path,
-            &paint(f.color, f.opacity),
-            tiny_skia::FillRule::Winding,
-            id,
-            None,
-        );
-    }
-    if let Some(s) = stroke {
-        let st = tiny_skia::Stroke {
-            width: s.width as f32,
-            line_cap: tiny_skia::LineCap::Round,
-            line_join: tiny_skia::LineJoin::Round,
-            dash: s
-                .dash
-                .and_then(|d| tiny_skia::StrokeDash::new(vec![d as f32, d as f32], 0.0)),
-            ..tiny_skia::Stroke::default()
-        };
-        pixmap.stroke_path(path, &paint(s.color, s.opacity), &st, id, None);
-    }
-}
-
-/// ⌊v⌋ for |v| < 2⁶² (pixel coordinates; without a libm call).
-#[inline]
-fn floor_i64(v: f64) -> i64 {
-    let t = v as i64;
-    if (t as f64) > v {
-        t - 1
-    } else {
-        t
-    }
-}
-
-/// ⌈v⌉ for |v| < 2⁶².
-#[inline]
-fn ceil_i64(v: f64) -> i64 {
-    let t = v as i64;
-    if (t as f64) < v {
-        t + 1
-    } else {
-        t
-    }
-}
-
-/// Fills the pixels whose centres lie in the triangle (either orientation), opaque, row by
-/// row.
-fn fill_triangle(pixmap: &mut tiny_skia::PixmapMut, p: &[[f64; 2]; 3], color: Rgb) {
-    let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
-    if !p.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
-        return;
-    }
-    let y_lo = (p.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min) - 0.5)
-        .ceil()
-        .max(0.0) as i64;
-    let y_hi = (p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max) - 0.5)
-        .floor()
-        .min((h - 1) as f64) as i64;
-    let Some(px) = tiny_skia::PremultipliedColorU8::from_rgba(color.0, color.1, color.2, 255)
-    else {
-        return;
-    };
-    let pixels = pixmap.pixels_mut();
-    for y in y_lo..=y_hi {
-        let cy = y as f64 + 0.5;
-        // The row's span: where it crosses the edges.
-        let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
-        for k in 0..3 {
-            let (a, b) = (p[k], p[(k + 1) % 3]);
-            if (a[1] <= cy && cy <= b[1]) || (b[1] <= cy && cy <= a[1]) {
-                let x = if a[1] == b[1] {
-                    x0 = x0.min(a[0].min(b[0]));
-                    a[0].max(b[0])
-                } else {
-                    a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
-                };
-                x0 = x0.min(x);
-                x1 = x1.max(x);
-            }
-        }
-        let xa = ceil_i64(x0 - 0.5).max(0);
-        let xb = floor_i64(x1 - 0.5).min(w - 1);
-        if xa > xb {
-            continue;
-        }
-        pixels[(y * w + xa) as usize..=(y * w + xb) as usize].fill(px);
-    }
-}
-
-/// A rasterised glyph: coverage in [0, 255] over a box at `origin` (pixels, from the pen
-/// position's integer part).
-struct GlyphBitmap {
-    origin: (i64, i64),
-    width: usize,
-    coverage: Vec<u8>,
-}
-
-/// Glyph bitmaps by (glyph, size bits, pen fraction in quarters of a pixel): labels repeat
-/// the same few glyphs, and outlining them is most of the cost of text. The bitmap of a key
-/// is always the same, so the cache changes no pixel.
-type GlyphKey = (u16, u32, u8);
-
-fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<GlyphBitmap> {
-    static CACHE: OnceLock<Mutex<HashMap<GlyphKey, Arc<GlyphBitmap>>>> = OnceLock::new();
-    let key = (id.0, scale.y.to_bits(), quarter);
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(g) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
-        return g.clone();
-    }
-    let glyph = id.with_scale_and_position(scale, ab_glyph::point(quarter as f32 * 0.25, 0.0));
-    let bitmap = match font().outline_glyph(glyph) {
-        Some(outlined) => {
-            let b = outlined.px_bounds();
-            let (width, height) = (b.width() as usize, b.height() as usize);
-            let mut coverage = vec![0u8; width * height];
-            outlined.draw(|gx, gy, cov| {
-                let i = gy as usize * width + gx as usize;
-                if i < coverage.len() {
-                    coverage[i] = (cov.clamp(0.0, 1.0) * 255.0).round() as u8;
-                }
-            });
-            GlyphBitmap {
-                origin: (b.min.x as i64, b.min.y as i64),
-                width,
-                coverage,
-            }
-        }
-        None => GlyphBitmap {
-            origin: (0, 0),
-            width: 0,
-            coverage: Vec::new(),
-        },
-    };
-    let bitmap = Arc::new(bitmap);
-    cache
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .insert(key, bitmap.clone());
-    bitmap
-}
-
-fn draw_text(
-    pixmap: &mut tiny_skia::PixmapMut,
-    at: [f64; 2],
-    text: &str,
-    size: f64,
-    color: Rgb,
-    anchor: Anchor,
-    vertical: bool,
-) {
-    let f = font();
-    let scale = px_scale(size);
-    let scaled = f.as_scaled(scale);
-    let width = text_width(text, size) as f32;
-    let start = match anchor {
-        Anchor::Start => 0.0,
-        Anchor::Middle => -0.5 * width,
-        Anchor::End => -width,
-    };
-    let (w, h) = (pixmap.width() as i64, pixmap.height() as i64);
-    let (ax, ay) = (at[0].round() as i64, at[1].round() as i64);
-    let data = pixmap.data_mut();
-    let mut pen = start;
-    let mut prev = None;
-    for c in text.chars() {
-        let id = f.glyph_id(c);
-        if let Some(p) = prev {
-            pen += scaled.kern(p, id);
-        }
-        // Glyphs are laid out about the anchor at the origin, then placed (and turned).
-        let whole = pen.floor();
-        let quarter = (((pen - whole) * 4.0).round() as u8).min(3);
-        let g = glyph_bitmap(id, scale, quarter);
-        pen += scaled.h_advance(id);
-        prev = Some(id);
-        if g.width == 0 {
-            continue;
-        }
-        for (gy, row) in g.coverage.chunks_exact(g.width).enumerate() {
-            for (gx, &cov) in row.iter().enumerate() {
-                if cov == 0 {
-                    continue;
-                }
-                // (dx, dy): offset from the anchor in the text's own frame.
-                let dx = whole as i64 + g.origin.0 + gx as i64;
-                let dy = g.origin.1 + gy as i64;
-                let (px, py) = if vertical {
-                    // Rotation by −90° (reading upwards): (dx, dy) -> (dy, −dx).
-                    (ax + dy, ay - dx)
-                } else {
-                    (ax + dx, ay + dy)
-                };
-                if px < 0 || py < 0 || px >= w || py >= h {
-                    continue;
-                }
-                let a = cov as u32;
-                let i = ((py * w + px) * 4) as usize;
-                for (k, c) in [color.0, color.1, color.2].into_iter().enumerate() {
-                    let d = data[i + k] as u32;
-                    data[i + k] = ((c as u32 * a + d * (255 - a) + 127) / 255) as u8;
-                }
-            }
-        }
-    }
 }
 
 #[cfg(test)]
@@ -932,15 +670,6 @@ mod tests {
         let dec = png::Decoder::new(std::io::Cursor::new(png));
         let reader = dec.read_info().unwrap();
         assert_eq!((reader.info().width, reader.info().height), (7, 5));
-    }
-
-    #[test]
-    fn rgba_to_rgb_drops_alpha_of_every_pixel_including_the_remainder() {
-        let rgba: Vec<u8> = (0..7u8).flat_map(|p| [p, 10 + p, 20 + p, 255]).collect();
-        let mut rgb = vec![0u8; 21];
-        rgba_to_rgb(&rgba, &mut rgb);
-        let expect: Vec<u8> = (0..7u8).flat_map(|p| [p, 10 + p, 20 + p]).collect();
-        assert_eq!(rgb, expect);
     }
 
     fn decoded(png: Vec<u8>) -> Vec<u8> {
