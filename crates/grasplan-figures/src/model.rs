@@ -513,18 +513,68 @@ pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
                 .collect::<Vec<_>>()
         },
         || {
-            scene
-                .hand
-                .fingers()
+            // Equal tips (the paper's three equal balls) are tessellated once, then renamed.
+            let fingers = scene.hand.fingers();
+            let first_equal: Vec<usize> = fingers
+                .iter()
+                .enumerate()
+                .map(|(i, f)| {
+                    fingers[..i]
+                        .iter()
+                        .position(|g| same_tip(g.tip(), f.tip()))
+                        .unwrap_or(i)
+                })
+                .collect();
+            let unique: Vec<Option<Result<MeshView, Error>>> = fingers
                 .par_iter()
-                .map(|f| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
-                .collect::<Vec<_>>()
+                .enumerate()
+                .map(|(i, f)| {
+                    (first_equal[i] == i)
+                        .then(|| tip_mesh(&format!("{} tip", f.name()), f.tip(), &tip_dirs))
+                })
+                .collect();
+            // In finger order, so the first error is the first tip's that fails.
+            let mut meshes: Vec<MeshView> = Vec::with_capacity(fingers.len());
+            for (i, (f, m)) in fingers.iter().zip(unique).enumerate() {
+                let mesh = match m {
+                    Some(m) => m?,
+                    None => MeshView {
+                        name: format!("{} tip", f.name()),
+                        ..meshes[first_equal[i]].clone()
+                    },
+                };
+                meshes.push(mesh);
+            }
+            Ok::<_, Error>(meshes)
         },
     );
     Ok(SceneMeshes {
         object: object.into_iter().collect::<Result<_, _>>()?,
-        tips: tips.into_iter().collect::<Result<_, _>>()?,
+        tips: tips?,
     })
+}
+
+/// Whether two fingertips are the same shape at the same place in their link frames, so
+/// that their meshes are equal: balls of equal centre and radius, or one shared shape at
+/// equal poses.
+fn same_tip(a: &Fingertip, b: &Fingertip) -> bool {
+    match (a, b) {
+        (
+            Fingertip::Ball { center, radius },
+            Fingertip::Ball {
+                center: c2,
+                radius: r2,
+            },
+        ) => center == c2 && radius == r2,
+        (
+            Fingertip::Shape { shape, pose },
+            Fingertip::Shape {
+                shape: s2,
+                pose: p2,
+            },
+        ) => std::sync::Arc::ptr_eq(shape, s2) && pose == p2,
+        _ => false,
+    }
 }
 
 /// The drawable scene: the object, and for every task its best `best_n` grasps (the

@@ -373,3 +373,20 @@ fn approach_placements_are_drawn_one_marker_per_direction() {
     // One marker per direction, the optimum's ring, and the key's ring.
     assert_eq!(circles, directions.len() + 2);
 }
+
+/// The paper hand's three equal balls are tessellated once: every tip's mesh is the one
+/// `tip_mesh` gives for that finger alone, under its own name.
+#[test]
+fn equal_fingertips_share_one_tessellation_under_their_own_names() {
+    use grasplan::geometry::fibonacci_directions;
+    use grasplan_figures::model::{scene_meshes, tip_mesh, TIP_DIRECTIONS};
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let meshes = scene_meshes(&scene).unwrap();
+    let fingers = scene.hand.fingers();
+    assert_eq!(meshes.tips.len(), fingers.len());
+    let dirs = fibonacci_directions(TIP_DIRECTIONS);
+    for (mesh, f) in meshes.tips.iter().zip(fingers) {
+        let alone = tip_mesh(&format!("{} tip", f.name()), f.tip(), &dirs).unwrap();
+        assert_eq!(mesh, &alone);
+    }
+}

@@ -423,7 +423,7 @@ impl<'a> Pixels<'a> {
         color: Rgb,
         opacity: f64,
     ) {
-        if points.is_empty() || !(width > 0.0) {
+        if points.is_empty() || width.is_nan() || width <= 0.0 {
             return;
         }
         let hw = 0.5 * width;
@@ -462,7 +462,8 @@ impl<'a> Pixels<'a> {
     /// Fills a disc (anti-aliased).
     pub(super) fn fill_disc(&mut self, c: [f64; 2], r: f64, color: Rgb, opacity: f64) {
         let reach = r + 0.5;
-        if !(r > 0.0)
+        if r.is_nan()
+            || r <= 0.0
             || !self.start_mask([c[0] - reach, c[1] - reach], [c[0] + reach, c[1] + reach])
         {
             return;
@@ -482,8 +483,10 @@ impl<'a> Pixels<'a> {
     ) {
         let hw = 0.5 * width;
         let reach = r + hw + 0.5;
-        if !(width > 0.0)
-            || !(r >= 0.0)
+        if width.is_nan()
+            || width <= 0.0
+            || r.is_nan()
+            || r < 0.0
             || !self.start_mask([c[0] - reach, c[1] - reach], [c[0] + reach, c[1] + reach])
         {
             return;
@@ -793,4 +796,116 @@ fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<Glyph
         .unwrap_or_else(|e| e.into_inner())
         .insert(key, bitmap.clone());
     bitmap
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Canvas, Fill, Shape, Stroke};
+    use super::*;
+
+    fn pixel(rgb: &[u8], width: usize, x: usize, y: usize) -> [u8; 3] {
+        let i = (y * width + x) * 3;
+        [rgb[i], rgb[i + 1], rgb[i + 2]]
+    }
+
+    #[test]
+    fn a_translucent_polyline_crossing_itself_is_blended_once() {
+        let mut c = Canvas::new(40, 40);
+        c.push(Shape::Polyline {
+            points: vec![
+                [5.0, 20.0],
+                [35.0, 20.0],
+                [35.0, 35.0],
+                [20.0, 35.0],
+                [20.0, 5.0],
+            ],
+            stroke: Stroke {
+                color: Rgb(0, 0, 0),
+                width: 4.0,
+                opacity: 0.5,
+                dash: None,
+            },
+        });
+        let rgb = c.to_rgb();
+        // The crossing (20, 20) and a plain stretch (10, 20): both half grey (a = 128 of 255).
+        assert_eq!(pixel(&rgb, 40, 20, 20), [127, 127, 127]);
+        assert_eq!(pixel(&rgb, 40, 10, 20), [127, 127, 127]);
+        assert_eq!(pixel(&rgb, 40, 10, 10), [255, 255, 255]);
+    }
+
+    #[test]
+    fn a_line_on_pixel_edges_covers_its_rows_whole_and_a_hairline_by_its_width() {
+        let mut c = Canvas::new(30, 20);
+        // 2 px wide about y = 10: rows 9 and 10 whole, 8 and 11 untouched.
+        c.line([2.0, 10.0], [28.0, 10.0], Stroke::solid(Rgb(0, 0, 0), 2.0));
+        // 0.5 px wide about y = 15.5 (a pixel row's centre): row 15 at half coverage.
+        c.line([2.0, 15.5], [28.0, 15.5], Stroke::solid(Rgb(0, 0, 0), 0.5));
+        let rgb = c.to_rgb();
+        assert_eq!(pixel(&rgb, 30, 15, 9), [0, 0, 0]);
+        assert_eq!(pixel(&rgb, 30, 15, 10), [0, 0, 0]);
+        assert_eq!(pixel(&rgb, 30, 15, 8), [255, 255, 255]);
+        assert_eq!(pixel(&rgb, 30, 15, 11), [255, 255, 255]);
+        assert_eq!(pixel(&rgb, 30, 15, 15), [127, 127, 127]);
+    }
+
+    #[test]
+    fn a_disc_covers_its_area() {
+        let r = 9.3;
+        let mut c = Canvas::new(30, 30);
+        c.push(Shape::Circle {
+            center: [15.2, 14.7],
+            radius: r,
+            fill: Some(Fill::solid(Rgb(0, 0, 0))),
+            stroke: None,
+        });
+        let rgb = c.to_rgb();
+        let area: f64 = rgb
+            .chunks_exact(3)
+            .map(|p| (255 - p[0] as u32) as f64 / 255.0)
+            .sum();
+        let exact = std::f64::consts::PI * r * r;
+        assert!((area - exact).abs() < 0.01 * exact, "{area} vs {exact}");
+    }
+
+    #[test]
+    fn a_polygon_off_the_canvas_is_clipped_with_its_inside_exact() {
+        let mut c = Canvas::new(20, 20);
+        // A diamond reaching far beyond the left and top edges.
+        c.push(Shape::Polygon {
+            points: vec![[-500.0, 10.0], [10.0, -500.0], [520.0, 10.0], [10.0, 16.0]],
+            fill: Some(Fill::solid(Rgb(0, 0, 255))),
+            stroke: None,
+        });
+        let rgb = c.to_rgb();
+        assert_eq!(pixel(&rgb, 20, 0, 0), [0, 0, 255]);
+        assert_eq!(pixel(&rgb, 20, 10, 12), [0, 0, 255]);
+        assert_eq!(pixel(&rgb, 20, 10, 18), [255, 255, 255]);
+    }
+
+    #[test]
+    fn dashes_are_on_for_half_the_arc_length_across_corners() {
+        let path = [[0.0, 0.0], [10.0, 0.0], [10.0, 7.0]];
+        let pieces = dashes(&path, 3.0);
+        let on: f64 = pieces
+            .iter()
+            .flat_map(|p| p.windows(2))
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum();
+        // 17 = 2 × 6 + 5: on 3 + 3, then 3 of the last 5.
+        assert!((on - 9.0).abs() < 1e-12, "{on}");
+        // The second dash [6, 9] and the third [12, 15] (around the corner at 10).
+        assert_eq!(pieces.len(), 3);
+        assert_eq!(pieces[2], vec![[10.0, 2.0], [10.0, 5.0]]);
+    }
+
+    #[test]
+    fn axis_aligned_rectangles_are_recognised_in_either_order() {
+        let r = [[1.0, 2.0], [4.0, 2.0], [4.0, 6.0], [1.0, 6.0]];
+        assert_eq!(axis_aligned_rect(&r), Some(([1.0, 2.0], [4.0, 6.0])));
+        let mut rev = r;
+        rev.reverse();
+        assert!(axis_aligned_rect(&rev).is_some());
+        // A bow tie through the same corners is not a rectangle.
+        assert!(axis_aligned_rect(&[r[0], r[2], r[1], r[3]]).is_none());
+    }
 }
