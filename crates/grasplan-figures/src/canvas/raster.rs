@@ -154,26 +154,42 @@ impl<'a> Pixels<'a> {
             let (x0, x1) = (a[0].min(b[0]).min(c[0]), a[0].max(b[0]).max(c[0]));
             return self.span(y_lo, x0, x1, px);
         }
-        // x along an edge at the row's centre height, x0 + (y + ½ − y0) · slope.
+        // x along an edge at the row's centre height, x0 + (y + ½ − y0) · slope. The long
+        // edge a–c is on one side for every row (the other edges meet it only at a and c).
         let long = (c[0] - a[0]) / (c[1] - a[1]);
+        let long_left = a[0] + (b[1] - a[1]) * long <= b[0];
+        let w = self.width as i64;
+        let row_span = |rgb: &mut [u8], y: i64, xl: f64, xs: f64| {
+            let (x0, x1) = if long_left { (xl, xs) } else { (xs, xl) };
+            let xa = ceil_i64(x0 - 0.5).max(0);
+            let xb = floor_i64(x1 - 0.5).min(w - 1);
+            if xa <= xb {
+                let at = (y * w) as usize * 3;
+                fill_rgb(&mut rgb[at + xa as usize * 3..at + xb as usize * 3 + 3], px);
+            }
+        };
         // Rows above b (a.y ≤ y + ½ < b.y): the long edge and a–b.
         let y_mid = ceil_i64(b[1] - 0.5).clamp(y_lo, y_hi + 1);
         if y_mid > y_lo {
             let upper = (b[0] - a[0]) / (b[1] - a[1]);
+            let dy0 = y_lo as f64 + 0.5 - a[1];
+            let (mut xl, mut xs) = (a[0] + dy0 * long, a[0] + dy0 * upper);
             for y in y_lo..y_mid {
-                let dy = y as f64 + 0.5 - a[1];
-                let (xl, xs) = (a[0] + dy * long, a[0] + dy * upper);
-                self.span(y, xl.min(xs), xl.max(xs), px);
+                row_span(self.rgb, y, xl, xs);
+                xl += long;
+                xs += upper;
             }
         }
         // Rows from b down (b.y ≤ y + ½ ≤ c.y): the long edge and b–c; at y + ½ = a.y = b.y
         // this spans a.x to b.x, the horizontal top edge.
         if c[1] > b[1] {
             let lower = (c[0] - b[0]) / (c[1] - b[1]);
+            let cy0 = y_mid as f64 + 0.5;
+            let (mut xl, mut xs) = (a[0] + (cy0 - a[1]) * long, b[0] + (cy0 - b[1]) * lower);
             for y in y_mid..=y_hi {
-                let cy = y as f64 + 0.5;
-                let (xl, xs) = (a[0] + (cy - a[1]) * long, b[0] + (cy - b[1]) * lower);
-                self.span(y, xl.min(xs), xl.max(xs), px);
+                row_span(self.rgb, y, xl, xs);
+                xl += long;
+                xs += lower;
             }
         } else if y_mid <= y_hi {
             // y + ½ = b.y = c.y: the horizontal bottom edge.
@@ -247,40 +263,59 @@ impl<'a> Pixels<'a> {
 
     /// Adds the capsule of half-width `hw` about segment a–b (a stroke piece with round caps).
     fn cover_capsule(&mut self, a: [f64; 2], b: [f64; 2], hw: f64) {
+        let seg = Segment::new(a, b);
         let reach = hw + 0.5;
         // Closer than this to the segment, a pixel is covered whole.
         let inner = hw - 0.5;
-        let d = [b[0] - a[0], b[1] - a[1]];
-        let len2 = d[0] * d[0] + d[1] * d[1];
-        let inv_len2 = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
         let y_lo = ceil_i64(a[1].min(b[1]) - reach - 0.5).max(self.mask_y0 as i64);
         let y_hi =
             floor_i64(a[1].max(b[1]) + reach - 0.5).min((self.mask_y0 + self.mask_h) as i64 - 1);
-        let dist = move |x: f64, y: f64| {
-            let (px, py) = (x - a[0], y - a[1]);
-            let t = ((px * d[0] + py * d[1]) * inv_len2).clamp(0.0, 1.0);
-            let (ex, ey) = (px - t * d[0], py - t * d[1]);
-            (ex * ex + ey * ey).sqrt()
-        };
+        let (mx0, mw) = (self.mask_x0 as i64, self.mask_w as i64);
         for y in y_lo..=y_hi {
             let cy = y as f64 + 0.5;
-            let Some((x_lo, x_hi)) = capsule_row(a, b, reach, cy) else {
+            let Some((x_lo, x_hi)) = seg.row(reach, cy) else {
                 continue;
             };
-            let (xa, xb) = (ceil_i64(x_lo - 0.5), floor_i64(x_hi - 0.5));
-            // The pixels covered whole, without a distance.
-            let (ia, ib) = match capsule_row(a, b, inner, cy) {
-                Some((l, h)) if inner > 0.0 => (ceil_i64(l - 0.5), floor_i64(h - 0.5)),
-                _ => (1, 0),
+            // Pixels of the mask's row, as mask columns.
+            let xa = (ceil_i64(x_lo - 0.5) - mx0).max(0);
+            let xb = (floor_i64(x_hi - 0.5) - mx0).min(mw - 1);
+            if xa > xb {
+                continue;
+            }
+            // The pixels covered whole, [ia, ib], need no distance.
+            let (ia, ib) = match seg.row(inner, cy) {
+                Some((l, h)) if inner > 0.0 => (
+                    (ceil_i64(l - 0.5) - mx0).max(xa),
+                    (floor_i64(h - 0.5) - mx0).min(xb),
+                ),
+                _ => (xb + 1, xb),
             };
-            self.cover_row(y, xa, xb, |x, y| {
-                let px = floor_i64(x);
-                if ia <= px && px <= ib {
-                    1.0
-                } else {
-                    strip_coverage(dist(x, y), hw)
+            let row = (y - self.mask_y0 as i64) as usize;
+            let s = &mut *self.scratch;
+            let line = &mut s.coverage[row * mw as usize..(row + 1) * mw as usize];
+            let mut raise = |x: i64, c: f32| {
+                let m = &mut line[x as usize];
+                if c > *m {
+                    *m = c;
                 }
-            });
+            };
+            let fringe = |x: i64| strip_coverage(seg.distance((x + mx0) as f64 + 0.5, cy), hw);
+            if ia <= ib {
+                for x in xa..ia {
+                    raise(x, fringe(x) as f32);
+                }
+                for x in ia..=ib {
+                    raise(x, 1.0);
+                }
+                for x in ib + 1..=xb {
+                    raise(x, fringe(x) as f32);
+                }
+            } else {
+                for x in xa..=xb {
+                    raise(x, fringe(x) as f32);
+                }
+            }
+            s.runs.push((row, xa as usize, xb as usize + 1));
         }
     }
 
@@ -592,46 +627,76 @@ fn blend(dst: &mut [u8], c: [u32; 3], a: u32) {
     }
 }
 
-/// The x interval where the horizontal line at height `y` meets the capsule of radius `r`
-/// about segment a–b (convex, so the hull of where it meets the end discs and the middle
-/// rectangle).
-fn capsule_row(a: [f64; 2], b: [f64; 2], r: f64, y: f64) -> Option<(f64, f64)> {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for p in [a, b] {
-        let dy = y - p[1];
-        if dy.abs() <= r {
-            let half = (r * r - dy * dy).sqrt();
-            lo = lo.min(p[0] - half);
-            hi = hi.max(p[0] + half);
-        }
-    }
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let len = d[0].hypot(d[1]);
-    if len > 0.0 {
-        let (ux, uy) = (d[0] / len, d[1] / len);
-        // Along the segment t = (x − a.x)·ux + (y − a.y)·uy ∈ [0, len]; across it
-        // s = −(x − a.x)·uy + (y − a.y)·ux ∈ [−r, r]: each an interval of x.
-        let interval = |k: f64, m: f64, lo: f64, hi: f64| -> Option<(f64, f64)> {
-            if k.abs() < 1e-12 {
-                (lo <= m && m <= hi).then_some((f64::NEG_INFINITY, f64::INFINITY))
-            } else {
-                let (u, v) = ((lo - m) / k, (hi - m) / k);
-                Some((u.min(v), u.max(v)))
-            }
+/// A stroke's segment a–b with what its capsules' rows and distances need.
+struct Segment {
+    a: [f64; 2],
+    b: [f64; 2],
+    /// |b − a|.
+    len: f64,
+    /// (b − a) / |b − a|, zero for a point.
+    u: [f64; 2],
+}
+
+impl Segment {
+    fn new(a: [f64; 2], b: [f64; 2]) -> Segment {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let len = d[0].hypot(d[1]);
+        let u = if len > 0.0 {
+            [d[0] / len, d[1] / len]
+        } else {
+            [0.0, 0.0]
         };
-        let dy = y - a[1];
-        let along = interval(ux, dy * uy, 0.0, len);
-        let across = interval(-uy, dy * ux, -r, r);
-        if let (Some(p), Some(q)) = (along, across) {
-            let (l, h) = (p.0.max(q.0), p.1.min(q.1));
-            if l <= h {
-                lo = lo.min(a[0] + l);
-                hi = hi.max(a[0] + h);
+        Segment { a, b, len, u }
+    }
+
+    /// The distance from (x, y) to the segment.
+    #[inline]
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        let (px, py) = (x - self.a[0], y - self.a[1]);
+        let t = (px * self.u[0] + py * self.u[1]).clamp(0.0, self.len);
+        let (ex, ey) = (px - t * self.u[0], py - t * self.u[1]);
+        (ex * ex + ey * ey).sqrt()
+    }
+
+    /// The x interval where the horizontal line at height `y` meets the capsule of radius `r`
+    /// about the segment (convex, so the hull of where it meets the end discs and the middle
+    /// rectangle).
+    fn row(&self, r: f64, y: f64) -> Option<(f64, f64)> {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for p in [self.a, self.b] {
+            let dy = y - p[1];
+            if dy.abs() <= r {
+                let half = (r * r - dy * dy).sqrt();
+                lo = lo.min(p[0] - half);
+                hi = hi.max(p[0] + half);
             }
         }
+        if self.len > 0.0 {
+            let [ux, uy] = self.u;
+            // Along the segment t = (x − a.x)·ux + (y − a.y)·uy ∈ [0, len]; across it
+            // s = −(x − a.x)·uy + (y − a.y)·ux ∈ [−r, r]: each an interval of x.
+            let interval = |k: f64, m: f64, lo: f64, hi: f64| -> Option<(f64, f64)> {
+                if k.abs() < 1e-12 {
+                    (lo <= m && m <= hi).then_some((f64::NEG_INFINITY, f64::INFINITY))
+                } else {
+                    let (u, v) = ((lo - m) / k, (hi - m) / k);
+                    Some((u.min(v), u.max(v)))
+                }
+            };
+            let dy = y - self.a[1];
+            let along = interval(ux, dy * uy, 0.0, self.len);
+            let across = interval(-uy, dy * ux, -r, r);
+            if let (Some(p), Some(q)) = (along, across) {
+                let (l, h) = (p.0.max(q.0), p.1.min(q.1));
+                if l <= h {
+                    lo = lo.min(self.a[0] + l);
+                    hi = hi.max(self.a[0] + h);
+                }
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
     }
-    (lo <= hi).then_some((lo, hi))
 }
 
 /// The corners (min, max) of `points` if they are the four corners of a rectangle with sides
