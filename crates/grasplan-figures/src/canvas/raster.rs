@@ -25,8 +25,10 @@
 
 use super::{font, px_scale, text_width, Anchor, Rgb};
 use ab_glyph::{Font, PxScale, ScaleFont};
+use std::cell::RefCell;
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::hash::{BuildHasherDefault, Hasher};
+use std::rc::Rc;
 
 /// C(s) = clamp(s + ½, 0, 1): the coverage of a pixel by a half-plane whose edge is at signed
 /// distance s beyond the pixel's centre (exact for an edge along a pixel axis).
@@ -819,17 +821,39 @@ struct GlyphBitmap {
     coverage: Vec<u8>,
 }
 
-/// Glyph bitmaps by (glyph, size bits, pen fraction in quarters of a pixel): labels repeat
-/// the same few glyphs, and outlining them is most of the cost of text. The bitmap of a key
-/// is always the same, so the cache changes no pixel.
-type GlyphKey = (u16, u32, u8);
+/// Glyph bitmaps by (glyph, size bits, pen fraction in quarters of a pixel), packed in one
+/// word: labels repeat the same few glyphs, and outlining them is most of the cost of text.
+/// The bitmap of a key is always the same, so the cache changes no pixel. One cache per
+/// thread: no lock per glyph.
+type GlyphCache = HashMap<u64, Rc<GlyphBitmap>, BuildHasherDefault<KeyHasher>>;
 
-fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<GlyphBitmap> {
-    static CACHE: OnceLock<Mutex<HashMap<GlyphKey, Arc<GlyphBitmap>>>> = OnceLock::new();
-    let key = (id.0, scale.y.to_bits(), quarter);
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(g) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
-        return g.clone();
+/// A hasher for the glyph cache's packed keys (one multiply; the keys are not adversarial).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Rc<GlyphBitmap> {
+    thread_local! {
+        static CACHE: RefCell<GlyphCache> = RefCell::new(GlyphCache::default());
+    }
+    let key = ((id.0 as u64) << 40) | ((scale.y.to_bits() as u64) << 8) | quarter as u64;
+    if let Some(g) = CACHE.with(|c| c.borrow().get(&key).cloned()) {
+        return g;
     }
     let glyph = id.with_scale_and_position(scale, ab_glyph::point(quarter as f32 * 0.25, 0.0));
     let bitmap = match font().outline_glyph(glyph) {
@@ -855,11 +879,8 @@ fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<Glyph
             coverage: Vec::new(),
         },
     };
-    let bitmap = Arc::new(bitmap);
-    cache
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .insert(key, bitmap.clone());
+    let bitmap = Rc::new(bitmap);
+    CACHE.with(|c| c.borrow_mut().insert(key, bitmap.clone()));
     bitmap
 }
 
