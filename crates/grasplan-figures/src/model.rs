@@ -347,9 +347,41 @@ pub fn hull_mesh(name: &str, points: &[Point3]) -> Result<MeshView, Error> {
     }
     Ok(MeshView {
         name: name.to_string(),
-        vertices,
+        vertices: vertices.into_iter().map(rounded).collect(),
         triangles,
     })
+}
+
+/// Significant digits of the mesh vertex coordinates in [`ViewData`] (and so in `view.json`
+/// and `view.html`): a relative resolution of 10⁻⁵, far below a pixel of any figure, and
+/// less than half the digits of a full `f64`, so the files are less than half the size.
+pub const VERTEX_DIGITS: i32 = 6;
+
+/// `v` rounded to `digits` significant digits (the double nearest that decimal, so JSON
+/// writes it as the decimal and reads back the same double). Zero, non-finite values and
+/// magnitudes beyond 10^±(22 − digits) (where the power of ten is not exact) are kept as
+/// they are.
+pub fn round_significant(v: f64, digits: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let k = digits - 1 - v.abs().log10().floor() as i32;
+    match k {
+        0..=22 => {
+            let s = 10f64.powi(k);
+            (v * s).round() / s
+        }
+        -22..=-1 => {
+            let s = 10f64.powi(-k);
+            (v / s).round() * s
+        }
+        _ => v,
+    }
+}
+
+/// A vertex with [`VERTEX_DIGITS`] significant digits per coordinate.
+fn rounded(p: [f64; 3]) -> [f64; 3] {
+    p.map(|c| round_significant(c, VERTEX_DIGITS))
 }
 
 /// Minimum spacing of a part's support points, relative to its bounding radius: support
@@ -403,7 +435,7 @@ fn transformed(mesh: &MeshView, iso: &Isometry3) -> MeshView {
             .iter()
             .map(|v| {
                 let p = iso * Point3::from(*v);
-                [p.x, p.y, p.z]
+                rounded([p.x, p.y, p.z])
             })
             .collect(),
         triangles: mesh.triangles.clone(),
@@ -445,11 +477,11 @@ pub fn hand_view(
     } else {
         tip_radius
     };
-    let mut vertices = vec![to_array(&(object_from_hand * palm_point))];
+    let mut vertices = vec![rounded(to_array(&(object_from_hand * palm_point)))];
     for k in 0..PALM_SIDES {
         let a = std::f64::consts::TAU * k as f64 / PALM_SIDES as f64;
         let p = palm_point + (u * a.cos() + v * a.sin()) * palm_radius;
-        vertices.push(to_array(&(object_from_hand * p)));
+        vertices.push(rounded(to_array(&(object_from_hand * p))));
     }
     // Counter-clockwise about the axle: seen from the object (beyond the palm), outside.
     let triangles = (0..PALM_SIDES as u32)

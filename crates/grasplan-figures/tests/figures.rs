@@ -390,3 +390,44 @@ fn equal_fingertips_share_one_tessellation_under_their_own_names() {
         assert_eq!(mesh, &alone);
     }
 }
+
+/// Mesh vertices carry 6 significant digits, so view.json is short and reads back as the
+/// very view the pictures were drawn from.
+#[test]
+fn view_json_has_six_digit_vertices_and_reads_back_exactly() {
+    use grasplan_figures::model::{round_significant, VERTEX_DIGITS};
+    assert_eq!(round_significant(123.456789, 6), 123.457);
+    assert_eq!(round_significant(-0.000123456789, 6), -0.000123457);
+    assert_eq!(round_significant(98765432.1, 6), 98765400.0);
+    assert_eq!(round_significant(0.0, 6), 0.0);
+    let (scene, _, report) = bulb();
+    let data = PlanData::new(&scene, &report).unwrap();
+    let view = view_data(&data, 3).unwrap();
+    let json = serde_json::to_string(&view).unwrap();
+    let back: grasplan_figures::view::ViewData = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, view);
+    let meshes = view.object.iter().chain(
+        view.tasks
+            .iter()
+            .flat_map(|t| &t.grasps)
+            .flat_map(|g| std::iter::once(&g.hand.palm).chain(&g.hand.tips)),
+    );
+    for m in meshes {
+        for c in m.vertices.iter().flatten() {
+            assert_eq!(
+                *c,
+                round_significant(*c, VERTEX_DIGITS),
+                "{c} in {}",
+                m.name
+            );
+            let digits = format!("{c:e}")
+                .split('e')
+                .next()
+                .unwrap()
+                .chars()
+                .filter(char::is_ascii_digit)
+                .count();
+            assert!(digits <= VERTEX_DIGITS as usize, "{c} in {}", m.name);
+        }
+    }
+}
