@@ -9,7 +9,8 @@
 //!   every grasp under every task) and the construction of [`view::ViewData`] (generic
 //!   tessellation through support points).
 //! - [`camera`]: the orthographic camera (object frame to pixels), shared by SVG and PNG.
-//! - [`canvas`]: 2-D shapes with two outputs, SVG and PNG (tiny-skia, the bundled DejaVu Sans).
+//! - [`canvas`]: 2-D shapes with two outputs, SVG and PNG (its own rasteriser into RGB rows,
+//!   the bundled DejaVu Sans).
 //! - [`grasp`]: pictures of a grasp from three viewpoints; [`sigma`]: σ_min along each task,
 //!   with the cross comparison; [`qmap`]: Q over the placement grid.
 //! - [`html`]: the interactive 3-D view, one self-contained HTML file (inline viewer, data

@@ -15,7 +15,8 @@ pub const VIEW_SCHEMA: &str = "grasplan-view/1";
 pub struct MeshView {
     /// A name (the object part's, or "palm", "finger 1 tip", …).
     pub name: String,
-    /// Vertex positions.
+    /// Vertex positions, each coordinate with 6 significant digits
+    /// ([`crate::model::VERTEX_DIGITS`]; the JSON is less than half as long).
     pub vertices: Vec<[f64; 3]>,
     /// Triangles as indices into `vertices`, counter-clockwise seen from outside.
     pub triangles: Vec<[u32; 3]>,

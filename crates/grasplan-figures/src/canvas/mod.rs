@@ -1,7 +1,8 @@
 //! A 2-D drawing (polygons, polylines, circles, text, in pixels, y down) with two outputs
-//! drawn from the same shapes: SVG text and a PNG rasterised with tiny-skia, its text set in
-//! the bundled DejaVu Sans (`fonts/`, Bitstream Vera licence) with ab_glyph, so PNGs look the
-//! same on a machine without system fonts.
+//! drawn from the same shapes: SVG text and a PNG painted by the canvas's own rasteriser
+//! (`raster`: straight into RGB rows, facets by row spans, everything else anti-aliased
+//! through coverage masks), its text set in the bundled DejaVu Sans (`fonts/`, Bitstream Vera
+//! licence) with ab_glyph, so PNGs look the same on a machine without system fonts.
 
 mod raster;
 
