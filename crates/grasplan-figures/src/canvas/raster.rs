@@ -482,7 +482,7 @@ impl<'a> Pixels<'a> {
                     self.cover_polyline(&piece, hw);
                 }
             }
-            _ => self.cover_polyline(&path, hw),
+            _ => self.cover_polyline(&simplified(&path, SIMPLIFY_TOLERANCE), hw),
         }
         self.blend_mask(color, opacity);
     }
@@ -774,6 +774,37 @@ fn clip_to_box(points: &[[f64; 2]], lo: [f64; 2], hi: [f64; 2]) -> Vec<[f64; 2]>
     poly
 }
 
+/// How far [px] a solid stroke's centre line may move when points in a nearly straight run
+/// are dropped: a twentieth of a pixel changes no edge pixel by more than 5 % coverage. A
+/// curve sampled every pixel or two (σ along a trajectory) keeps a fraction of its points.
+const SIMPLIFY_TOLERANCE: f64 = 0.05;
+
+/// Longest run of points replaced by one segment (bounds the work per kept point).
+const SIMPLIFY_RUN: usize = 64;
+
+/// `path` without the points that lie within `tolerance` of the segment replacing their run
+/// (greedy from the first point; the first and last points are kept).
+fn simplified(path: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
+    if path.len() < 3 {
+        return path.to_vec();
+    }
+    let mut out = vec![path[0]];
+    let mut start = 0;
+    for end in 2..path.len() {
+        let seg = Segment::new(path[start], path[end]);
+        let straight = end - start <= SIMPLIFY_RUN
+            && path[start + 1..end]
+                .iter()
+                .all(|p| seg.distance(p[0], p[1]) <= tolerance);
+        if !straight {
+            start = end - 1;
+            out.push(path[start]);
+        }
+    }
+    out.push(path[path.len() - 1]);
+    out
+}
+
 /// The dashes of a polyline: pieces of arc length `d` every `2d` from its first point.
 fn dashes(path: &[[f64; 2]], d: f64) -> Vec<Vec<[f64; 2]>> {
     let mut pieces = Vec::new();
@@ -982,6 +1013,27 @@ mod tests {
         // The second dash [6, 9] and the third [12, 15] (around the corner at 10).
         assert_eq!(pieces.len(), 3);
         assert_eq!(pieces[2], vec![[10.0, 2.0], [10.0, 5.0]]);
+    }
+
+    #[test]
+    fn a_polyline_keeps_its_corners_and_drops_points_on_straight_runs() {
+        let path: Vec<[f64; 2]> = (0..=20)
+            .map(|k| [k as f64, 0.01 * (k % 2) as f64])
+            .chain((1..=10).map(|k| [20.0, k as f64]))
+            .collect();
+        let s = simplified(&path, SIMPLIFY_TOLERANCE);
+        assert_eq!(s, vec![[0.0, 0.0], [20.0, 0.0], [20.0, 10.0]]);
+        // Every dropped point is within the tolerance of the kept polyline.
+        for p in &path {
+            let d = s
+                .windows(2)
+                .map(|w| Segment::new(w[0], w[1]).distance(p[0], p[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= SIMPLIFY_TOLERANCE, "{p:?} at {d}");
+        }
+        // A zigzag of a pixel keeps every point.
+        let zigzag: Vec<[f64; 2]> = (0..10).map(|k| [k as f64, (k % 2) as f64]).collect();
+        assert_eq!(simplified(&zigzag, SIMPLIFY_TOLERANCE), zigzag);
     }
 
     #[test]
