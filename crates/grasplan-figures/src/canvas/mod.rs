@@ -193,35 +193,43 @@ fn push_hex(s: &mut String, c: Rgb) {
     }
 }
 
-/// Appends a coordinate with one decimal (a tenth of a pixel), without "-0.0".
+/// Appends a coordinate with one decimal (a tenth of a pixel, rounded half away from zero),
+/// without "-0.0".
 fn push_num(s: &mut String, v: f64) {
-    let tenths = (v * 10.0).round();
+    let tenths = v * 10.0;
     if !tenths.is_finite() || tenths.abs() > 1e15 {
         let _ = write!(s, "{v:.1}");
         return;
     }
-    let t = tenths as i64;
-    if t < 0 {
-        s.push('-');
-    }
-    let a = t.unsigned_abs();
-    // Digits by hand: this runs for every corner of every facet.
-    let mut digits = [0u8; 20];
-    let mut n = a / 10;
+    // Rounded by hand (a cast truncates; no libm call): this runs for every corner of every
+    // facet.
+    let a = tenths.abs();
+    let whole = a as u64;
+    let n = if a - whole as f64 >= 0.5 {
+        whole + 1
+    } else {
+        whole
+    };
+    let mut digits = [0u8; 24];
     let mut k = digits.len();
+    k -= 1;
+    digits[k] = b'0' + (n % 10) as u8;
+    k -= 1;
+    digits[k] = b'.';
+    let mut m = n / 10;
     loop {
         k -= 1;
-        digits[k] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
+        digits[k] = b'0' + (m % 10) as u8;
+        m /= 10;
+        if m == 0 {
             break;
         }
     }
-    for &d in &digits[k..] {
-        s.push(d as char);
+    if tenths < 0.0 && n > 0 {
+        k -= 1;
+        digits[k] = b'-';
     }
-    s.push('.');
-    s.push((b'0' + (a % 10) as u8) as char);
+    s.push_str(std::str::from_utf8(&digits[k..]).unwrap_or("0.0"));
 }
 
 /// A coordinate with one decimal.
@@ -651,6 +659,26 @@ mod tests {
         let dark = rgb.chunks_exact(3).filter(|p| p[0] < 100).count();
         assert!(dark > 30, "{dark} dark pixels");
         assert!(text_width("σ Q φ", 20.0) > 30.0);
+    }
+
+    #[test]
+    fn coordinates_have_one_decimal_rounded_half_away_from_zero_and_no_minus_zero() {
+        let cases = [
+            (0.0, "0.0"),
+            (-0.0, "0.0"),
+            (-0.04, "0.0"),
+            (-0.05, "-0.1"),
+            (0.25, "0.3"),
+            (12.34, "12.3"),
+            (-12.35, "-12.4"),
+            (799.96, "800.0"),
+            (1234567.891, "1234567.9"),
+        ];
+        for (v, text) in cases {
+            let mut s = String::new();
+            push_num(&mut s, v);
+            assert_eq!(s, text, "{v}");
+        }
     }
 
     #[test]
