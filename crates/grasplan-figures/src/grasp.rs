@@ -394,17 +394,10 @@ pub fn draw_grasp(
             }
         }
     }
-    // Far to near, ties in the order drawn: the keys are sorted, not the shapes.
-    let mut order: Vec<(f64, usize)> = (painter.items.iter().enumerate())
-        .map(|(i, (depth, _))| (*depth, i))
-        .collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let mut slots: Vec<Option<Shape>> = painter.items.into_iter().map(|(_, s)| Some(s)).collect();
+    let mut items = painter.items;
+    items.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut canvas = Canvas::new(WIDTH, HEIGHT);
-    canvas.shapes.reserve(order.len());
-    canvas
-        .shapes
-        .extend(order.iter().filter_map(|&(_, i)| slots[i].take()));
+    canvas.shapes.extend(items.into_iter().map(|(_, s)| s));
     canvas.shapes.extend(overlay);
     canvas.shapes.extend(dots);
     draw_axes(&mut canvas, cam, view.radius.max(1e-12) * 0.22);
