@@ -44,9 +44,13 @@ fn strip_coverage(e: f64, hw: f64) -> f64 {
     edge_coverage(hw - e) - edge_coverage(-hw - e)
 }
 
-/// ⌊v⌋ for |v| < 2⁶² (pixel coordinates; without a libm call).
+/// Pixel coordinates are clamped to ±2⁶² before rounding, so that ±1 cannot overflow.
+const PIXEL_LIMIT: f64 = 4.6e18;
+
+/// ⌊v⌋ (without a libm call), saturating at ±2⁶²; NaN gives 0.
 #[inline]
 fn floor_i64(v: f64) -> i64 {
+    let v = v.clamp(-PIXEL_LIMIT, PIXEL_LIMIT);
     let t = v as i64;
     if (t as f64) > v {
         t - 1
@@ -55,9 +59,10 @@ fn floor_i64(v: f64) -> i64 {
     }
 }
 
-/// ⌈v⌉ for |v| < 2⁶².
+/// ⌈v⌉, saturating at ±2⁶²; NaN gives 0.
 #[inline]
 fn ceil_i64(v: f64) -> i64 {
+    let v = v.clamp(-PIXEL_LIMIT, PIXEL_LIMIT);
     let t = v as i64;
     if (t as f64) < v {
         t + 1
@@ -477,8 +482,14 @@ impl<'a> Pixels<'a> {
             path.push(points[0]);
         }
         match dash {
-            Some(d) if d > 0.0 => {
-                for piece in dashes(&path, d) {
+            Some(d) if d >= MIN_DASH => {
+                // Dashes near the mask's box; the ones beyond do not show.
+                let lo = [self.mask_x0 as f64 - reach, self.mask_y0 as f64 - reach];
+                let hi = [
+                    (self.mask_x0 + self.mask_w) as f64 + reach,
+                    (self.mask_y0 + self.mask_h) as f64 + reach,
+                ];
+                for piece in dashes(&path, d, lo, hi) {
                     self.cover_polyline(&piece, hw);
                 }
             }
@@ -655,7 +666,7 @@ impl Segment {
     #[inline]
     fn distance(&self, x: f64, y: f64) -> f64 {
         let (px, py) = (x - self.a[0], y - self.a[1]);
-        let t = (px * self.u[0] + py * self.u[1]).clamp(0.0, self.len);
+        let t = (px * self.u[0] + py * self.u[1]).max(0.0).min(self.len);
         let (ex, ey) = (px - t * self.u[0], py - t * self.u[1]);
         (ex * ex + ey * ey).sqrt()
     }
@@ -805,42 +816,110 @@ fn simplified(path: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
     out
 }
 
-/// The dashes of a polyline: pieces of arc length `d` every `2d` from its first point.
-fn dashes(path: &[[f64; 2]], d: f64) -> Vec<Vec<[f64; 2]>> {
+/// The shortest dash [px] drawn as dashes; shorter ones would not show as dashes, and the
+/// stroke is drawn solid.
+const MIN_DASH: f64 = 0.25;
+
+/// The most dash periods along the diagonal of a stroke's box; beyond, the stroke is drawn
+/// solid (only a stroke much wider than the canvas has such a box).
+const MAX_DASHES: f64 = 1e5;
+
+/// The part of segment a–b (of length `len`) inside the box [lo, hi], as arc lengths from a
+/// (Liang–Barsky clipping); `None` when it misses the box.
+fn clip_segment(
+    a: [f64; 2],
+    b: [f64; 2],
+    len: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+) -> Option<(f64, f64)> {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for k in 0..2 {
+        let d = b[k] - a[k];
+        if d == 0.0 {
+            if a[k] < lo[k] || a[k] > hi[k] {
+                return None;
+            }
+            continue;
+        }
+        let (u, v) = ((lo[k] - a[k]) / d, (hi[k] - a[k]) / d);
+        t0 = t0.max(u.min(v));
+        t1 = t1.min(u.max(v));
+    }
+    (t0 <= t1).then_some((t0 * len, t1 * len))
+}
+
+/// The dashes of a polyline near the box [lo, hi]: pieces of arc length `d` every `2d`
+/// from its first point (dashes far from the box are only counted, so a long path costs no
+/// more than its visible part). A non-finite point breaks the path, which starts again, on,
+/// after it. A box longer than [`MAX_DASHES`] periods gives the whole path as one piece.
+fn dashes(path: &[[f64; 2]], d: f64, lo: [f64; 2], hi: [f64; 2]) -> Vec<Vec<[f64; 2]>> {
+    let period = 2.0 * d;
+    if (hi[0] - lo[0]).hypot(hi[1] - lo[1]) > MAX_DASHES * period {
+        // A stroke far wider than the canvas: one blob, dashed or not.
+        return vec![path.to_vec()];
+    }
     let mut pieces = Vec::new();
     let mut current: Vec<[f64; 2]> = Vec::new();
+    let flush = |current: &mut Vec<[f64; 2]>, pieces: &mut Vec<Vec<[f64; 2]>>| {
+        if current.len() > 1 {
+            pieces.push(std::mem::take(current));
+        }
+        current.clear();
+    };
     // Arc length into the current period [0, 2d): on while below d.
     let mut phase = 0.0;
-    if let Some(first) = path.first() {
-        current.push(*first);
-    }
     for s in path.windows(2) {
         let (a, b) = (s[0], s[1]);
         let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        if !len.is_finite() {
+            flush(&mut current, &mut pieces);
+            phase = 0.0;
+            continue;
+        }
+        let Some((u0, u1)) = clip_segment(a, b, len, lo, hi) else {
+            flush(&mut current, &mut pieces);
+            phase = (phase + len) % period;
+            continue;
+        };
+        if u0 > 0.0 {
+            flush(&mut current, &mut pieces);
+            phase = (phase + u0) % period;
+        }
         let at = |u: f64| {
             let t = if len > 0.0 { u / len } else { 0.0 };
             [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
         };
-        let mut u = 0.0;
-        while u < len {
+        if phase < d && current.is_empty() {
+            current.push(at(u0));
+        }
+        // Stepped from the clipped start, so that the steps stay exact far from a.
+        let span = u1 - u0;
+        let mut v = 0.0;
+        while v < span {
             let on = phase < d;
-            let step = (if on { d - phase } else { 2.0 * d - phase }).min(len - u);
-            u += step;
+            let step = (if on { d - phase } else { period - phase }).min(span - v);
+            if step <= 0.0 {
+                break;
+            }
+            v += step;
             phase += step;
             if on {
-                current.push(at(u));
+                current.push(at(u0 + v));
                 if phase >= d {
-                    pieces.push(std::mem::take(&mut current));
+                    flush(&mut current, &mut pieces);
                 }
-            } else if phase >= 2.0 * d {
+            } else if phase >= period {
                 phase = 0.0;
-                current.push(at(u));
+                current.push(at(u0 + v));
             }
         }
+        if u1 < len {
+            flush(&mut current, &mut pieces);
+            phase = (phase + (len - u1)) % period;
+        }
     }
-    if current.len() > 1 {
-        pieces.push(current);
-    }
+    flush(&mut current, &mut pieces);
     pieces
 }
 
@@ -1002,7 +1081,7 @@ mod tests {
     #[test]
     fn dashes_are_on_for_half_the_arc_length_across_corners() {
         let path = [[0.0, 0.0], [10.0, 0.0], [10.0, 7.0]];
-        let pieces = dashes(&path, 3.0);
+        let pieces = dashes(&path, 3.0, [-1.0, -1.0], [100.0, 100.0]);
         let on: f64 = pieces
             .iter()
             .flat_map(|p| p.windows(2))
@@ -1013,6 +1092,20 @@ mod tests {
         // The second dash [6, 9] and the third [12, 15] (around the corner at 10).
         assert_eq!(pieces.len(), 3);
         assert_eq!(pieces[2], vec![[10.0, 2.0], [10.0, 5.0]]);
+    }
+
+    #[test]
+    fn dashes_of_a_path_from_far_away_keep_their_phase_in_the_box() {
+        let path = [[-1e6, 5.0], [1e6, 5.0]];
+        let pieces = dashes(&path, 3.0, [0.0, 0.0], [100.0, 10.0]);
+        // On where (x + 10⁶) mod 6 < 3: 17 dashes start in [0, 100], one is cut at 0.
+        assert_eq!(pieces.len(), 17);
+        for p in &pieces {
+            let (x0, x1) = (p[0][0], p[p.len() - 1][0]);
+            assert!((0.0..=100.0).contains(&x0) && (0.0..=100.0).contains(&x1));
+            let start = (x0 + 1e6).rem_euclid(6.0);
+            assert!(x0 == 0.0 || start.min(6.0 - start) < 1e-6, "{x0}");
+        }
     }
 
     #[test]
@@ -1034,6 +1127,69 @@ mod tests {
         // A zigzag of a pixel keeps every point.
         let zigzag: Vec<[f64; 2]> = (0..10).map(|k| [k as f64, (k % 2) as f64]).collect();
         assert_eq!(simplified(&zigzag, SIMPLIFY_TOLERANCE), zigzag);
+    }
+
+    /// Shapes anywhere (far off the canvas, NaN, infinite, negative sizes) are drawn or
+    /// skipped, never a panic; the image keeps its size.
+    #[test]
+    fn shapes_with_wild_coordinates_never_panic() {
+        // A fixed linear congruential sequence: the same shapes on every run.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            match state % 16 {
+                0 => f64::NAN,
+                1 => f64::INFINITY,
+                2 => -1e12,
+                3 => 1e12,
+                4 => -3.0,
+                5 => 0.0,
+                _ => u * 90.0 - 20.0,
+            }
+        };
+        for _ in 0..2000 {
+            let mut c = Canvas::new(50, 40);
+            let p = |n: &mut dyn FnMut() -> f64| [n(), n()];
+            c.push(Shape::Facet {
+                points: [p(&mut next), p(&mut next), p(&mut next)],
+                color: Rgb(1, 2, 3),
+            });
+            c.push(Shape::Polygon {
+                points: (0..5).map(|_| p(&mut next)).collect(),
+                fill: Some(Fill {
+                    color: Rgb(9, 8, 7),
+                    opacity: next(),
+                }),
+                stroke: Some(Stroke {
+                    color: Rgb(4, 5, 6),
+                    width: next(),
+                    opacity: 0.5,
+                    dash: Some(next()),
+                }),
+            });
+            c.push(Shape::Polyline {
+                points: (0..4).map(|_| p(&mut next)).collect(),
+                stroke: Stroke::solid(Rgb(0, 0, 0), next()),
+            });
+            c.push(Shape::Circle {
+                center: p(&mut next),
+                radius: next(),
+                fill: Some(Fill::solid(Rgb(10, 20, 30))),
+                stroke: Some(Stroke::solid(Rgb(0, 0, 0), next())),
+            });
+            c.push(Shape::Text {
+                at: p(&mut next),
+                text: "Q σ".into(),
+                size: 12.0,
+                color: Rgb(0, 0, 0),
+                anchor: Anchor::Middle,
+                vertical: next() > 10.0,
+            });
+            assert_eq!(c.to_rgb().len(), 50 * 40 * 3);
+        }
     }
 
     #[test]
