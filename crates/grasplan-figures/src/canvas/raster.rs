@@ -28,7 +28,7 @@ use ab_glyph::{Font, PxScale, ScaleFont};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
-use std::rc::Rc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// C(s) = clamp(s + ½, 0, 1): the coverage of a pixel by a half-plane whose edge is at signed
 /// distance s beyond the pixel's centre (exact for an edge along a pixel axis).
@@ -933,11 +933,12 @@ struct GlyphBitmap {
 
 /// Glyph bitmaps by (glyph, size bits, pen fraction in quarters of a pixel), packed in one
 /// word: labels repeat the same few glyphs, and outlining them is most of the cost of text.
-/// The bitmap of a key is always the same, so the cache changes no pixel. One cache per
-/// thread: no lock per glyph.
-type GlyphCache = HashMap<u64, Rc<GlyphBitmap>, BuildHasherDefault<KeyHasher>>;
+/// The bitmap of a key is always the same, so the caches change no pixel. Each thread looks
+/// in its own cache first (no lock per glyph), then in the shared one (a glyph is outlined
+/// once per process).
+type GlyphCache = HashMap<u64, Arc<GlyphBitmap>, BuildHasherDefault<KeyHasher>>;
 
-/// A hasher for the glyph cache's packed keys (one multiply; the keys are not adversarial).
+/// A hasher for the glyph caches' packed keys (one multiply; the keys are not adversarial).
 #[derive(Default)]
 struct KeyHasher(u64);
 
@@ -957,16 +958,38 @@ impl Hasher for KeyHasher {
     }
 }
 
-fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Rc<GlyphBitmap> {
+fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Arc<GlyphBitmap> {
     thread_local! {
-        static CACHE: RefCell<GlyphCache> = RefCell::new(GlyphCache::default());
+        static LOCAL: RefCell<GlyphCache> = RefCell::new(GlyphCache::default());
     }
+    static SHARED: OnceLock<Mutex<GlyphCache>> = OnceLock::new();
     let key = ((id.0 as u64) << 40) | ((scale.y.to_bits() as u64) << 8) | quarter as u64;
-    if let Some(g) = CACHE.with(|c| c.borrow().get(&key).cloned()) {
+    if let Some(g) = LOCAL.with(|c| c.borrow().get(&key).cloned()) {
         return g;
     }
+    let shared = SHARED.get_or_init(|| Mutex::new(GlyphCache::default()));
+    let found = shared
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .get(&key)
+        .cloned();
+    let bitmap = found.unwrap_or_else(|| {
+        let bitmap = Arc::new(outline_glyph(id, scale, quarter));
+        shared
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, bitmap.clone());
+        bitmap
+    });
+    LOCAL.with(|c| c.borrow_mut().insert(key, bitmap.clone()));
+    bitmap
+}
+
+/// The coverage bitmap of a glyph at `scale`, its pen `quarter` quarters of a pixel right of
+/// a whole pixel.
+fn outline_glyph(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> GlyphBitmap {
     let glyph = id.with_scale_and_position(scale, ab_glyph::point(quarter as f32 * 0.25, 0.0));
-    let bitmap = match font().outline_glyph(glyph) {
+    match font().outline_glyph(glyph) {
         Some(outlined) => {
             let b = outlined.px_bounds();
             let (width, height) = (b.width() as usize, b.height() as usize);
@@ -988,10 +1011,7 @@ fn glyph_bitmap(id: ab_glyph::GlyphId, scale: PxScale, quarter: u8) -> Rc<GlyphB
             width: 0,
             coverage: Vec::new(),
         },
-    };
-    let bitmap = Rc::new(bitmap);
-    CACHE.with(|c| c.borrow_mut().insert(key, bitmap.clone()));
-    bitmap
+    }
 }
 
 #[cfg(test)]
