@@ -269,7 +269,11 @@ impl<'a> Pixels<'a> {
     }
 
     /// Adds the capsule of half-width `hw` about segment a–b (a stroke piece with round caps).
-    fn cover_capsule(&mut self, a: [f64; 2], b: [f64; 2], hw: f64) {
+    ///
+    /// With `opaque` (the colour of an opaque stroke) the pixels covered whole are painted
+    /// at once instead of through the mask: blending that colour over itself changes nothing,
+    /// so the image is the same.
+    fn cover_capsule(&mut self, a: [f64; 2], b: [f64; 2], hw: f64, opaque: Option<[u8; 3]>) {
         let seg = Segment::new(a, b);
         let reach = hw + 0.5;
         // Closer than this to the segment, a pixel is covered whole.
@@ -299,6 +303,24 @@ impl<'a> Pixels<'a> {
             };
             let row = (y - self.mask_y0 as i64) as usize;
             let s = &mut *self.scratch;
+            if let (Some(px), true) = (opaque, ia <= ib) {
+                let at = (y as usize * self.width + mx0 as usize) * 3;
+                fill_rgb(
+                    &mut self.rgb[at + ia as usize * 3..at + ib as usize * 3 + 3],
+                    px,
+                );
+                let line = &mut s.coverage[row * mw as usize..(row + 1) * mw as usize];
+                for x in (xa..ia).chain(ib + 1..=xb) {
+                    let c = strip_coverage(seg.distance((x + mx0) as f64 + 0.5, cy), hw) as f32;
+                    let m = &mut line[x as usize];
+                    if c > *m {
+                        *m = c;
+                    }
+                }
+                s.runs.push((row, xa as usize, ia as usize));
+                s.runs.push((row, ib as usize + 1, xb as usize + 1));
+                continue;
+            }
             let line = &mut s.coverage[row * mw as usize..(row + 1) * mw as usize];
             let mut raise = |x: i64, c: f32| {
                 let m = &mut line[x as usize];
@@ -477,6 +499,7 @@ impl<'a> Pixels<'a> {
         ) {
             return;
         }
+        let opaque = (opacity >= 1.0).then_some([color.0, color.1, color.2]);
         let mut path: Vec<[f64; 2]> = points.to_vec();
         if closed && points.len() > 2 {
             path.push(points[0]);
@@ -490,20 +513,20 @@ impl<'a> Pixels<'a> {
                     (self.mask_y0 + self.mask_h) as f64 + reach,
                 ];
                 for piece in dashes(&path, d, lo, hi) {
-                    self.cover_polyline(&piece, hw);
+                    self.cover_polyline(&piece, hw, opaque);
                 }
             }
-            _ => self.cover_polyline(&simplified(&path, SIMPLIFY_TOLERANCE), hw),
+            _ => self.cover_polyline(&simplified(&path, SIMPLIFY_TOLERANCE), hw, opaque),
         }
         self.blend_mask(color, opacity);
     }
 
-    fn cover_polyline(&mut self, path: &[[f64; 2]], hw: f64) {
+    fn cover_polyline(&mut self, path: &[[f64; 2]], hw: f64, opaque: Option<[u8; 3]>) {
         if path.len() == 1 {
-            self.cover_capsule(path[0], path[0], hw);
+            self.cover_capsule(path[0], path[0], hw, opaque);
         }
         for s in path.windows(2) {
-            self.cover_capsule(s[0], s[1], hw);
+            self.cover_capsule(s[0], s[1], hw, opaque);
         }
     }
 
