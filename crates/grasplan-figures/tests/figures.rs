@@ -373,3 +373,61 @@ fn approach_placements_are_drawn_one_marker_per_direction() {
     // One marker per direction, the optimum's ring, and the key's ring.
     assert_eq!(circles, directions.len() + 2);
 }
+
+/// The paper hand's three equal balls are tessellated once: every tip's mesh is the one
+/// `tip_mesh` gives for that finger alone, under its own name.
+#[test]
+fn equal_fingertips_share_one_tessellation_under_their_own_names() {
+    use grasplan::geometry::fibonacci_directions;
+    use grasplan_figures::model::{scene_meshes, tip_mesh, TIP_DIRECTIONS};
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let meshes = scene_meshes(&scene).unwrap();
+    let fingers = scene.hand.fingers();
+    assert_eq!(meshes.tips.len(), fingers.len());
+    let dirs = fibonacci_directions(TIP_DIRECTIONS);
+    for (mesh, f) in meshes.tips.iter().zip(fingers) {
+        let alone = tip_mesh(&format!("{} tip", f.name()), f.tip(), &dirs).unwrap();
+        assert_eq!(mesh, &alone);
+    }
+}
+
+/// Mesh vertices carry 6 significant digits, so view.json is short and reads back as the
+/// very view the pictures were drawn from.
+#[test]
+fn view_json_has_six_digit_vertices_and_reads_back_exactly() {
+    use grasplan_figures::model::{round_significant, VERTEX_DIGITS};
+    assert_eq!(round_significant(123.456789, 6), 123.457);
+    assert_eq!(round_significant(-0.000123456789, 6), -0.000123457);
+    assert_eq!(round_significant(98765432.1, 6), 98765400.0);
+    assert_eq!(round_significant(0.0, 6), 0.0);
+    let (scene, _, report) = bulb();
+    let data = PlanData::new(&scene, &report).unwrap();
+    let view = view_data(&data, 3).unwrap();
+    let json = serde_json::to_string(&view).unwrap();
+    let back: grasplan_figures::view::ViewData = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, view);
+    let meshes = view.object.iter().chain(
+        view.tasks
+            .iter()
+            .flat_map(|t| &t.grasps)
+            .flat_map(|g| std::iter::once(&g.hand.palm).chain(&g.hand.tips)),
+    );
+    for m in meshes {
+        for c in m.vertices.iter().flatten() {
+            assert_eq!(
+                *c,
+                round_significant(*c, VERTEX_DIGITS),
+                "{c} in {}",
+                m.name
+            );
+            let digits = format!("{c:e}")
+                .split('e')
+                .next()
+                .unwrap()
+                .chars()
+                .filter(char::is_ascii_digit)
+                .count();
+            assert!(digits <= VERTEX_DIGITS as usize, "{c} in {}", m.name);
+        }
+    }
+}
