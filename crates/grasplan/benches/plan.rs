@@ -1,11 +1,16 @@
 //! The bundled examples end to end, one thread: Algorithm 3 on the bulb's real feasible
-//! grasps for each task, and the whole plan (Algorithm 1, Algorithm 3 for both tasks, the
-//! cross table) for the bulb and the bottle.
+//! grasps for each task (as such, and replayed on scans of every grasp, the scans made
+//! beforehand), the scans themselves (`all_scans`, Q of every grasp), and the whole plan
+//! (Algorithm 1, Algorithm 3 for both tasks, the cross table) for the bulb and the bottle,
+//! without and with `all_q`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};
-use grasplan::plan::{grasp_contacts, plan, quality_settings, search_scene, PlanOptions};
-use grasplan::quality::{optimal_grasp, QualitySettings};
+use grasplan::plan::{
+    all_scans, grasp_contacts, plan, quality_settings, search_scene, PlanOptions,
+};
+use grasplan::quality::{optimal_grasp, optimal_grasp_from_scans, QualitySettings};
+use grasplan::task::Task;
 use std::path::Path;
 
 fn bench(c: &mut Criterion) {
@@ -28,19 +33,33 @@ fn bench(c: &mut Criterion) {
         parallel: false,
         ..quality_settings(&bulb.contact)
     };
+    let tasks: Vec<&Task> = bulb.tasks.iter().collect();
+    let scans = pool
+        .install(|| all_scans(&candidates, &settings, &tasks))
+        .unwrap();
     let mut group = c.benchmark_group("algorithm_3_bulb_one_thread");
-    for task in &bulb.tasks {
+    for (ti, task) in bulb.tasks.iter().enumerate() {
         group.bench_function(
             format!("task_{}_{}_grasps", task.name(), candidates.len()),
             |b| b.iter(|| pool.install(|| optimal_grasp(&candidates, &settings, task).unwrap())),
         );
+        group.bench_function(format!("task_{}_replayed_on_scans", task.name()), |b| {
+            b.iter(|| optimal_grasp_from_scans(&candidates, &settings, task, &scans[ti]).unwrap())
+        });
     }
+    group.bench_function(
+        format!("all_scans_{}_grasps_2_tasks", candidates.len()),
+        |b| b.iter(|| pool.install(|| all_scans(&candidates, &settings, &tasks).unwrap())),
+    );
     group.finish();
 
     let mut group = c.benchmark_group("plan_one_thread");
     for (name, scene) in [("bulb", &bulb), ("bottle", &bottle)] {
         group.bench_function(name, |b| {
             b.iter(|| pool.install(|| plan(scene, PlanOptions::default(), &none).unwrap()))
+        });
+        group.bench_function(format!("{name}_all_q"), |b| {
+            b.iter(|| pool.install(|| plan(scene, PlanOptions { all_q: true }, &none).unwrap()))
         });
     }
     group.finish();
