@@ -307,9 +307,9 @@ fn run_plan(
             Phase::Optimum => "optimum",
         });
     };
-    // The figures need Q of every grasp (computed alongside Algorithm 3) and the scene's
-    // meshes (tessellated while the plan runs); the report shows Q of every grasp only
-    // with --all-q.
+    // The figures need Q of every grasp (the plan scans every grasp and replays Algorithm 3
+    // on the scans) and the scene's meshes (tessellated while the plan runs); the report
+    // shows Q of every grasp only with --all-q.
     let (result, meshes) = pool.install(|| {
         rayon::join(
             || {
