@@ -123,7 +123,7 @@ struct Common {
     /// Write the JSON report to FILE (written to a temporary file, then renamed).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Coupling tolerance on max |β_i − β_j| [rad].
+    /// Coupling tolerance on max |β_i − β_j| \[rad\].
     #[arg(long, value_name = "RAD")]
     coupling_tolerance: Option<f64>,
     /// Tangent basis of the fingertip contacts.

@@ -28,7 +28,7 @@ pub struct Camera {
 
 impl Camera {
     /// A camera looking from azimuth `azimuth` (about the object's +z, from +x) and elevation
-    /// `elevation` (above the xy plane) [rad], with +z drawn upwards, centred on the origin
+    /// `elevation` (above the xy plane) \[rad\], with +z drawn upwards, centred on the origin
     /// at one pixel per unit. Use [`Camera::fit`] to frame points.
     pub fn from_angles(azimuth: f64, elevation: f64) -> Camera {
         let (sa, ca) = azimuth.sin_cos();

@@ -12,13 +12,13 @@ use crate::canvas::{Anchor, Canvas, Fill, Rgb, Shape, Stroke};
 use crate::view::{ContactView, GraspView, MeshView, ViewData};
 use nalgebra::Vector3;
 
-/// Picture size [px].
+/// Picture size \[px\].
 pub const WIDTH: u32 = 800;
-/// Picture size [px].
+/// Picture size \[px\].
 pub const HEIGHT: u32 = 640;
-/// Height of the legend band at the top [px].
+/// Height of the legend band at the top \[px\].
 const LEGEND_HEIGHT: f64 = 78.0;
-/// Margin around the drawing [px].
+/// Margin around the drawing \[px\].
 const MARGIN: f64 = 24.0;
 
 /// A viewpoint relative to the grasp: azimuth measured from the side the hand comes from.
@@ -26,9 +26,9 @@ const MARGIN: f64 = 24.0;
 pub struct Viewpoint {
     /// Its name, in file names.
     pub name: &'static str,
-    /// Azimuth about the object's +z, added to the azimuth of the hand's side [rad].
+    /// Azimuth about the object's +z, added to the azimuth of the hand's side \[rad\].
     pub azimuth_offset: f64,
-    /// Elevation above the object's xy plane [rad].
+    /// Elevation above the object's xy plane \[rad\].
     pub elevation: f64,
 }
 
@@ -69,7 +69,7 @@ pub const ORIGIN_COLOR: Rgb = Rgb(0, 0, 0);
 const NORMAL_COLOR: Rgb = Rgb(140, 15, 15);
 const CONE_COLOR: Rgb = Rgb(245, 150, 40);
 const TEXT: Rgb = Rgb(25, 25, 25);
-/// Radius of a contact dot [px].
+/// Radius of a contact dot \[px\].
 pub const CONTACT_DOT_RADIUS: f64 = 4.5;
 
 /// The camera of viewpoint `vp` on `grasp` (or the object alone), framing the object and the

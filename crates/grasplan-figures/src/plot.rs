@@ -28,13 +28,13 @@ pub fn ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 /// A plot box: data ranges mapped to a pixel rectangle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Axes {
-    /// Left edge [px].
+    /// Left edge \[px\].
     pub x0: f64,
-    /// Top edge [px].
+    /// Top edge \[px\].
     pub y0: f64,
-    /// Width [px].
+    /// Width \[px\].
     pub w: f64,
-    /// Height [px].
+    /// Height \[px\].
     pub h: f64,
     /// Data range along x.
     pub x_range: (f64, f64),

@@ -28,7 +28,7 @@ pub struct SigmaSeries {
 pub struct SigmaPlot {
     /// The task's index in the scene.
     pub task: usize,
-    /// Abscissa of every sample: its time [s], or its vertex index.
+    /// Abscissa of every sample: its time \[s\], or its vertex index.
     pub x: Vec<f64>,
     /// Whether `x` is time (trajectories, tables) or the vertex index (polytopes).
     pub is_time: bool,
@@ -115,9 +115,9 @@ pub fn sigma_plot_data(data: &PlanData, task: usize) -> Result<SigmaPlot, Error>
     })
 }
 
-/// Plot size [px].
+/// Plot size \[px\].
 pub const WIDTH: u32 = 900;
-/// Plot size [px].
+/// Plot size \[px\].
 pub const HEIGHT: u32 = 500;
 
 /// The task plot.

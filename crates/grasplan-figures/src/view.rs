@@ -31,7 +31,7 @@ pub struct ContactView {
     pub position: [f64; 3],
     /// Unit inward normal n_i (into the object).
     pub normal: [f64; 3],
-    /// Half-angle of the friction cone, atan μ (0 when frictionless) [rad].
+    /// Half-angle of the friction cone, atan μ (0 when frictionless) \[rad\].
     pub cone_half_angle: f64,
     /// Length to draw the normal and the cone with (length unit).
     pub arrow_length: f64,

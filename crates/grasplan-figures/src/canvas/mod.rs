@@ -69,11 +69,11 @@ impl Fill {
 pub struct Stroke {
     /// Colour.
     pub color: Rgb,
-    /// Width [px].
+    /// Width \[px\].
     pub width: f64,
     /// Opacity in [0, 1].
     pub opacity: f64,
-    /// Dash and gap length [px], `None` for a solid line.
+    /// Dash and gap length \[px\], `None` for a solid line.
     pub dash: Option<f64>,
 }
 
@@ -132,7 +132,7 @@ pub enum Shape {
     Circle {
         /// Centre.
         center: [f64; 2],
-        /// Radius [px].
+        /// Radius \[px\].
         radius: f64,
         /// Fill, if any.
         fill: Option<Fill>,
@@ -145,7 +145,7 @@ pub enum Shape {
         at: [f64; 2],
         /// The text.
         text: String,
-        /// Font size (em) [px].
+        /// Font size (em) \[px\].
         size: f64,
         /// Colour.
         color: Rgb,
@@ -170,9 +170,9 @@ pub enum PngCompression {
 /// A drawing: a white (or `background`) canvas and its shapes, painted in order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Canvas {
-    /// Width [px].
+    /// Width \[px\].
     pub width: u32,
-    /// Height [px].
+    /// Height \[px\].
     pub height: u32,
     /// Background colour.
     pub background: Rgb,
@@ -589,7 +589,7 @@ impl Canvas {
     }
 }
 
-/// Width of `text` at `size` in the bundled font [px].
+/// Width of `text` at `size` in the bundled font \[px\].
 pub fn text_width(text: &str, size: f64) -> f64 {
     let f = font();
     let scaled = f.as_scaled(px_scale(size));

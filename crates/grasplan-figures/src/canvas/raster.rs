@@ -808,7 +808,7 @@ fn clip_to_box(points: &[[f64; 2]], lo: [f64; 2], hi: [f64; 2]) -> Vec<[f64; 2]>
     poly
 }
 
-/// How far [px] a solid stroke's centre line may move when points in a nearly straight run
+/// How far \[px\] a solid stroke's centre line may move when points in a nearly straight run
 /// are dropped: a twentieth of a pixel changes no edge pixel by more than 5 % coverage. A
 /// curve sampled every pixel or two (σ along a trajectory) keeps a fraction of its points.
 const SIMPLIFY_TOLERANCE: f64 = 0.05;
@@ -839,7 +839,7 @@ fn simplified(path: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
     out
 }
 
-/// The shortest dash [px] drawn as dashes; shorter ones would not show as dashes, and the
+/// The shortest dash \[px\] drawn as dashes; shorter ones would not show as dashes, and the
 /// stroke is drawn solid.
 const MIN_DASH: f64 = 0.25;
 

@@ -100,7 +100,7 @@ pub struct GraspContact {
 
 impl GraspContact {
     /// A validated contact without explicit tangents. `inward_normal` must be unit to
-    /// [`UNIT_TOLERANCE`] (it is renormalised exactly).
+    /// `UNIT_TOLERANCE` (it is renormalised exactly).
     pub fn new(
         position: Point3,
         inward_normal: Vector3,
@@ -135,7 +135,7 @@ impl GraspContact {
     }
 
     /// The same contact with explicit tangents (o, t), checked: unit, mutually orthogonal
-    /// and orthogonal to n, with o × t = n, all to [`UNIT_TOLERANCE`].
+    /// and orthogonal to n, with o × t = n, all to `UNIT_TOLERANCE`.
     pub fn with_tangents(mut self, o: Vector3, t: Vector3) -> Result<Self, ContactError> {
         let n = self.inward_normal.into_inner();
         let defects = [

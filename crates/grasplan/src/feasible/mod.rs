@@ -32,9 +32,9 @@ pub struct FeasibleSettings {
     /// The coupling condition g(β) = 0 holds when max_{i,j} |s_i − s_j| ≤ this [rad for the
     /// paper's hand]. The paper states none; the feasible count depends strongly on it.
     pub coupling_tolerance: f64,
-    /// Brent's method stops when the bracket is narrower than this [rad]. Default 1e-12.
+    /// Brent's method stops when the bracket is narrower than this \[rad\]. Default 1e-12.
     pub root_tolerance: f64,
-    /// Bisection of a root-free-unproven interval stops at this width [rad]. Default 1e-9.
+    /// Bisection of a root-free-unproven interval stops at this width \[rad\]. Default 1e-9.
     pub min_bracket_width: f64,
     /// A grazing contact: |ρ| below this on an interval of `min_bracket_width`, relative to
     /// the fingertip's bounding radius. Default 1e-9.
@@ -143,7 +143,7 @@ pub struct FingerContact {
     pub inward_normal: UnitVector3,
     /// Index of the object part the contact lies on.
     pub part: usize,
-    /// ρ at the root (a measure of the root's accuracy) [length].
+    /// ρ at the root (a measure of the root's accuracy) \[length\].
     pub residual: f64,
 }
 

@@ -162,7 +162,7 @@ pub struct ContactSettings {
     pub model: ContactModel,
     /// Coulomb friction coefficient μ of every contact.
     pub mu: f64,
-    /// Force bound f^U of every contact [N].
+    /// Force bound f^U of every contact \[N\].
     pub f_max: f64,
     /// The tangent basis of the fingertip contacts (the palm keeps its printed o_p, t_p).
     pub tangent_basis: TangentBasis,
@@ -173,7 +173,7 @@ pub struct ContactSettings {
 /// Values given on the command line, which win over the scene's.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneOverrides {
-    /// `search.coupling_tolerance` [rad].
+    /// `search.coupling_tolerance` \[rad\].
     pub coupling_tolerance: Option<f64>,
     /// `contact.tangent_basis`.
     pub tangent_basis: Option<TangentBasis>,

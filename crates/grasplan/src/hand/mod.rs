@@ -10,7 +10,7 @@
 //! Frames: the hand frame F_H is the frame of the palm. Each joint's `origin` is the rigid
 //! transform from its parent link (the hand frame for the first joint) to the joint frame at
 //! zero motion; a revolute joint then rotates about `axis` (a unit vector in the joint frame)
-//! by its value [rad], a prismatic one translates along it by its value [length]. The
+//! by its value \[rad\], a prismatic one translates along it by its value \[length\]. The
 //! fingertip and its direction `d` are given in the last joint's frame. The palm contact point
 //! is given in the hand frame, and the hand's +z axis is the approach direction: a placement
 //! puts +z along the object's inward normal at the palm contact (Section 5).
@@ -91,9 +91,9 @@ pub enum HandError {
 /// The kind of a joint (a closed set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
-    /// Rotation about the axis by the joint value [rad].
+    /// Rotation about the axis by the joint value \[rad\].
     Revolute,
-    /// Translation along the axis by the joint value [length].
+    /// Translation along the axis by the joint value \[length\].
     Prismatic,
 }
 
@@ -147,7 +147,7 @@ pub enum Fingertip {
     Ball {
         /// Centre, in the last joint's frame.
         center: Point3,
-        /// Radius [length], > 0.
+        /// Radius \[length\], > 0.
         radius: f64,
     },
     /// Any convex shape, placed at `pose` (`link_from_shape`); the general path is used.

@@ -203,11 +203,11 @@ pub enum Patch {
     Sphere {
         /// Centre of the sphere (object frame).
         center: Point3,
-        /// Radius [length], > 0.
+        /// Radius \[length\], > 0.
         radius: f64,
-        /// Latitude grid φ [rad].
+        /// Latitude grid φ \[rad\].
         phi: Grid,
-        /// Longitude grid ψ [rad].
+        /// Longitude grid ψ \[rad\].
         psi: Grid,
     },
     /// A planar disc patch (Example 2): r_p = c + φ (cos ψ u + sin ψ v), with a fixed palm
@@ -225,9 +225,9 @@ pub enum Patch {
         t: Vector3,
         /// Inward normal n_p (into the object); (o, t, n) right-handed orthonormal.
         n: Vector3,
-        /// Radius grid φ [length].
+        /// Radius grid φ \[length\].
         phi: Grid,
-        /// Angle grid ψ [rad].
+        /// Angle grid ψ \[rad\].
         psi: Grid,
     },
     /// Approach directions around the object (see the module documentation): the palm moves
@@ -241,14 +241,14 @@ pub enum Patch {
     },
 }
 
-/// A named set of placements: a patch and the roll grid θ [rad].
+/// A named set of placements: a patch and the roll grid θ \[rad\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlacementSet {
     /// A name for reports and errors.
     pub name: String,
     /// The patch.
     pub patch: Patch,
-    /// Roll about n_p [rad].
+    /// Roll about n_p \[rad\].
     pub theta: Grid,
 }
 
@@ -309,7 +309,7 @@ pub fn approach_tangents(n: &Vector3) -> (Vector3, Vector3) {
     (o, n.cross(&o))
 }
 
-/// One approach direction with its (elevation, azimuth) [rad].
+/// One approach direction with its (elevation, azimuth) \[rad\].
 fn approach_directions(
     name: &str,
     directions: &Directions,

@@ -75,7 +75,7 @@ pub struct TaskResult {
     pub q_by_grasp: Option<Vec<Quality>>,
 }
 
-/// Wall times of the phases [s].
+/// Wall times of the phases \[s\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Timing {
     /// Algorithm 1.

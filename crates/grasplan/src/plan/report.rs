@@ -30,7 +30,7 @@ pub struct UnitsReport {
 /// The settings the run used.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct SettingsReport {
-    /// Coupling tolerance on max |β_i − β_j| [rad].
+    /// Coupling tolerance on max |β_i − β_j| \[rad\].
     pub coupling_tolerance: f64,
     /// Contact model: "linearized", "exact", "frictionless" or "soft_finger".
     pub contact_model: String,
@@ -40,7 +40,7 @@ pub struct SettingsReport {
     pub tangent_basis: String,
     /// Friction coefficient.
     pub mu: f64,
-    /// Force bound [N].
+    /// Force bound \[N\].
     pub f_max: f64,
     /// Whether the palm is a contact.
     pub palm_contact: bool,
@@ -136,7 +136,7 @@ pub struct GraspReport {
 pub struct CriticalReport {
     /// Sample index k̂ (0-based).
     pub index: usize,
-    /// Its time [s], for trajectories.
+    /// Its time \[s\], for trajectories.
     pub time: Option<f64>,
     /// Its vertex index, for polytopes.
     pub vertex: Option<usize>,
@@ -186,7 +186,7 @@ pub struct CrossReport {
     pub q: BTreeMap<String, Option<f64>>,
 }
 
-/// Phase wall times [s].
+/// Phase wall times \[s\].
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct TimingReport {
     /// Algorithm 1.

@@ -22,7 +22,7 @@
 //! √(tolerance / curvature radius) on curved pairs (1e-5 rad by default), so it is then
 //! refined on the unit sphere. For separated pairs a descent that drives the tangential part
 //! of the support point to zero certifies the normal to 1e-9 rad and ρ to rounding (the bound
-//! is derived at [`certified_separated`]); where it cannot (a kink of p_S at the minimum), and
+//! is derived at `certified_separated`); where it cannot (a kink of p_S at the minimum), and
 //! in the other regimes, gradient descent then gradient sampling for the kinks of p_S refine
 //! it to about 1e-8 rad.
 //!
@@ -33,7 +33,7 @@
 //!
 //! # Cost
 //!
-//! Separated pairs: GJK to a relative bracket of [`GJK_HANDOFF_REL_TOLERANCE`] (5–15
+//! Separated pairs: GJK to a relative bracket of `GJK_HANDOFF_REL_TOLERANCE` (5–15
 //! iterations of two support calls each on curved pairs, exact on polytopes), the certified
 //! descent (about ten support calls) and the witness GJK (one or two iterations); if the
 //! descent does not certify, GJK resumes to the full tolerance and the normal refinement
@@ -181,7 +181,7 @@ fn check_range(
 const SEPARATED_NORMAL_ACCURACY: f64 = 1e-7;
 
 /// Certified angular accuracy (rad) of a separated pair's normal found by the descent on the
-/// sphere (see [`certified_separated`]): ten times below the refinement's final sampling
+/// sphere (see `certified_separated`): ten times below the refinement's final sampling
 /// radius; the witness step then moves the pair by at most 1e-9 times its offset
 /// |δ − ρ| (see [`super::witness`]). A decade costs about one descent step.
 const CERTIFIED_NORMAL_ACCURACY: f64 = 1e-9;
@@ -402,7 +402,7 @@ fn certified_separated(
 }
 
 /// The contact of a separated GJK result that is exact to [`SEPARATED_NORMAL_ACCURACY`] (see
-/// [`certified_separated`]), as on polytopes, with GJK's barycentric witnesses put on the
+/// `certified_separated`), as on polytopes, with GJK's barycentric witnesses put on the
 /// supporting planes; `None` if the bracket is too wide for that.
 fn exact_separated(
     diff: &MinkowskiDifference<'_>,
