@@ -211,10 +211,11 @@ pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)
         .collect()
 }
 
-/// Writes `bytes` to `path` atomically ([`grasplan::atomic_file::write`]); the error names
-/// the file.
+/// Writes `bytes` to `path` whole or not at all ([`grasplan::atomic_file::write_regenerable`]:
+/// figures can be made again, so an old file is removed before the new one is renamed into
+/// place); the error names the file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    grasplan::atomic_file::write(path, bytes).map_err(|source| Error::Io {
+    grasplan::atomic_file::write_regenerable(path, bytes).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })
