@@ -1,6 +1,6 @@
 //! Writing a file so that readers see the old file or the whole new one, never a part: the
 //! bytes go to a temporary file in the same folder, which then replaces the target by a
-//! rename. Used for reports and the decomposition cache ([`write`]) and for figures
+//! rename. Used for reports and the decomposition cache ([`write()`]) and for figures
 //! ([`write_regenerable`], which removes the old file just before the rename).
 
 use std::io::Write;
@@ -13,7 +13,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_with(path, bytes, false)
 }
 
-/// Like [`write`], for files that can be made again (figures): once the new bytes are
+/// Like [`write()`], for files that can be made again (figures): once the new bytes are
 /// written in full, an existing `path` is removed before the rename, so that no rename
 /// replaces a file. (ext4 starts writing back a file that a rename replaces, its guard
 /// against empty files after a crash; for the 22 files of `--figures` into an existing
