@@ -5,7 +5,7 @@
 //! by one, replacing the faces a point sees by a cone to the horizon. Coplanar triangles are
 //! then merged into polygonal faces, so a box built from its 8 corners has 6 square faces.
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 use super::check_finite;
 use crate::geometry::{
@@ -249,7 +249,7 @@ impl Adjacency {
             cluster_sin.push((1.0 - cos * cos).max(0.0).sqrt());
             cluster_min_offset.push(min_offset);
         }
-        let mut slot_of_edge: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut slot_of_edge: HashMap<(usize, usize), usize> = HashMap::default();
         let mut slot_face = vec![0usize; face_vertices.len()];
         for (fi, f) in faces.iter().enumerate() {
             for k in 0..f.len {
@@ -498,7 +498,7 @@ fn hull_triangles(pts: &[Point3], tol: f64) -> Result<Vec<Tri>, GeometryError> {
     let centroid =
         Point3::from((pts[i0].coords + pts[i1].coords + pts[i2].coords + pts[i3].coords) / 4.0);
     let mut faces: Vec<Option<Tri>> = Vec::new();
-    let mut edge_face: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut edge_face: HashMap<(usize, usize), usize> = HashMap::default();
     let add =
         |faces: &mut Vec<Option<Tri>>, edge_face: &mut HashMap<(usize, usize), usize>, t: Tri| {
             let id = faces.len();
@@ -516,7 +516,7 @@ fn hull_triangles(pts: &[Point3], tol: f64) -> Result<Vec<Tri>, GeometryError> {
     }
     let seed = [i0, i1, i2, i3];
     let mut visible: Vec<usize> = Vec::new();
-    let mut in_visible: HashSet<usize> = HashSet::new();
+    let mut in_visible: HashSet<usize> = HashSet::default();
     for (pi, p) in pts.iter().enumerate() {
         if seed.contains(&pi) {
             continue;
@@ -612,7 +612,7 @@ fn parry_hull(points: &[Point3]) -> Option<(Vec<Point3>, Vec<Tri>)> {
     let pv: Vec<PVector> = points.iter().map(|p| PVector::new(p.x, p.y, p.z)).collect();
     let (v, t) = parry3d_f64::transformation::try_convex_hull(&pv).ok()?;
     // Identical vertices under different indices would hide shared edges from the face merge.
-    let mut index: HashMap<[u64; 3], usize> = HashMap::new();
+    let mut index: HashMap<[u64; 3], usize> = HashMap::default();
     let mut pts: Vec<Point3> = Vec::with_capacity(v.len());
     let remap: Vec<usize> = v
         .iter()
@@ -749,7 +749,7 @@ impl ConvexPolytope {
             }
             i
         }
-        let mut edge_owner: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut edge_owner: HashMap<(usize, usize), usize> = HashMap::default();
         for (ti, t) in tris.iter().enumerate() {
             for k in 0..3 {
                 edge_owner.insert((t.v[k], t.v[(k + 1) % 3]), ti);
@@ -773,7 +773,7 @@ impl ConvexPolytope {
                 }
             }
         }
-        let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+        let mut groups: HashMap<usize, Vec<usize>> = HashMap::default();
         for ti in 0..tris.len() {
             let r = find(&mut parent, ti);
             groups.entry(r).or_default().push(ti);
@@ -782,7 +782,7 @@ impl ConvexPolytope {
         roots.sort_unstable();
 
         // Re-index the hull vertices.
-        let mut remap: HashMap<usize, usize> = HashMap::new();
+        let mut remap: HashMap<usize, usize> = HashMap::default();
         let mut vertices = Vec::new();
         let mut faces = Vec::new();
         let mut face_vertices = Vec::new();
@@ -875,7 +875,7 @@ impl ConvexPolytope {
             }
         }
         let mut edge_slots = Vec::with_capacity(face_vertices.len());
-        let mut edge_set = HashSet::new();
+        let mut edge_set = HashSet::default();
         for f in &faces {
             let ids = &face_vertices[f.start..f.start + f.len];
             for k in 0..f.len {
