@@ -7,7 +7,8 @@ mod quality_fixtures;
 use grasplan::contact::GraspContact;
 use grasplan::contact::{ContactModel, TangentBasis};
 use grasplan::quality::{
-    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, Quality, QualitySettings, TaskScan,
+    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, Quality, QualityError,
+    QualitySettings, TaskScan,
 };
 use grasplan::task::Task;
 use quality_fixtures::*;
@@ -176,6 +177,7 @@ fn scans_of_the_wrong_shape_are_errors() {
     let mut sc = scans(&grasps, &s, &task);
     sc[1].sigmas.pop();
     let e = optimal_grasp_from_scans(&grasps, &s, &task, &sc).unwrap_err();
+    assert!(matches!(e, QualityError::ScanMismatch(_)), "{e:?}");
     assert!(e.to_string().contains("candidate 1"), "{e}");
     let e = optimal_grasp_from_scans(&grasps, &s, &task, &sc[..1]).unwrap_err();
     assert!(e.to_string().contains("1 scans for 2 candidates"), "{e}");

@@ -97,6 +97,9 @@ pub enum QualityError {
     /// The LP solver rejected the problem or failed numerically.
     #[error("LP solver: {0}")]
     Lp(String),
+    /// Scans given to [`optimal_grasp_from_scans`] that do not fit its candidates or task.
+    #[error("scans do not fit: {0}")]
+    ScanMismatch(String),
     /// The interior-point solver failed (neither optimal nor infeasible).
     #[error("conic solver: {0}")]
     Solver(String),

@@ -45,17 +45,12 @@ pub fn optimal_grasp(
     settings: &QualitySettings,
     task: &Task,
 ) -> Result<OptimumReport, QualityError> {
-    let quiet = QualitySettings {
-        record_sigmas: false,
-        ..*settings
-    };
     search(
         grasps,
         settings,
         task,
         |_, bound, ev| ev.get()?.quality_bounded(task, bound),
-        |_, w, _, inc, ev| prune_keep(ev.get()?.sigma_cold(w)?, inc),
-        &quiet,
+        |_, w, inc, ev| prune_keep(ev.get()?.sigma_cold(w)?, inc),
     )
 }
 
@@ -76,8 +71,8 @@ pub fn optimal_grasp(
 ///   makes it.
 ///
 /// # Errors
-/// As [`optimal_grasp`]; a scan of another length than the task is a
-/// [`QualityError::Lp`] naming the candidate.
+/// As [`optimal_grasp`]; scans that do not fit the candidates or the task are a
+/// [`QualityError::ScanMismatch`] naming the candidate.
 pub fn optimal_grasp_from_scans(
     grasps: &[Vec<GraspContact>],
     settings: &QualitySettings,
@@ -86,36 +81,31 @@ pub fn optimal_grasp_from_scans(
 ) -> Result<OptimumReport, QualityError> {
     let k = task.samples().len();
     if scans.len() != grasps.len() {
-        return Err(QualityError::Lp(format!(
+        return Err(QualityError::ScanMismatch(format!(
             "{} scans for {} candidates",
             scans.len(),
             grasps.len()
         )));
     }
     if let Some(i) = scans.iter().position(|s| s.sigmas.len() != k) {
-        return Err(QualityError::Lp(format!(
+        return Err(QualityError::ScanMismatch(format!(
             "the scan of candidate {i} has {} σ's for a task of {k} samples",
             scans[i].sigmas.len()
         )));
     }
-    let quiet = QualitySettings {
-        record_sigmas: false,
-        ..*settings
-    };
     search(
         grasps,
         settings,
         task,
         |idx, bound, _| Ok(replay_evaluation(&scans[idx], bound)),
-        |j, w, k_hat, inc, ev| {
-            let s = scans[j].sigmas[k_hat];
+        |j, w, inc, ev| {
+            let s = scans[j].sigmas[inc.critical_index];
             if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
                 Ok(s < inc.q)
             } else {
                 prune_keep(ev.get()?.sigma_cold(w)?, inc)
             }
         },
-        &quiet,
     )
 }
 
@@ -164,8 +154,9 @@ impl Slot<'_> {
 }
 
 /// Algorithm 3's loop, with the evaluation of Steps 2/5 (`evaluate(candidate, Q̂, its
-/// evaluator)`) and Step 4's test (`keep(candidate, w_k̂, k̂, incumbent, its evaluator)`)
-/// given. The evaluator argument builds the candidate's evaluator (with `quiet` settings)
+/// evaluator)`) and Step 4's test (`keep(candidate, w_k̂, incumbent, its evaluator)`)
+/// given. The evaluator argument builds the candidate's evaluator (with `settings`, σ's not
+/// recorded)
 /// on its first call and returns it; it is kept for later steps.
 fn search<E, K>(
     grasps: &[Vec<GraspContact>],
@@ -173,15 +164,18 @@ fn search<E, K>(
     task: &Task,
     mut evaluate: E,
     keep: K,
-    quiet: &QualitySettings,
 ) -> Result<OptimumReport, QualityError>
 where
     E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
-    K: Fn(usize, &Wrench, usize, &Optimum, &mut Slot<'_>) -> Result<bool, QualityError> + Sync,
+    K: Fn(usize, &Wrench, &Optimum, &mut Slot<'_>) -> Result<bool, QualityError> + Sync,
 {
     if task.samples().is_empty() {
         return Err(QualityError::EmptyTask);
     }
+    let quiet = &QualitySettings {
+        record_sigmas: false,
+        ..*settings
+    };
     let mut report = OptimumReport {
         optimum: None,
         candidates: grasps.len(),
@@ -245,7 +239,6 @@ where
             keep(
                 j,
                 &w,
-                inc.critical_index,
                 inc,
                 &mut Slot {
                     ev: slot,
