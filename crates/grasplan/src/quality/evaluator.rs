@@ -297,8 +297,8 @@ impl GraspEvaluator {
     ) -> Result<Bounded, QualityError> {
         let n = samples.len();
         let mut sigma = vec![f64::NAN; n];
+        // The running maximum; the critical sample is read from `sigma` at the end.
         let mut best = f64::NEG_INFINITY;
-        let mut critical = 0;
         let mut coarse: Vec<usize> = (0..n).step_by(SKIP_STRIDE).collect();
         if coarse.last() != Some(&(n - 1)) {
             coarse.push(n - 1);
@@ -309,10 +309,7 @@ impl GraspEvaluator {
                 return Ok(Bounded::AtLeastBound);
             }
             sigma[k] = s;
-            if s > best || (s == best && k < critical) {
-                best = s;
-                critical = k;
-            }
+            best = best.max(s);
         }
         for gap in coarse.windows(2) {
             let (mut left, right) = (gap[0], gap[1]);
@@ -330,12 +327,11 @@ impl GraspEvaluator {
                 }
                 sigma[k] = s;
                 left = k;
-                if s > best || (s == best && k < critical) {
-                    best = s;
-                    critical = k;
-                }
+                best = best.max(s);
             }
         }
+        // The lowest solved k with σ = Q (skipped samples are below Q, NaN equals nothing).
+        let critical = sigma.iter().position(|&s| s == best).unwrap_or(0);
         if let Some(r) = record {
             *r = sigma;
         }
