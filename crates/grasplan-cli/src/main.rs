@@ -326,18 +326,12 @@ fn run_plan(
     let result = result
         .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
     pb.finish_and_clear();
-    let mut report = grasplan::plan::report::Report::new(&scene, &result);
-    let figure_q: Vec<_> = if all_q {
-        Vec::new()
-    } else {
-        report
-            .tasks
-            .iter_mut()
-            .map(|t| t.q_by_grasp.take())
-            .collect()
-    };
+    let report = grasplan::plan::report::Report::new(&scene, &result);
     if common.json || common.out.is_some() {
-        emit_json(common, &output::json::report_value(&report, feasible_only))?;
+        emit_json(
+            common,
+            &output::json::report_value(&report, feasible_only, all_q),
+        )?;
     }
     if !common.json {
         print_out(&output::text::summary(
@@ -348,11 +342,6 @@ fn run_plan(
         ))?;
     }
     if let Some((dir, png)) = figures {
-        for (t, q) in report.tasks.iter_mut().zip(figure_q) {
-            if q.is_some() {
-                t.q_by_grasp = q;
-            }
-        }
         let meshes = meshes.transpose().map_err(|e| {
             Failure::Other(anyhow::anyhow!(e).context(format!("figures in {}", dir.display())))
         })?;
