@@ -37,42 +37,42 @@ fn stroke_style(s: &Stroke) -> tiny_skia::Stroke {
     }
 }
 
+/// Fills and outlines `p` as the canvas does.
+fn draw(
+    pm: &mut tiny_skia::Pixmap,
+    p: &tiny_skia::Path,
+    fill: Option<&Fill>,
+    stroke: Option<&Stroke>,
+) {
+    let id = tiny_skia::Transform::identity();
+    if let Some(f) = fill {
+        pm.fill_path(
+            p,
+            &paint(f.color, f.opacity),
+            tiny_skia::FillRule::Winding,
+            id,
+            None,
+        );
+    }
+    if let Some(s) = stroke {
+        pm.stroke_path(p, &paint(s.color, s.opacity), &stroke_style(s), id, None);
+    }
+}
+
 /// The shapes drawn with tiny-skia onto the canvas's background, as RGB rows.
 fn reference(canvas: &Canvas) -> Vec<u8> {
     let mut pm = tiny_skia::Pixmap::new(W, H).unwrap();
     let bg = canvas.background;
     pm.fill(tiny_skia::Color::from_rgba8(bg.0, bg.1, bg.2, 255));
-    let id = tiny_skia::Transform::identity();
     for shape in &canvas.shapes {
         match shape {
             Shape::Polygon {
                 points,
                 fill,
                 stroke,
-            } => {
-                let p = path(points, true);
-                if let Some(f) = fill {
-                    pm.fill_path(
-                        &p,
-                        &paint(f.color, f.opacity),
-                        tiny_skia::FillRule::Winding,
-                        id,
-                        None,
-                    );
-                }
-                if let Some(s) = stroke {
-                    pm.stroke_path(&p, &paint(s.color, s.opacity), &stroke_style(s), id, None);
-                }
-            }
+            } => draw(&mut pm, &path(points, true), fill.as_ref(), stroke.as_ref()),
             Shape::Polyline { points, stroke } => {
-                let p = path(points, false);
-                pm.stroke_path(
-                    &p,
-                    &paint(stroke.color, stroke.opacity),
-                    &stroke_style(stroke),
-                    id,
-                    None,
-                );
+                draw(&mut pm, &path(points, false), None, Some(stroke))
             }
             Shape::Circle {
                 center,
@@ -86,18 +86,7 @@ fn reference(canvas: &Canvas) -> Vec<u8> {
                     *radius as f32,
                 )
                 .unwrap();
-                if let Some(f) = fill {
-                    pm.fill_path(
-                        &p,
-                        &paint(f.color, f.opacity),
-                        tiny_skia::FillRule::Winding,
-                        id,
-                        None,
-                    );
-                }
-                if let Some(s) = stroke {
-                    pm.stroke_path(&p, &paint(s.color, s.opacity), &stroke_style(s), id, None);
-                }
+                draw(&mut pm, &p, fill.as_ref(), stroke.as_ref());
             }
             other => panic!("not compared here: {other:?}"),
         }

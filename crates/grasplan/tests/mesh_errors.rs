@@ -385,19 +385,11 @@ fn non_orientable_closed_surface_is_an_error() {
 fn obj_polygons_are_triangulated() {
     let dir = tempfile::tempdir().unwrap();
     let (v, _) = cube();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
     let mut text = String::new();
     for p in &v {
         text += &format!("v {} {} {}\n", p[0], p[1], p[2]);
     }
-    for q in &quads {
+    for q in &CUBE_QUADS {
         text += &format!("f {} {} {} {}\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
     }
     let (m, _) = load(&write_text(dir.path(), "quads.obj", &text)).unwrap();

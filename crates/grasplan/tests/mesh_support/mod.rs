@@ -41,20 +41,22 @@ pub fn obj_text(vertices: &[[f64; 3]], triangles: &[[usize; 3]]) -> String {
     s
 }
 
+/// The unit cube's faces as outward quads of [`cube`]'s corners.
+pub const CUBE_QUADS: [[usize; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
 /// The unit cube's corners and outward triangles.
 pub fn cube() -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
     let v = (0..8)
         .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
         .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let t = quads
+    let t = CUBE_QUADS
         .iter()
         .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
         .collect();
