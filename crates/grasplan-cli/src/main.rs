@@ -252,7 +252,7 @@ fn print_out(text: &str) -> Result<(), Failure> {
     }
 }
 
-fn emit_json(common: &Common, value: &serde_json::Value) -> Result<(), Failure> {
+fn emit_json(common: &Common, value: &impl serde::Serialize) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).context("cannot serialise the report")? + "\n";
     if let Some(out) = &common.out {
         write_atomically(out, &text)?;
@@ -328,10 +328,7 @@ fn run_plan(
     pb.finish_and_clear();
     let report = grasplan::plan::report::Report::new(&scene, &result);
     if common.json || common.out.is_some() {
-        emit_json(
-            common,
-            &output::json::report_value(&report, feasible_only, all_q),
-        )?;
+        emit_json(common, &output::json::shown_report(&report, all_q))?;
     }
     if !common.json {
         print_out(&output::text::summary(

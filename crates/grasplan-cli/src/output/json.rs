@@ -1,23 +1,18 @@
 //! The JSON report (schema documented in the README).
 
 use grasplan::plan::report::Report;
-use serde_json::Value;
+use std::borrow::Cow;
 
-/// The report as JSON; `grasplan feasible` drops the task sections, and Q of every grasp
-/// (`q_by_grasp`, which `--figures` computes for its Q maps) is shown only with `--all-q`.
-pub fn report_value(report: &Report, feasible_only: bool, all_q: bool) -> Value {
-    let mut v = serde_json::to_value(report).expect("the report serialises");
-    if let Value::Object(map) = &mut v {
-        if feasible_only {
-            map.remove("tasks");
-            map.remove("cross");
-        } else if !all_q {
-            if let Some(Value::Array(tasks)) = map.get_mut("tasks") {
-                for t in tasks.iter_mut().filter_map(Value::as_object_mut) {
-                    t.remove("q_by_grasp");
-                }
-            }
-        }
+/// The report as written: Q of every grasp (`q_by_grasp`, which `--figures` computes for
+/// its Q maps) only with `--all-q`. (`grasplan feasible`'s report has no task sections: they
+/// are empty, and empty ones are not written.)
+pub fn shown_report(report: &Report, all_q: bool) -> Cow<'_, Report> {
+    if all_q || report.tasks.iter().all(|t| t.q_by_grasp.is_none()) {
+        return Cow::Borrowed(report);
     }
-    v
+    let mut shown = report.clone();
+    for t in &mut shown.tasks {
+        t.q_by_grasp = None;
+    }
+    Cow::Owned(shown)
 }

@@ -220,9 +220,11 @@ pub struct Report {
     pub search: SearchReport,
     /// The feasible grasps.
     pub grasps: Vec<GraspReport>,
-    /// The tasks.
+    /// The tasks (absent from `grasplan feasible`'s report, which has none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tasks: Vec<TaskReport>,
-    /// The cross table.
+    /// The cross table (absent with the tasks).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cross: Vec<CrossReport>,
     /// Phase times (with `meshes[].decomposition_s` and `meshes[].cached`, the only parts
     /// that differ between runs).
