@@ -3,7 +3,10 @@
 //! and the object frame's axes at its origin; orthographic, painter's algorithm, Lambert
 //! shading.
 //!
-//! Visibility: triangles, links and fingertips are sorted far to near. A contact whose
+//! Visibility: triangles, links and fingertips are sorted far to near, on either side of the
+//! palm disc's plane: what lies beyond the plane (seen from the camera) is drawn first, then
+//! the disc, then what lies on the camera's side, triangles and links crossing the plane cut
+//! in two (exact for the disc, which touches the object at the palm contact). A contact whose
 //! outward normal faces the viewer is drawn on top of everything (so the fingertip pressing on
 //! it does not hide it); one facing away is sorted with the rest, and the object hides it.
 
@@ -111,11 +114,94 @@ pub fn grasp_camera(view: &ViewData, grasp: Option<&GraspView>, vp: &Viewpoint) 
 }
 
 struct Painter {
-    items: Vec<(f64, Shape)>,
+    /// (layer, depth, shape): drawn by layer, then far to near.
+    items: Vec<(u8, f64, Shape)>,
     light: Vector3<f64>,
     /// Triangles deeper than this (extent along the view direction, length unit) are
     /// bisected along their longest edge, so that sorting by centroid depth stays right.
     max_depth_extent: f64,
+    /// The palm disc's plane, when the picture has a hand seen not edge-on to it.
+    plane: Option<Plane>,
+}
+
+/// The plane of the palm disc, the one splitting plane of the pictures' painter: what lies
+/// beyond it (seen from the camera) is drawn before the disc ([`FAR_LAYER`]), what lies on
+/// the camera's side after it ([`NEAR_LAYER`]), with triangles and links crossing it cut in
+/// two. The disc touches the object at the palm contact, where sorting by centroid depth
+/// alone puts object facets in front of it.
+#[derive(Debug, Clone, Copy)]
+struct Plane {
+    /// A point of the plane.
+    point: Vector3<f64>,
+    /// Unit normal, towards the camera.
+    normal: Vector3<f64>,
+    /// Points within this distance of the plane are on it (length unit; the view data's
+    /// vertices are rounded to 6 significant digits).
+    tolerance: f64,
+}
+
+impl Plane {
+    /// Signed distance of `x` from the plane, positive on the camera's side.
+    fn side(&self, x: &Vector3<f64>) -> f64 {
+        self.normal.dot(&(x - self.point))
+    }
+
+    /// The layer of what lies at signed distance `s`. What lies on the plane (a face the
+    /// disc rests on) is drawn before the disc.
+    fn layer(&self, s: f64) -> u8 {
+        if s > self.tolerance {
+            NEAR_LAYER
+        } else {
+            FAR_LAYER
+        }
+    }
+}
+
+/// Layers of the painter: beyond the palm disc's plane, the disc, on the camera's side (and
+/// everything when there is no disc to split by).
+const FAR_LAYER: u8 = 0;
+const DISC_LAYER: u8 = 1;
+const NEAR_LAYER: u8 = 2;
+
+/// Cuts triangle `t` by `plane` into the pieces on either side, with their layers.
+fn split_by_plane(t: [Vector3<f64>; 3], plane: &Plane, out: &mut Vec<(u8, [Vector3<f64>; 3])>) {
+    let s = t.map(|v| plane.side(&v));
+    let tol = plane.tolerance;
+    // A triangle in the plane (a face the disc rests on) is drawn before the disc.
+    if s.iter().all(|&d| d <= tol) {
+        return out.push((FAR_LAYER, t));
+    }
+    if s.iter().all(|&d| d >= -tol) {
+        return out.push((NEAR_LAYER, t));
+    }
+    // One corner alone on its side (strictly), the other two on the other side or on the
+    // plane: a triangle on the lone corner's side and a quadrilateral on the other.
+    let lone = (0..3)
+        .find(|&i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            (s[i] > tol && s[j] <= tol && s[k] <= tol)
+                || (s[i] < -tol && s[j] >= -tol && s[k] >= -tol)
+        })
+        .unwrap_or(0);
+    let (i, j, k) = (lone, (lone + 1) % 3, (lone + 2) % 3);
+    let cut = |a: usize, b: usize| {
+        let (sa, sb) = (s[a], s[b]);
+        let u = if (sa - sb).abs() > 0.0 {
+            sa / (sa - sb)
+        } else {
+            0.5
+        };
+        t[a] + (t[b] - t[a]) * u.clamp(0.0, 1.0)
+    };
+    let (pj, pk) = (cut(i, j), cut(i, k));
+    let (lone_layer, rest_layer) = if s[i] > 0.0 {
+        (NEAR_LAYER, FAR_LAYER)
+    } else {
+        (FAR_LAYER, NEAR_LAYER)
+    };
+    out.push((lone_layer, [t[i], pj, pk]));
+    out.push((rest_layer, [pj, t[j], t[k]]));
+    out.push((rest_layer, [pj, t[k], pk]));
 }
 
 /// Splits triangle `t` along its longest edge until its extent along `toward` is at most
@@ -146,7 +232,32 @@ fn bisect(
 }
 
 impl Painter {
+    /// The front faces of a closed mesh (`two_sided`: every face, lit on the camera's side),
+    /// cut by the palm disc's plane.
     fn mesh(&mut self, cam: &Camera, mesh: &MeshView, color: Rgb, two_sided: bool) {
+        self.faces(cam, mesh, color, two_sided, None);
+    }
+
+    /// The palm disc: flat, so its triangles need neither bisecting nor cutting.
+    fn disc(&mut self, cam: &Camera, mesh: &MeshView, color: Rgb) {
+        let layer = if self.plane.is_some() {
+            DISC_LAYER
+        } else {
+            FAR_LAYER
+        };
+        self.faces(cam, mesh, color, true, Some(layer));
+    }
+
+    /// The faces of `mesh`, in `layer` or (`None`) cut by the plane and bisected.
+    fn faces(
+        &mut self,
+        cam: &Camera,
+        mesh: &MeshView,
+        color: Rgb,
+        two_sided: bool,
+        layer: Option<u8>,
+    ) {
+        let mut sides = Vec::new();
         let mut pieces = Vec::new();
         for t in &mesh.triangles {
             let [a, b, c] = t.map(|i| Vector3::from(mesh.vertices[i as usize]));
@@ -164,36 +275,63 @@ impl Painter {
             }
             let shade = 0.38 + 0.62 * n.dot(&self.light).max(0.0);
             let col = color.scaled(shade);
-            pieces.clear();
-            bisect(
-                [a, b, c],
-                &cam.toward,
-                self.max_depth_extent,
-                0,
-                &mut pieces,
-            );
-            for piece in &pieces {
-                let [pa, pb, pc] = piece.map(|v| cam.project(&v.into()));
-                self.items.push((
-                    (pa[2] + pb[2] + pc[2]) / 3.0,
-                    Shape::Facet {
-                        points: [[pa[0], pa[1]], [pb[0], pb[1]], [pc[0], pc[1]]],
-                        color: col,
-                    },
-                ));
+            sides.clear();
+            match (layer, &self.plane) {
+                (Some(l), _) => sides.push((l, [a, b, c])),
+                (None, Some(plane)) => split_by_plane([a, b, c], plane, &mut sides),
+                (None, None) => sides.push((FAR_LAYER, [a, b, c])),
+            }
+            for &(l, t) in &sides {
+                pieces.clear();
+                if layer.is_some() {
+                    pieces.push(t);
+                } else {
+                    bisect(t, &cam.toward, self.max_depth_extent, 0, &mut pieces);
+                }
+                for piece in &pieces {
+                    let [pa, pb, pc] = piece.map(|v| cam.project(&v.into()));
+                    self.items.push((
+                        l,
+                        (pa[2] + pb[2] + pc[2]) / 3.0,
+                        Shape::Facet {
+                            points: [[pa[0], pa[1]], [pb[0], pb[1]], [pc[0], pc[1]]],
+                            color: col,
+                        },
+                    ));
+                }
             }
         }
     }
 
+    /// The layer of what is drawn about point `x`.
+    fn layer_at(&self, x: &Vector3<f64>) -> u8 {
+        self.plane.map_or(FAR_LAYER, |p| p.layer(p.side(x)))
+    }
+
     /// A thick segment, cut in pieces so that depth sorting stays right along it.
+    /// A rod crossing the palm disc's plane is cut where it crosses.
     fn rod(&mut self, cam: &Camera, a: &[f64; 3], b: &[f64; 3], width: f64, color: Rgb) {
         const PIECES: usize = 4;
         let (pa, pb) = (cam.project(a), cam.project(b));
-        for k in 0..PIECES {
-            let (s, e) = (k as f64 / PIECES as f64, (k + 1) as f64 / PIECES as f64);
+        let (va, vb) = (Vector3::from(*a), Vector3::from(*b));
+        let mut cuts: Vec<f64> = (0..=PIECES).map(|k| k as f64 / PIECES as f64).collect();
+        if let Some(plane) = &self.plane {
+            let (sa, sb) = (plane.side(&va), plane.side(&vb));
+            if (sa < -plane.tolerance && sb > plane.tolerance)
+                || (sa > plane.tolerance && sb < -plane.tolerance)
+            {
+                let u = sa / (sa - sb);
+                let at = cuts.partition_point(|&c| c < u);
+                cuts.insert(at, u);
+            }
+        }
+        for w in cuts.windows(2) {
+            let (s, e) = (w[0], w[1]);
             let at = |u: f64| [0, 1, 2].map(|i| pa[i] + (pb[i] - pa[i]) * u);
             let (p, q) = (at(s), at(e));
+            let layer = self.layer_at(&(va + (vb - va) * (0.5 * (s + e))));
             self.items.push((
+                layer,
                 0.5 * (p[2] + q[2]),
                 Shape::Polyline {
                     points: vec![[p[0], p[1]], [q[0], q[1]]],
@@ -202,6 +340,35 @@ impl Painter {
             ));
         }
     }
+}
+
+/// The plane of the palm disc `palm` (a fan about its first vertex), its normal towards the
+/// camera; `None` for a degenerate disc or one seen edge-on.
+fn disc_plane(palm: &MeshView, cam: &Camera, radius: f64) -> Option<Plane> {
+    let [a, b, c] = palm
+        .triangles
+        .first()?
+        .map(|i| palm.vertices.get(i as usize).copied().map(Vector3::from));
+    let (a, b, c) = (a?, b?, c?);
+    let n = (b - a).cross(&(c - a));
+    let len = n.norm();
+    if len.is_nan() || len <= 0.0 {
+        return None;
+    }
+    let mut n = n / len;
+    let facing = n.dot(&cam.toward);
+    if facing.abs() < 1e-9 {
+        return None;
+    }
+    // `toward` points from the object to the camera.
+    if facing < 0.0 {
+        n = -n;
+    }
+    Some(Plane {
+        point: a,
+        normal: n,
+        tolerance: 1e-4 * radius.max(1e-300),
+    })
 }
 
 /// Convex hull of 2-D points (monotone chain), counter-clockwise.
@@ -354,6 +521,7 @@ pub fn draw_grasp(
         items: Vec::new(),
         light,
         max_depth_extent: 0.06 * view.radius,
+        plane: grasp.and_then(|g| disc_plane(&g.hand.palm, cam, view.radius)),
     };
     for (i, m) in view.object.iter().enumerate() {
         painter.mesh(cam, m, PART_COLORS[i % PART_COLORS.len()], false);
@@ -363,7 +531,7 @@ pub fn draw_grasp(
     if let Some(g) = grasp {
         let h = &g.hand;
         let rod_width = (2.0 * h.link_radius * cam.scale).max(2.0);
-        painter.mesh(cam, &h.palm, HAND_COLOR.scaled(1.1), true);
+        painter.disc(cam, &h.palm, HAND_COLOR.scaled(1.1));
         painter.rod(
             cam,
             &h.axle[0],
@@ -390,14 +558,20 @@ pub fn draw_grasp(
                 overlay.extend(shapes.into_iter().map(|(_, s)| s));
                 dots.extend(dot);
             } else {
-                painter.items.extend(shapes);
+                // Drawn about the middle of the normal arrow, outside the object.
+                let mid =
+                    Vector3::from(c.position) - Vector3::from(c.normal) * (0.5 * c.arrow_length);
+                let layer = painter.layer_at(&mid);
+                painter
+                    .items
+                    .extend(shapes.into_iter().map(|(d, s)| (layer, d, s)));
             }
         }
     }
     let mut items = painter.items;
-    items.sort_by(|a, b| a.0.total_cmp(&b.0));
+    items.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut canvas = Canvas::new(WIDTH, HEIGHT);
-    canvas.shapes.extend(items.into_iter().map(|(_, s)| s));
+    canvas.shapes.extend(items.into_iter().map(|(_, _, s)| s));
     canvas.shapes.extend(overlay);
     canvas.shapes.extend(dots);
     draw_axes(&mut canvas, cam, view.radius.max(1e-12) * 0.22);
@@ -510,6 +684,70 @@ fn draw_axes(canvas: &mut Canvas, cam: &Camera, length: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_triangle_cut_by_the_plane_keeps_its_area_with_each_piece_on_its_side() {
+        let plane = Plane {
+            point: Vector3::new(0.0, 0.0, 0.3),
+            normal: Vector3::z(),
+            tolerance: 1e-12,
+        };
+        let area = |t: &[Vector3<f64>; 3]| 0.5 * (t[1] - t[0]).cross(&(t[2] - t[0])).norm();
+        let cases = [
+            // One corner above, two below; one below, two above; one corner on the plane.
+            [
+                Vector3::new(0.0, 0.0, 1.0),
+                Vector3::new(1.0, 0.0, 0.0),
+                Vector3::new(0.0, 1.0, -0.5),
+            ],
+            [
+                Vector3::new(0.0, 0.0, -1.0),
+                Vector3::new(1.0, 0.0, 1.0),
+                Vector3::new(0.0, 1.0, 0.5),
+            ],
+            [
+                Vector3::new(0.0, 0.0, 0.3),
+                Vector3::new(1.0, 0.0, 1.0),
+                Vector3::new(0.0, 1.0, -0.5),
+            ],
+        ];
+        for t in cases {
+            let mut out = Vec::new();
+            split_by_plane(t, &plane, &mut out);
+            let total: f64 = out.iter().map(|(_, p)| area(p)).sum();
+            assert!((total - area(&t)).abs() < 1e-12, "{total} vs {}", area(&t));
+            for (layer, p) in &out {
+                for v in p {
+                    let s = plane.side(v);
+                    match *layer {
+                        NEAR_LAYER => assert!(s >= -1e-12, "{s}"),
+                        FAR_LAYER => assert!(s <= 1e-12, "{s}"),
+                        l => panic!("layer {l}"),
+                    }
+                }
+            }
+            assert!(out.iter().any(|(l, _)| *l == NEAR_LAYER));
+            assert!(out.iter().any(|(l, _)| *l == FAR_LAYER));
+        }
+        // In the plane (a face the disc rests on): before the disc.
+        let flat = [
+            Vector3::new(0.0, 0.0, 0.3),
+            Vector3::new(1.0, 0.0, 0.3),
+            Vector3::new(0.0, 1.0, 0.3),
+        ];
+        let mut out = Vec::new();
+        split_by_plane(flat, &plane, &mut out);
+        assert_eq!(out, vec![(FAR_LAYER, flat)]);
+        // Wholly on one side: kept as it is.
+        let above = [
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::new(1.0, 0.0, 0.3),
+            Vector3::new(0.0, 1.0, 2.0),
+        ];
+        let mut out = Vec::new();
+        split_by_plane(above, &plane, &mut out);
+        assert_eq!(out, vec![(NEAR_LAYER, above)]);
+    }
 
     #[test]
     fn hull_2d_keeps_the_corners_of_a_square_and_drops_its_centre() {

@@ -99,6 +99,75 @@ fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
     assert!(beside[2] > beside[0] && beside[2] > 100, "{beside:?}");
 }
 
+/// The palm disc touches sphere S of the bulb at the palm contact, and rests on the flat top
+/// of ellipsoid E of the bottle; seen from the hand's side, no pixel of the disc shows the
+/// blue of S or E (sorting by centroid depth alone drew sphere facets through the disc, in
+/// spokes about the contact, and E's top over the disc).
+#[test]
+fn the_palm_disc_hides_the_object_behind_it() {
+    for name in ["bulb.toml", "bottle.toml"] {
+        let (scene, _, report) =
+            planned(load_scene(&example(name), &SceneOverrides::default()).unwrap());
+        palm_disc_hides_the_object(&scene, &report, name);
+    }
+}
+
+fn palm_disc_hides_the_object(scene: &Scene, report: &Report, name: &str) {
+    let data = PlanData::new(scene, report).unwrap();
+    let view = view_data(&data, 1).unwrap();
+    let mut checked = 0;
+    for (ti, task) in view.tasks.iter().enumerate() {
+        let g = &task.grasps[0];
+        let palm = &g.hand.palm;
+        let centre = Vector3::from(palm.vertices[0]);
+        let outward = (Vector3::from(g.hand.axle[0]) - centre).normalize();
+        for vp in &VIEWPOINTS {
+            let cam = grasp::grasp_camera(&view, Some(g), vp);
+            let rim = Vector3::from(palm.vertices[1]) - centre;
+            // From the hand's side, with the disc at least 20 px across its short axis.
+            if outward.dot(&cam.toward) * rim.norm() * cam.scale < 10.0 {
+                continue;
+            }
+            let legend = grasplan_figures::grasp_legend(&data, ti, vp);
+            let canvas = grasp::draw_grasp(&view, Some(g), &cam, &legend);
+            let png_bytes = canvas.to_png(grasplan_figures::PngCompression::Fast);
+            // The object frame's axes and their labels are drawn over everything.
+            let axis = view.radius * 0.22;
+            let o = cam.project(&[0.0; 3]);
+            let tips =
+                [[axis, 0.0, 0.0], [0.0, axis, 0.0], [0.0, 0.0, axis]].map(|t| cam.project(&t));
+            let near_axes = |q: [f64; 3]| {
+                tips.iter().any(|b| {
+                    let (dx, dy) = (b[0] - o[0], b[1] - o[1]);
+                    let t = (((q[0] - o[0]) * dx + (q[1] - o[1]) * dy)
+                        / (dx * dx + dy * dy).max(1e-12))
+                    .clamp(0.0, 1.0);
+                    let line = (q[0] - o[0] - t * dx).hypot(q[1] - o[1] - t * dy);
+                    line < 6.0 || (q[0] - b[0]).hypot(q[1] - b[1]) < 18.0
+                })
+            };
+            for r in &palm.vertices[1..] {
+                for f in [0.15, 0.3, 0.45, 0.6, 0.75, 0.9] {
+                    let x = centre + (Vector3::from(*r) - centre) * f;
+                    let q = cam.project(&x.into());
+                    if near_axes(q) {
+                        continue;
+                    }
+                    let [red, _, blue] =
+                        png_pixel(&png_bytes, q[0].floor() as usize, q[1].floor() as usize);
+                    assert!(
+                        blue as i32 <= red as i32 + 20,
+                        "{name}, task {ti}, {} view: object blue {red}/{blue} on the disc at {q:?}",
+                        vp.name
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 100, "{name}: only {checked} disc pixels seen");
+}
+
 /// The plotted σ_min of each task's optimum are the library's σ_min of that grasp's contacts
 /// (taken from the plan, not the report), and the cross series' Q is the cross table's.
 #[test]
