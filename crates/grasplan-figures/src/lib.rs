@@ -8,6 +8,8 @@
 //! - [`model`]: the report checked against the scene ([`model::PlanData`]: placements, Q of
 //!   every grasp under every task) and the construction of [`view::ViewData`] (generic
 //!   tessellation through support points).
+//! - [`union`]: the object's parts cut to the surface of their union (what the painters
+//!   draw).
 //! - [`camera`]: the orthographic camera (object frame to pixels), shared by SVG and PNG.
 //! - [`canvas`]: 2-D shapes with two outputs, SVG and PNG (its own rasteriser into RGB rows,
 //!   the bundled DejaVu Sans).
@@ -40,6 +42,7 @@ pub mod model;
 pub mod plot;
 pub mod qmap;
 pub mod sigma;
+pub mod union;
 pub mod view;
 
 pub use canvas::PngCompression;

@@ -519,14 +519,15 @@ pub fn hand_view(
 /// frame) and the fingertips (in their link frames), in scene order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneMeshes {
-    /// One mesh per object part.
+    /// One mesh per object part: its visible surface in the union of the parts
+    /// ([`crate::union::visible_surface`]).
     pub object: Vec<MeshView>,
     /// One mesh per finger's tip, in its link frame.
     pub tips: Vec<MeshView>,
 }
 
 /// Tessellates the scene's parts and fingertips, in parallel (the first error in scene
-/// order is returned).
+/// order is returned), and cuts the parts to the surface of their union.
 pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
     let dirs = fibonacci_directions(PART_DIRECTIONS);
     let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
@@ -575,8 +576,9 @@ pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
             Ok::<_, Error>(meshes)
         },
     );
+    let object: Vec<MeshView> = object.into_iter().collect::<Result<_, _>>()?;
     Ok(SceneMeshes {
-        object: object.into_iter().collect::<Result<_, _>>()?,
+        object: crate::union::visible_surface(&object, rounded),
         tips: tips?,
     })
 }

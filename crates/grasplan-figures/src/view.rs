@@ -91,7 +91,9 @@ pub struct ViewData {
     pub scene: String,
     /// "mm" or "m".
     pub length_unit: String,
-    /// The object's convex parts (with their rounding), one mesh each.
+    /// The object's convex parts (with their rounding), one mesh each: its part of the
+    /// surface of the union of the parts (open where another part covers it; empty for a
+    /// part inside another).
     pub object: Vec<MeshView>,
     /// Centre of a ball that contains the object and every drawn hand.
     pub center: [f64; 3],

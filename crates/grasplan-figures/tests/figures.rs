@@ -99,6 +99,49 @@ fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
     assert!(beside[2] > beside[0] && beside[2] > 100, "{beside:?}");
 }
 
+/// The bulb's sphere S reaches into its cone C below z = −10 (h1): the meshes drawn are the
+/// surface of the union, with S's cap inside C and C's rim inside S cut away, and the rest
+/// of each part kept.
+#[test]
+fn the_bulbs_parts_are_drawn_as_the_surface_of_their_union() {
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let meshes = grasplan_figures::model::scene_meshes(&scene).unwrap();
+    let (sphere, cone) = (&meshes.object[0], &meshes.object[1]);
+    assert_eq!(
+        (sphere.name.as_str(), cone.name.as_str()),
+        ("sphere S", "cone C")
+    );
+    let centroids = |m: &grasplan_figures::view::MeshView| -> Vec<Vector3<f64>> {
+        m.triangles
+            .iter()
+            .map(|t| {
+                t.iter()
+                    .map(|&i| Vector3::from(m.vertices[i as usize]))
+                    .sum::<Vector3<f64>>()
+                    / 3.0
+            })
+            .collect()
+    };
+    // C's radius at height z: R2 = 6.93 at z = −28 to R1 = 17.32 at z = −10.
+    let cone_radius =
+        |z: f64| 6.928203230275509 + (z + 28.0) / 18.0 * (17.320508075688775 - 6.928203230275509);
+    let s = centroids(sphere);
+    let inside_cone =
+        |c: &Vector3<f64>| c.z > -27.5 && c.z < -10.5 && c.x.hypot(c.y) < cone_radius(c.z) - 0.5;
+    assert!(!s.iter().any(inside_cone), "a facet of S inside C");
+    assert!(s.iter().all(|c| c.z > -11.0), "S keeps part of its cap");
+    assert!(
+        s.iter().any(|c| c.z > 19.0) && s.iter().any(|c| c.z < -9.0),
+        "S lost more than its cap"
+    );
+    let c = centroids(cone);
+    assert!(!c.iter().any(|c| c.norm() < 19.5), "a facet of C inside S");
+    assert!(
+        c.iter().any(|c| c.z < -27.0) && c.iter().any(|c| c.z > -12.0),
+        "C lost more than its rim"
+    );
+}
+
 /// The palm disc touches sphere S of the bulb at the palm contact, and rests on the flat top
 /// of ellipsoid E of the bottle; seen from the hand's side, no pixel of the disc shows the
 /// blue of S or E (sorting by centroid depth alone drew sphere facets through the disc, in

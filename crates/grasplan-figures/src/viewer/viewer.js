@@ -119,9 +119,11 @@
   }
 
   // A mesh made ready to draw: flat vertex array, per-triangle unit normals, and whether its
-  // back faces may be culled (closed and consistently oriented; its orientation is made
-  // outward by the sign of its volume).
-  function prepareMesh(mesh, where) {
+  // back faces may be culled: closed and consistently oriented (its orientation made outward
+  // by the sign of its volume), or, for a piece of the object's surface (`surface`: the
+  // object's parts are cut to the surface of their union, so they are open), consistently
+  // oriented, as the schema's counter-clockwise-from-outside triangles are.
+  function prepareMesh(mesh, where, surface) {
     var vertices = asArray(mesh && mesh.vertices, where + '.vertices');
     var triangles = asArray(mesh && mesh.triangles, where + '.triangles');
     var n = vertices.length;
@@ -148,19 +150,20 @@
       }
       idx.push(tri[0], tri[1], tri[2]);
     }
-    // Closed and consistently oriented: every directed edge once, and its reverse present.
+    // Consistently oriented: every directed edge once; closed: its reverse present too.
     var edges = new Set();
-    var closed = idx.length > 0;
-    for (var e = 0; closed && e < idx.length; e += 3) {
+    var oriented = idx.length > 0;
+    for (var e = 0; oriented && e < idx.length; e += 3) {
       for (var s = 0; s < 3; s += 1) {
         var key = idx[e + s] * n + idx[e + (s + 1) % 3];
         if (edges.has(key)) {
-          closed = false;
+          oriented = false;
           break;
         }
         edges.add(key);
       }
     }
+    var closed = oriented;
     if (closed) {
       edges.forEach(function (key) {
         var a = Math.floor(key / n);
@@ -188,7 +191,7 @@
       }
     }
     return { pos: pos, idx: idx, normals: normals, corners: cornerNormals(idx, normals, pos, n),
-      cull: closed, count: n };
+      cull: closed || (surface === true && oriented), count: n };
   }
 
   // Smooth shading: the normal at each triangle corner, the area-weighted mean of the normals
@@ -267,7 +270,7 @@
     return {
       name: String(mesh && mesh.name !== undefined ? mesh.name : 'part ' + (i + 1)),
       color: PART_COLORS[i % PART_COLORS.length],
-      mesh: prepareMesh(mesh, 'object[' + i + ']')
+      mesh: prepareMesh(mesh, 'object[' + i + ']', true)
     };
   });
   var tasks = asArray(data.tasks, 'tasks');
