@@ -343,7 +343,7 @@ impl Painter {
 }
 
 /// The plane of the palm disc `palm` (a fan about its first vertex), its normal towards the
-/// camera; `None` for a degenerate disc or one seen edge-on.
+/// camera; `None` for a palm that is not flat, a degenerate one, or one seen edge-on.
 fn disc_plane(palm: &MeshView, cam: &Camera, radius: f64) -> Option<Plane> {
     let [a, b, c] = palm
         .triangles
@@ -356,6 +356,15 @@ fn disc_plane(palm: &MeshView, cam: &Camera, radius: f64) -> Option<Plane> {
         return None;
     }
     let mut n = n / len;
+    let tolerance = 1e-4 * radius.max(1e-300);
+    // Only a flat palm (the disc of the view data) splits the picture.
+    if palm
+        .vertices
+        .iter()
+        .any(|v| n.dot(&(Vector3::from(*v) - a)).abs() > tolerance)
+    {
+        return None;
+    }
     let facing = n.dot(&cam.toward);
     if facing.abs() < 1e-9 {
         return None;
@@ -367,7 +376,7 @@ fn disc_plane(palm: &MeshView, cam: &Camera, radius: f64) -> Option<Plane> {
     Some(Plane {
         point: a,
         normal: n,
-        tolerance: 1e-4 * radius.max(1e-300),
+        tolerance,
     })
 }
 

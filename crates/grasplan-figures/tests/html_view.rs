@@ -864,3 +864,62 @@ fn the_screenshot_shows_the_scene() {
         );
     }
 }
+
+/// The bulb's own view data (from its plan): seen from the hand's side, as the view opens, no
+/// pixel of the palm disc shows sphere S (sorting by depth alone drew S's faces through the
+/// disc, in spokes about the palm contact). The page reports where the disc is.
+#[test]
+fn the_palm_disc_hides_the_object_behind_it() {
+    let Some(browser) = browser_or_skip("the_palm_disc_hides_the_object_behind_it") else {
+        return;
+    };
+    use grasplan::files::scene::{load_scene, SceneOverrides};
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let scene = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let result = grasplan::plan::plan(&scene, Default::default(), &|_, _, _| {}).unwrap();
+    let report = grasplan::plan::report::Report::new(&scene, &result);
+    let data = grasplan_figures::model::PlanData::new(&scene, &report).unwrap();
+    let view = grasplan_figures::model::view_data(&data, 1).unwrap();
+    let page = write_page(&view);
+    let dom = Dom::load(&browser, &page, "");
+    dom.assert_rendered_without_errors("the bulb's view");
+    let disc: Vec<f64> = dom
+        .body_attr("data-palm-disc")
+        .expect("the palm disc splits the drawing")
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let sphere = hex_rgb(
+        dom.body_attr("data-part-colors")
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap(),
+    );
+    let shot = tempfile::tempdir().unwrap();
+    let image = screenshot(&browser, &page, &shot.path().join("disc.png"));
+    let (cx, cy, reach) = (disc[0], disc[1], disc[2]);
+    assert!(
+        reach > 15.0,
+        "the disc is only {reach} px across its short axis"
+    );
+    let mut sphere_pixels = Vec::new();
+    let mut seen = 0;
+    for k in 0..48 {
+        let a = std::f64::consts::TAU * k as f64 / 48.0;
+        for f in [0.3, 0.5, 0.7, 0.85] {
+            let (x, y) = (cx + f * reach * a.cos(), cy + f * reach * a.sin());
+            let p = image.rgb[y as usize * image.width + x as usize];
+            seen += 1;
+            if is_shade_of(p, sphere) {
+                sphere_pixels.push((x as usize, y as usize, p));
+            }
+        }
+    }
+    assert!(
+        sphere_pixels.is_empty(),
+        "{} of {seen} disc pixels show sphere S: {:?}",
+        sphere_pixels.len(),
+        &sphere_pixels[..sphere_pixels.len().min(5)]
+    );
+}

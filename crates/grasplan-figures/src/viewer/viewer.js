@@ -324,7 +324,22 @@
       : 0.01 * home.radius;
     var palm = prepareMesh(hand.palm, where + '.hand.palm');
     if (palm) {
-      out.meshes.push({ mesh: palm, color: COLORS.palm, group: 'hand', alpha: 1 });
+      out.meshes.push({ mesh: palm, color: COLORS.palm, group: 'hand', alpha: 1, disc: true });
+      // A flat palm (the disc of grasplan's view data) splits the drawing (see render): its
+      // plane, from its first triangle.
+      if (palm.idx.length >= 3) {
+        var a0 = vertex(palm.pos, palm.idx[0]);
+        var n0 = normalize(cross(sub(vertex(palm.pos, palm.idx[1]), a0),
+          sub(vertex(palm.pos, palm.idx[2]), a0)));
+        var flat = n0 !== null;
+        for (var v = 0; flat && v < palm.count; v += 1) {
+          flat = Math.abs(dot(n0, sub(vertex(palm.pos, v), a0))) <= 1e-4 * home.radius;
+        }
+        if (flat) {
+          out.plane = { point: a0, normal: n0, center: a0,
+            rim: Array.prototype.slice.call(palm.idx).map(function (i) { return vertex(palm.pos, i); }) };
+        }
+      }
     }
     if (isVec3(hand.axle && hand.axle[0]) && isVec3(hand.axle[1])) {
       out.lines.push({ a: hand.axle[0], b: hand.axle[1], width: 2.4 * linkRadius,
@@ -366,7 +381,9 @@
       var p = c.position;
       var out_ = scale(n, -1); // outward from the object
       var head = 0.28 * len;
-      out.points.push({ p: p, color: COLORS.contact, group: 'contacts' });
+      // Layered by a point outside the object, on its normal (the contact is on the surface).
+      out.points.push({ p: p, color: COLORS.contact, group: 'contacts',
+        ref: add(p, scale(out_, 0.5 * len)) });
       out.lines.push({ a: add(p, scale(out_, len)), b: add(p, scale(out_, head)),
         width: 0.045 * len, color: COLORS.normal, group: 'contacts' });
       var headMesh = coneMesh(p, out_, head, 0.11 * len, true);
@@ -773,8 +790,35 @@
     function shown(item) { return item.group === 'object' || show[item.group]; }
     g.meshes.forEach(function (m) { if (shown(m)) { meshes.push(m); } });
 
+    // Layers: what lies beyond the palm disc's plane (seen from the eye) is drawn first, then
+    // the disc, then what lies on the eye's side, triangles crossing the plane cut in two
+    // (exact for the disc, which touches the object at the palm contact, where sorting by
+    // depth alone puts object faces in front of it); labels last.
+    var plane = null;
+    if (g.plane && show.hand) {
+      var eyeSide = dot(g.plane.normal, sub(cam.eye, g.plane.point));
+      if (Math.abs(eyeSide) > 1e-9 * home.radius) {
+        plane = { point: g.plane.point, normal: eyeSide > 0 ? g.plane.normal
+          : scale(g.plane.normal, -1), tol: 1e-4 * home.radius };
+      }
+    }
+    function sideOf(p) { return plane ? dot(plane.normal, sub(p, plane.point)) : 0; }
+    function layerOf(p) { return plane && sideOf(p) > plane.tol ? 2 : 0; }
+
     var prims = [];
     var triangles = 0;
+    function pushTriangle(layer, v, item, rgb) {
+      prims.push({
+        kind: 0,
+        layer: layer,
+        z: (v[0].z + v[1].z + v[2].z) / 3,
+        x0: v[0].x, y0: v[0].y, x1: v[1].x, y1: v[1].y, x2: v[2].x, y2: v[2].y,
+        i0: v[0].i, i1: v[1].i, i2: v[2].i,
+        rgb: rgb,
+        alpha: item.alpha
+      });
+      triangles += 1;
+    }
     meshes.forEach(function (item) {
       var mesh = item.mesh;
       var n = mesh.count;
@@ -806,17 +850,54 @@
         var side = facing ? 1 : -1;
         var cn = mesh.corners;
         var q = 3 * t;
-        prims.push({
-          kind: 0,
-          z: (sz[a] + sz[b] + sz[c]) / 3,
-          x0: sx[a], y0: sy[a], x1: sx[b], y1: sy[b], x2: sx[c], y2: sy[c],
-          i0: lambert(side * (cn[q] * light[0] + cn[q + 1] * light[1] + cn[q + 2] * light[2])),
-          i1: lambert(side * (cn[q + 3] * light[0] + cn[q + 4] * light[1] + cn[q + 5] * light[2])),
-          i2: lambert(side * (cn[q + 6] * light[0] + cn[q + 7] * light[1] + cn[q + 8] * light[2])),
-          rgb: rgb,
-          alpha: item.alpha
+        var corner = [a, b, c].map(function (vi, k) {
+          return { p: vertex(mesh.pos, vi), x: sx[vi], y: sy[vi], z: sz[vi],
+            i: lambert(side * (cn[q + 3 * k] * light[0] + cn[q + 3 * k + 1] * light[1] +
+              cn[q + 3 * k + 2] * light[2])) };
         });
-        triangles += 1;
+        if (!plane) {
+          pushTriangle(0, corner, item, rgb);
+          continue;
+        }
+        if (item.disc) {
+          pushTriangle(1, corner, item, rgb);
+          continue;
+        }
+        var sd = corner.map(function (v) { return sideOf(v.p); });
+        var tol = plane.tol;
+        if (sd[0] <= tol && sd[1] <= tol && sd[2] <= tol) {
+          pushTriangle(0, corner, item, rgb);
+          continue;
+        }
+        if (sd[0] >= -tol && sd[1] >= -tol && sd[2] >= -tol) {
+          pushTriangle(2, corner, item, rgb);
+          continue;
+        }
+        // One corner alone on its side: a triangle there, a quadrilateral on the other.
+        var lone = 0;
+        for (var l = 0; l < 3; l += 1) {
+          var j = (l + 1) % 3;
+          var k2 = (l + 2) % 3;
+          if ((sd[l] > tol && sd[j] <= tol && sd[k2] <= tol) ||
+              (sd[l] < -tol && sd[j] >= -tol && sd[k2] >= -tol)) {
+            lone = l;
+          }
+        }
+        var vi0 = corner[lone];
+        var vj = corner[(lone + 1) % 3];
+        var vk = corner[(lone + 2) % 3];
+        var cutAt = function (u, w, su, sw) {
+          var f = su / (su - sw);
+          var pt = add(u.p, scale(sub(w.p, u.p), f));
+          var pj = project(pt);
+          return { p: pt, x: pj.x, y: pj.y, z: pj.z, i: u.i + (w.i - u.i) * f };
+        };
+        var cj = cutAt(vi0, vj, sd[lone], sd[(lone + 1) % 3]);
+        var ck = cutAt(vi0, vk, sd[lone], sd[(lone + 2) % 3]);
+        var loneLayer = sd[lone] > 0 ? 2 : 0;
+        pushTriangle(loneLayer, [vi0, cj, ck], item, rgb);
+        pushTriangle(2 - loneLayer, [cj, vj, vk], item, rgb);
+        pushTriangle(2 - loneLayer, [cj, vk, ck], item, rgb);
       }
     });
 
@@ -840,8 +921,10 @@
         var next = project(add(line.a, scale(sub(line.b, line.a), i / LINE_PIECES)));
         if (prev.z > cam.near && next.z > cam.near) {
           var z = (prev.z + next.z) / 2;
-          prims.push({ kind: 1, z: z, x0: prev.x, y0: prev.y, x1: next.x, y1: next.y,
-            width: Math.max(1.5, line.width * cam.focal / z), stroke: stroke });
+          var mid = add(line.a, scale(sub(line.b, line.a), (i - 0.5) / LINE_PIECES));
+          prims.push({ kind: 1, layer: layerOf(mid), z: z, x0: prev.x, y0: prev.y,
+            x1: next.x, y1: next.y, width: Math.max(1.5, line.width * cam.focal / z),
+            stroke: stroke });
         }
         prev = next;
       }
@@ -854,7 +937,8 @@
       }
       var s = project(point.p);
       if (s.z > cam.near) {
-        prims.push({ kind: 2, z: s.z - bias, x0: s.x, y0: s.y, fill: point.color });
+        prims.push({ kind: 2, layer: layerOf(point.ref || point.p), z: s.z - bias, x0: s.x,
+          y0: s.y, fill: point.color });
       }
     });
 
@@ -866,12 +950,12 @@
       var s = project(label.p);
       if (s.z > cam.near) {
         var facing = dot(label.outward, sub(cam.eye, label.at)) > 0;
-        prims.push({ kind: 3, z: -Infinity, x0: s.x, y0: s.y, text: label.text,
+        prims.push({ kind: 3, layer: 3, z: -Infinity, x0: s.x, y0: s.y, text: label.text,
           alpha: facing ? 1 : 0.35 });
       }
     });
 
-    prims.sort(function (p, q) { return q.z - p.z; });
+    prims.sort(function (p, q) { return (p.layer - q.layer) || (q.z - p.z); });
 
     ctx.lineJoin = 'round';
     for (var k = 0; k < prims.length; k += 1) {
@@ -939,6 +1023,21 @@
     document.body.dataset.frameMs = took.toFixed(1);
     document.body.dataset.frames = String(frames);
     document.body.dataset.triangles = String(triangles);
+    // For tests: the flat palm's centre on the page and its smallest projected radius (CSS
+    // pixels), when it splits the drawing.
+    if (plane) {
+      var pc = project(g.plane.center);
+      var reach = g.plane.rim.reduce(function (m, p) {
+        var s = project(p);
+        var d = Math.hypot(s.x - pc.x, s.y - pc.y);
+        return d > 0 && d < m ? d : m;
+      }, Infinity);
+      document.body.dataset.palmDisc = [pc.x, pc.y, reach].map(function (v) {
+        return v.toFixed(1);
+      }).join(',');
+    } else {
+      delete document.body.dataset.palmDisc;
+    }
     document.body.dataset.rendered = '1';
   }
 
