@@ -1,13 +1,15 @@
-//! The bound σ_min(w + d) ≤ σ_min(w) + Σ|d_i| σ_min(±e_i) ([`SigmaBound`]) and the exact
-//! cone's scan that skips the samples it proves to be below Q: the same Q, critical sample
-//! and outcome as the scan of every sample, with fewer solves.
+//! The exact cone's bounds and the scans that skip the samples they prove to be below Q:
+//! the LP bounds σ_outer ≤ σ_exact ≤ σ_inner of the pyramids on either side of the cone
+//! ([`GraspEvaluator::cone_bounds`]), the bound σ_min(w + d) ≤ σ_min(w) + Σ|d_i| σ_min(±e_i)
+//! ([`SigmaBound`]); the same Q, critical sample and outcome as the scan of every sample,
+//! with fewer solves, and Step 4's verdicts from the bounds the same as from the solve.
 
 #[path = "quality_fixtures/mod.rs"]
 mod quality_fixtures;
 
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis, Wrench};
 use grasplan::geometry::{Point3, Vector3};
-use grasplan::quality::{GraspEvaluator, Quality, QualitySettings};
+use grasplan::quality::{GraspEvaluator, Quality, QualitySettings, SigmaMin};
 use grasplan::task::Task;
 use quality_fixtures::*;
 use rand::{Rng, SeedableRng};
@@ -117,8 +119,97 @@ fn assert_same(fast: &Quality, full: &Quality, what: &str) {
     }
 }
 
+/// The pyramids of [`GraspEvaluator::cone_bounds`] bound the exact cone's σ from both sides
+/// for random grasps (some not in force closure) and wrenches: a wrench the outer pyramid
+/// cannot equilibrate the cone cannot either, one the inner pyramid equilibrates the cone
+/// does too, and σ_outer ≤ σ_exact ≤ σ_inner (to the interior-point tolerance).
+#[test]
+fn the_pyramids_bound_the_exact_cones_sigma_from_both_sides() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let (mut between, mut gaps) = (0, 0);
+    for trial in 0..40 {
+        let mut g = random_grasp(&mut rng, 3 + trial % 3);
+        if trial % 5 == 0 {
+            for c in &mut g {
+                c.mu = 0.0;
+            }
+        }
+        let mut ev = GraspEvaluator::new(&g, &exact(false)).unwrap();
+        for _ in 0..8 {
+            let w = random_wrench(&mut rng, 5.0);
+            let (lower, upper) = ev
+                .cone_bounds(&w)
+                .unwrap()
+                .expect("the exact cone has bounds");
+            let s = ev
+                .sigma_cold(&w)
+                .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+            match (lower, s, upper) {
+                (SigmaMin::CannotEquilibrate, s, _) => {
+                    assert_eq!(s, SigmaMin::CannotEquilibrate, "trial {trial}")
+                }
+                (_, SigmaMin::CannotEquilibrate, u) => {
+                    assert_eq!(u, SigmaMin::CannotEquilibrate, "trial {trial}")
+                }
+                (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: e }, u) => {
+                    assert!(l <= e * (1.0 + 1e-9) + 1e-10, "trial {trial}: {l} > {e}");
+                    if let SigmaMin::Equilibrated { sigma: u } = u {
+                        assert!(e <= u * (1.0 + 1e-9) + 1e-10, "trial {trial}: {e} > {u}");
+                        between += 1;
+                        if u > l * (1.0 + 1e-6) {
+                            gaps += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // The check is not vacuous: many wrenches land between two distinct bounds.
+    assert!(
+        between > 60 && gaps > 30,
+        "{between} bounded, {gaps} with a gap"
+    );
+    // The LP models have no such bounds.
+    let mut ev = GraspEvaluator::new(&bulb_grasp_a(), &linear()).unwrap();
+    assert_eq!(ev.cone_bounds(&Wrench::zeros()).unwrap(), None);
+}
+
+/// Step 4's verdict (σ_min(w) < Q̂) from the exact cone's bounds is the solve's, for Q̂ far
+/// from σ (the bounds decide) and within a hair of it (the solve decides).
+#[test]
+fn step_4s_verdict_from_the_bounds_is_the_solves() {
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut checked = 0;
+    let mut decided = 0;
+    for trial in 0..20 {
+        let g = random_grasp(&mut rng, 3 + trial % 3);
+        let mut with_bounds = GraspEvaluator::new(&g, &exact(false)).unwrap();
+        let mut plain = GraspEvaluator::new(&g, &exact(false)).unwrap();
+        for _ in 0..5 {
+            let w = random_wrench(&mut rng, 5.0);
+            let s = plain.sigma_cold(&w).unwrap();
+            let reference = s.sigma().unwrap_or(1.0);
+            for q in [0.3, 0.97, 1.0 - 1e-12, 1.0, 1.0 + 1e-12, 1.03, 3.0].map(|f| f * reference) {
+                let expected = s.sigma().is_some_and(|x| x < q);
+                assert_eq!(
+                    with_bounds.sigma_below(&w, q).unwrap(),
+                    expected,
+                    "trial {trial}, σ = {s:?}, Q̂ = {q}"
+                );
+                checked += 1;
+            }
+        }
+        decided += with_bounds.solve_counts().decided_by_bounds;
+    }
+    assert!(
+        checked == 700 && decided > 300,
+        "{decided} of {checked} decided by the bounds"
+    );
+}
+
 /// The exact cone's Q along the paper's bulb trajectories and random smooth ones: bit for
-/// bit the full scan's, with the critical sample, and most samples skipped.
+/// bit the full scan's, with the critical sample, and nearly every sample skipped on the LP
+/// bounds.
 #[test]
 fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -151,15 +242,16 @@ fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
             assert_same(&fast.quality(t).unwrap(), &full.quality(t).unwrap(), &what);
             grasp_samples += t.samples().len();
         }
-        // Every sample is solved or skipped; the twelve constants are solved once.
+        // Every sample is solved or skipped (on the LP bounds: no constants of SigmaBound).
         let c = fast.solve_counts();
-        assert_eq!(c.solves + c.skipped, grasp_samples + 12, "grasp {gi}");
+        assert_eq!(c.solves + c.skipped, grasp_samples, "grasp {gi}");
+        assert!(c.bound_solves >= 2 * grasp_samples, "grasp {gi}");
         assert_eq!(full.solve_counts().skipped, 0);
         skipped += c.skipped;
         samples += grasp_samples;
     }
     assert!(
-        skipped * 2 > samples,
+        skipped * 10 > samples * 9,
         "only {skipped} of {samples} samples skipped"
     );
 }

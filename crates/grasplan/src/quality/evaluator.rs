@@ -2,8 +2,8 @@
 
 use super::{reference, Quality, QualityError, QualitySettings};
 use crate::contact::{
-    contact_frames, wrench_generators, ContactFrame, ContactModel, GraspContact, Wrench,
-    WrenchGenerators,
+    contact_frames, wrench_generators, ContactFrame, ContactModel, GraspContact, TangentBasis,
+    Wrench, WrenchGenerators,
 };
 use crate::lp::{LpError, SigmaOutcome, SigmaProblem, SigmaSolver, SimplexSettings};
 use crate::task::{Task, TaskSample};
@@ -35,8 +35,86 @@ enum Backend {
     Cone {
         contacts: Vec<GraspContact>,
         frames: Vec<ContactFrame>,
+        tangent_basis: TangentBasis,
+        /// The polyhedral cones on either side of the exact one, built on first use;
+        /// `None` inside once they could not be built.
+        bounds: Option<Option<Box<ConeBounds>>>,
     },
 }
+
+/// The number of edges of the polyhedral cones that bound the exact one along a whole task
+/// ([`ConeBounds`]): the outer pyramid's edges are 1/cos(π/16) ≈ 1.020 times as far out as
+/// the inner one's.
+pub const CONE_BOUND_EDGES: usize = 24;
+
+/// The number of edges of the finer pair of pyramids that tightens the bounds of the samples
+/// the coarse pair cannot rule out (1/cos(π/64) ≈ 1.0012).
+pub const CONE_FINE_EDGES: usize = 64;
+
+/// σ_min of the exact cone bounded by two LPs: σ_outer(w) ≤ σ_exact(w) ≤ σ_inner(w).
+///
+/// The inner pyramid (the edges f^U [1, μ cos(2hπ/l), μ sin(2hπ/l)] of
+/// [`ContactModel::LinearizedFriction`], on the cone's boundary) lies inside the Coulomb
+/// cone, and the outer one (the same with μ / cos(π/l), whose faces touch the cone) holds
+/// it; σ measures the same normalised normal force in all three. So fewer force systems
+/// equilibrate w inside the inner pyramid and more inside the outer one: the inner LP's σ
+/// is an upper bound of the exact σ, the outer LP's a lower bound, and a wrench the outer
+/// pyramid cannot equilibrate the exact cone cannot either. Each LP is warm-started along a
+/// task (22 ns a solve without a pivot) against an interior-point solve of about 0.1 ms.
+struct ConeBounds {
+    inner: LinearSolver,
+    outer: LinearSolver,
+    /// The pair of [`CONE_FINE_EDGES`] edges, built on first use (`None` inside when it
+    /// could not be).
+    fine: Option<Option<Box<ConeBounds>>>,
+    contacts: Vec<GraspContact>,
+    basis: TangentBasis,
+}
+
+impl ConeBounds {
+    fn new(
+        contacts: &[GraspContact],
+        basis: TangentBasis,
+        edges: usize,
+    ) -> Result<Self, QualityError> {
+        let model = ContactModel::LinearizedFriction { edges };
+        let widen = 1.0 / (std::f64::consts::PI / edges as f64).cos();
+        let outer: Vec<GraspContact> = contacts
+            .iter()
+            .map(|c| GraspContact {
+                mu: c.mu * widen,
+                ..c.clone()
+            })
+            .collect();
+        Ok(ConeBounds {
+            inner: LinearSolver::new(wrench_generators(contacts, &model, basis)?)?,
+            outer: LinearSolver::new(wrench_generators(&outer, &model, basis)?)?,
+            fine: None,
+            contacts: contacts.to_vec(),
+            basis,
+        })
+    }
+
+    /// The finer pair, built on first use.
+    fn fine(&mut self) -> Option<&mut ConeBounds> {
+        let (contacts, basis) = (&self.contacts, self.basis);
+        self.fine
+            .get_or_insert_with(|| {
+                ConeBounds::new(contacts, basis, CONE_FINE_EDGES)
+                    .ok()
+                    .map(Box::new)
+            })
+            .as_deref_mut()
+    }
+}
+
+/// The exact cone's LP bounds of σ_min at every sample of a task: (lower, upper).
+type SampleBounds = (Vec<f64>, Vec<f64>);
+
+/// Absolute slack (σ is dimensionless) added to [`SKIP_MARGIN`] where an exact-cone σ is
+/// decided from its LP bounds: far above clarabel's tolerance ([`reference::CLARABEL_TOLERANCE`]),
+/// so that a wrench of σ near 0 is never decided on a bound.
+const BOUND_SLACK: f64 = 1e-9;
 
 /// The σ_min LP of one grasp (the dense simplex of [`crate::lp`]) with its warm-start basis.
 struct LinearSolver {
@@ -166,8 +244,15 @@ pub struct SolveCounts {
     pub warm_zero_pivot: usize,
     /// Dual simplex pivots in all solves.
     pub pivots: usize,
-    /// Samples not solved because [`SigmaBound`] proved them below Q (exact cone only).
+    /// Samples not solved because a bound proved them below Q (exact cone only: the LP
+    /// bounds of [`GraspEvaluator::cone_bounds`], or [`SigmaBound`]).
     pub skipped: usize,
+    /// LP solves of the exact cone's bounds ([`GraspEvaluator::cone_bounds`]), not counted
+    /// in `solves`.
+    pub bound_solves: usize,
+    /// Exact-cone σ's decided from their LP bounds alone (Step 4 of Algorithm 3, see
+    /// [`GraspEvaluator::sigma_below`]), not counted in `solves`.
+    pub decided_by_bounds: usize,
 }
 
 impl GraspEvaluator {
@@ -181,6 +266,8 @@ impl GraspEvaluator {
             ContactModel::ExactCone => Backend::Cone {
                 frames: contact_frames(contacts, settings.tangent_basis)?,
                 contacts: contacts.to_vec(),
+                tangent_basis: settings.tangent_basis,
+                bounds: None,
             },
             model => Backend::Linear(Box::new(LinearSolver::new(wrench_generators(
                 contacts,
@@ -233,13 +320,211 @@ impl GraspEvaluator {
         let out = match &mut self.backend {
             Backend::Linear(s) if warm => s.warm(&b),
             Backend::Linear(s) => s.cold(&b),
-            Backend::Cone { contacts, frames } => {
-                reference::sigma_min_exact_cone(contacts, frames, &b)
-            }
+            Backend::Cone {
+                contacts, frames, ..
+            } => reference::sigma_min_exact_cone(contacts, frames, &b),
         }?;
         self.count();
         self.warm = matches!(out, SigmaMin::Equilibrated { .. });
         Ok(out)
+    }
+
+    /// The exact cone's LP bounds, built on first use (`None` for the LP models, or when
+    /// they cannot be built: the exact solves are then made without them).
+    fn bounds(&mut self) -> Option<&mut ConeBounds> {
+        let Backend::Cone {
+            contacts,
+            tangent_basis,
+            bounds,
+            ..
+        } = &mut self.backend
+        else {
+            return None;
+        };
+        bounds
+            .get_or_insert_with(|| {
+                ConeBounds::new(contacts, *tangent_basis, CONE_BOUND_EDGES)
+                    .ok()
+                    .map(Box::new)
+            })
+            .as_deref_mut()
+    }
+
+    /// The exact cone's bounds (lower, upper) of σ_min(`w_ext`) ([`ConeBounds`]): σ_min of
+    /// the outer and of the inner pyramid of [`CONE_BOUND_EDGES`] edges, cold solves. `None`
+    /// for the LP models.
+    pub fn cone_bounds(
+        &mut self,
+        w_ext: &Wrench,
+    ) -> Result<Option<(SigmaMin, SigmaMin)>, QualityError> {
+        let b = -w_ext;
+        let Some(cb) = self.bounds() else {
+            return Ok(None);
+        };
+        let lower = cb.outer.cold(&b)?;
+        let upper = cb.inner.cold(&b)?;
+        self.counts.bound_solves += 2;
+        Ok(Some((lower, upper)))
+    }
+
+    /// Whether σ_min(`w_ext`) < `q` (false when `w_ext` cannot be equilibrated): Step 4 of
+    /// Algorithm 3. A cold solve; with the exact cone, the bounds of
+    /// [`GraspEvaluator::cone_bounds`] decide first (a wrench the outer pyramid cannot
+    /// equilibrate, a lower bound at least `q`, or an upper bound below it, each beyond
+    /// [`SKIP_MARGIN`] and [`BOUND_SLACK`]), and the interior-point solve is made only
+    /// between them: the same verdict as the solve's.
+    pub fn sigma_below(&mut self, w_ext: &Wrench, q: f64) -> Result<bool, QualityError> {
+        if let Some((lower, upper)) = self.cone_bounds(w_ext)? {
+            let decided = match (lower, upper) {
+                (SigmaMin::CannotEquilibrate, _) => Some(false),
+                (SigmaMin::Equilibrated { sigma }, _)
+                    if sigma >= q * (1.0 + SKIP_MARGIN) + BOUND_SLACK =>
+                {
+                    Some(false)
+                }
+                (_, SigmaMin::Equilibrated { sigma })
+                    if sigma < q * (1.0 - SKIP_MARGIN) - BOUND_SLACK =>
+                {
+                    Some(true)
+                }
+                _ => None,
+            };
+            if let Some(keep) = decided {
+                self.counts.decided_by_bounds += 1;
+                return Ok(keep);
+            }
+        }
+        Ok(match self.sigma_cold(w_ext)? {
+            SigmaMin::CannotEquilibrate => false,
+            SigmaMin::Equilibrated { sigma } => sigma < q,
+        })
+    }
+
+    /// The exact cone's LP bounds of σ_min at every sample, (lower, upper), each LP
+    /// warm-started along the task; `None` for the LP models, and where the inner pyramid
+    /// cannot equilibrate some sample (the exact cone may, and only its solve can tell).
+    fn bound_scan(&mut self, samples: &[TaskSample]) -> Result<Option<SampleBounds>, QualityError> {
+        let Some(cb) = self.bounds() else {
+            return Ok(None);
+        };
+        let mut lower = Vec::with_capacity(samples.len());
+        let mut upper = Vec::with_capacity(samples.len());
+        let mut solves = 0;
+        let mut complete = true;
+        for (k, s) in samples.iter().enumerate() {
+            let b = -s.wrench;
+            let (l, u) = if k == 0 {
+                (cb.outer.cold(&b)?, cb.inner.cold(&b)?)
+            } else {
+                (cb.outer.warm(&b)?, cb.inner.warm(&b)?)
+            };
+            solves += 2;
+            match (l, u) {
+                (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u }) => {
+                    lower.push(l);
+                    upper.push(u);
+                }
+                _ => {
+                    complete = false;
+                    break;
+                }
+            }
+        }
+        self.counts.bound_solves += solves;
+        Ok(complete.then_some((lower, upper)))
+    }
+
+    /// Tightens the bounds of the samples `open` with the pair of [`CONE_FINE_EDGES`] edges
+    /// (left as they are where that pair is not available or cannot equilibrate a sample).
+    fn refine_bounds(
+        &mut self,
+        samples: &[TaskSample],
+        open: &[usize],
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) -> Result<(), QualityError> {
+        let Some(fine) = self.bounds().and_then(ConeBounds::fine) else {
+            return Ok(());
+        };
+        let mut solves = 0;
+        for (i, &k) in open.iter().enumerate() {
+            let b = -samples[k].wrench;
+            let (l, u) = if i == 0 {
+                (fine.outer.cold(&b)?, fine.inner.cold(&b)?)
+            } else {
+                (fine.outer.warm(&b)?, fine.inner.warm(&b)?)
+            };
+            solves += 2;
+            if let (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u }) =
+                (l, u)
+            {
+                lower[k] = lower[k].max(l);
+                upper[k] = upper[k].min(u);
+            }
+        }
+        self.counts.bound_solves += solves;
+        Ok(())
+    }
+
+    /// Q along `samples` with the exact cone, from its LP bounds ([`ConeBounds`]): the
+    /// samples are solved in decreasing order of their upper bound until the next upper
+    /// bound is below the largest σ found (by [`SKIP_MARGIN`] and [`BOUND_SLACK`]); every
+    /// sample left has σ_min below it. Q and the critical sample (the lowest k with
+    /// σ_min,k = Q) are the full scan's, bit for bit (each exact solve is independent of
+    /// the ones before). Returns [`Bounded::AtLeastBound`] at once when a lower bound
+    /// proves Q ≥ `bound`, or at the first solve that reaches it. `None` when the bounds
+    /// are not available ([`GraspEvaluator::bound_scan`]).
+    fn quality_from_bounds(
+        &mut self,
+        samples: &[TaskSample],
+        bound: f64,
+        record: Option<&mut Vec<f64>>,
+    ) -> Result<Option<Bounded>, QualityError> {
+        let Some((mut lower, mut upper)) = self.bound_scan(samples)? else {
+            return Ok(None);
+        };
+        let n = samples.len();
+        let mut floor = lower.iter().fold(f64::NEG_INFINITY, |m, &l| m.max(l));
+        if floor >= bound * (1.0 + SKIP_MARGIN) + BOUND_SLACK {
+            return Ok(Some(Bounded::AtLeastBound));
+        }
+        // The samples the coarse bounds cannot rule out get the finer pair's bounds (each
+        // LP warm-started from the previous such sample), which keep the tighter of the two.
+        let open: Vec<usize> = (0..n)
+            .filter(|&k| upper[k] >= floor * (1.0 - SKIP_MARGIN) - BOUND_SLACK)
+            .collect();
+        if open.len() > 1 {
+            self.refine_bounds(samples, &open, &mut lower, &mut upper)?;
+            floor = open.iter().fold(floor, |m, &k| m.max(lower[k]));
+            if floor >= bound * (1.0 + SKIP_MARGIN) + BOUND_SLACK {
+                return Ok(Some(Bounded::AtLeastBound));
+            }
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_unstable_by(|&a, &b| upper[b].total_cmp(&upper[a]).then(a.cmp(&b)));
+        let mut sigma = vec![f64::NAN; n];
+        let mut best = f64::NEG_INFINITY;
+        for (solved, &k) in order.iter().enumerate() {
+            if upper[k] < best * (1.0 - SKIP_MARGIN) - BOUND_SLACK {
+                self.counts.skipped += n - solved;
+                break;
+            }
+            let s = self.equilibrated(&samples[k].wrench)?;
+            if s >= bound {
+                return Ok(Some(Bounded::AtLeastBound));
+            }
+            sigma[k] = s;
+            best = best.max(s);
+        }
+        let critical = sigma.iter().position(|&s| s == best).unwrap_or(0);
+        if let Some(r) = record {
+            *r = sigma;
+        }
+        Ok(Some(Bounded::Done(Quality::Holds {
+            q: best,
+            critical_index: critical,
+            sigmas: None,
+        })))
     }
 
     /// The constants of [`SigmaBound`] for this grasp: σ_min of the twelve unit external
@@ -412,6 +697,9 @@ impl GraspEvaluator {
             return Err(QualityError::EmptyTask);
         }
         if may_skip {
+            if let Some(out) = self.quality_from_bounds(samples, bound, record.as_deref_mut())? {
+                return Ok(out);
+            }
             if let Some(sb) = self.skips_samples(samples.len())? {
                 return self.quality_skipping(samples, &sb, bound, record);
             }
@@ -445,5 +733,80 @@ impl GraspEvaluator {
             critical_index: critical,
             sigmas: None,
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Point3, Vector3};
+
+    /// Four contacts on a sphere of radius 20 mm, in force closure with μ = 0.3.
+    fn tetrahedral_grasp() -> Vec<GraspContact> {
+        let s = 20.0 / 3f64.sqrt();
+        [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ]
+        .iter()
+        .map(|d| {
+            let p = Vector3::new(d[0], d[1], d[2]) * s;
+            GraspContact::new(Point3::from(p), -p.normalize(), 0.3, 10.0).unwrap()
+        })
+        .collect()
+    }
+
+    /// The scan that skips on [`SigmaBound`] (the exact cone's path where its LP bounds are
+    /// not available) finds the full scan's Q and critical sample, bit for bit, and skips.
+    #[test]
+    fn the_skipping_scan_on_sigma_bound_equals_the_full_scan() {
+        let settings = QualitySettings {
+            model: ContactModel::ExactCone,
+            tangent_basis: TangentBasis::Centroid,
+            record_sigmas: false,
+            parallel: false,
+        };
+        let task = Task::from_formulas(
+            "wave",
+            [
+                "0.8 * sin(2 * t)",
+                "0.5 * cos(3 * t) - 0.2",
+                "-1.2 + 0.3 * sin(t)",
+                "6 * sin(1.5 * t)",
+                "-4 * cos(t)",
+                "2 * sin(4 * t + 1)",
+            ],
+            4.0,
+            300,
+        )
+        .unwrap();
+        let g = tetrahedral_grasp();
+        let mut fast = GraspEvaluator::new(&g, &settings).unwrap();
+        let sb = fast.sigma_bound().unwrap();
+        assert!(sb.plus.iter().chain(&sb.minus).all(|c| c.is_finite()));
+        let mut record = Vec::new();
+        let Bounded::Done(Quality::Holds {
+            q, critical_index, ..
+        }) = fast
+            .quality_skipping(task.samples(), &sb, f64::INFINITY, Some(&mut record))
+            .unwrap()
+        else {
+            panic!("the grasp holds the task");
+        };
+        let mut full = GraspEvaluator::new(&g, &settings).unwrap();
+        let Bounded::Done(Quality::Holds {
+            q: q_full,
+            critical_index: k_full,
+            ..
+        }) = full.run(&task, f64::INFINITY, None, false).unwrap()
+        else {
+            panic!("the grasp holds the task");
+        };
+        assert_eq!((q.to_bits(), critical_index), (q_full.to_bits(), k_full));
+        let skipped = fast.solve_counts().skipped;
+        assert!(skipped > 150, "only {skipped} of 300 samples skipped");
+        assert_eq!(record.iter().filter(|s| s.is_nan()).count(), skipped);
     }
 }

@@ -1,7 +1,7 @@
 //! Algorithm 3: the globally optimal grasp among candidates, with the pruning of Step 4.
 
 use super::evaluator::{Bounded, TaskScan};
-use super::{GraspEvaluator, Quality, QualityError, QualitySettings, SigmaMin};
+use super::{GraspEvaluator, Quality, QualityError, QualitySettings};
 use crate::contact::{GraspContact, Wrench};
 use crate::task::Task;
 use rayon::prelude::*;
@@ -50,7 +50,7 @@ pub fn optimal_grasp(
         settings,
         task,
         |_, bound, ev| ev.get()?.quality_bounded(task, bound),
-        |_, w, inc, ev| prune_keep(ev.get()?.sigma_cold(w)?, inc),
+        |_, w, inc, ev| ev.get()?.sigma_below(w, inc.q),
     )
 }
 
@@ -103,7 +103,7 @@ pub fn optimal_grasp_from_scans(
             if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
                 Ok(s < inc.q)
             } else {
-                prune_keep(ev.get()?.sigma_cold(w)?, inc)
+                ev.get()?.sigma_below(w, inc.q)
             }
         },
     )
@@ -126,15 +126,6 @@ fn replay_evaluation(scan: &TaskScan, bound: f64) -> Bounded {
     } else {
         Bounded::Done(scan.quality.clone())
     }
-}
-
-/// Step 4's verdict on a candidate from its σ at the incumbent's k̂: kept when strictly below
-/// Q̂.
-fn prune_keep(s: SigmaMin, inc: &Optimum) -> Result<bool, QualityError> {
-    Ok(match s {
-        SigmaMin::CannotEquilibrate => false,
-        SigmaMin::Equilibrated { sigma } => sigma < inc.q,
-    })
 }
 
 /// A candidate's evaluator, built with the search's settings on first use and kept.
