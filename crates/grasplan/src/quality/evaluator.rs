@@ -43,9 +43,10 @@ enum Backend {
 }
 
 /// The number of edges of the polyhedral cones that bound the exact one along a whole task
-/// ([`ConeBounds`]): the outer pyramid's edges are 1/cos(π/16) ≈ 1.020 times as far out as
-/// the inner one's.
-pub const CONE_BOUND_EDGES: usize = 24;
+/// ([`GraspEvaluator::cone_bounds`]): the outer pyramid's edges are 1/cos(π/16) ≈ 1.020
+/// times as far out as the inner one's. (On the bulb and the bottle, 16 with the finer pair
+/// of [`CONE_FINE_EDGES`] measured faster than 12, 24 or 32.)
+pub const CONE_BOUND_EDGES: usize = 16;
 
 /// The number of edges of the finer pair of pyramids that tightens the bounds of the samples
 /// the coarse pair cannot rule out (1/cos(π/64) ≈ 1.0012).
@@ -350,9 +351,12 @@ impl GraspEvaluator {
             .as_deref_mut()
     }
 
-    /// The exact cone's bounds (lower, upper) of σ_min(`w_ext`) ([`ConeBounds`]): σ_min of
-    /// the outer and of the inner pyramid of [`CONE_BOUND_EDGES`] edges, cold solves. `None`
-    /// for the LP models.
+    /// The exact cone's bounds (lower, upper) of σ_min(`w_ext`): σ_min of the pyramid of
+    /// [`CONE_BOUND_EDGES`] edges around the Coulomb cone (μ / cos(π/l), its faces touching
+    /// the cone) and of the one inside it (the edges of
+    /// [`ContactModel::LinearizedFriction`], on the cone), cold solves: σ_outer ≤ σ_exact ≤
+    /// σ_inner, and a wrench the outer pyramid cannot equilibrate the cone cannot either.
+    /// `None` for the LP models.
     pub fn cone_bounds(
         &mut self,
         w_ext: &Wrench,
@@ -370,9 +374,9 @@ impl GraspEvaluator {
     /// Whether σ_min(`w_ext`) < `q` (false when `w_ext` cannot be equilibrated): Step 4 of
     /// Algorithm 3. A cold solve; with the exact cone, the bounds of
     /// [`GraspEvaluator::cone_bounds`] decide first (a wrench the outer pyramid cannot
-    /// equilibrate, a lower bound at least `q`, or an upper bound below it, each beyond
-    /// [`SKIP_MARGIN`] and [`BOUND_SLACK`]), and the interior-point solve is made only
-    /// between them: the same verdict as the solve's.
+    /// equilibrate, a lower bound at least `q`, or an upper bound below it, each beyond a
+    /// relative margin of 1e-9 and an absolute one of 1e-9), and the interior-point solve is
+    /// made only between them: the same verdict as the solve's.
     pub fn sigma_below(&mut self, w_ext: &Wrench, q: f64) -> Result<bool, QualityError> {
         if let Some((lower, upper)) = self.cone_bounds(w_ext)? {
             let decided = match (lower, upper) {

@@ -14,13 +14,18 @@
 //! are the compact LP of [`crate::contact::wrench_generators`]: a cold solve at the first
 //! sample, warm starts from the previous basis afterwards (Algorithm 2; zero pivots while the
 //! basis stays primal feasible, Proposition 5). [`ContactModel::ExactCone`] is a second-order
-//! cone programme solved by clarabel ([`reference::sigma_min_exact_cone`]).
+//! cone programme solved by clarabel ([`reference::sigma_min_exact_cone`]); Q and Algorithm
+//! 3 solve it only where the LP pyramids inside and around the cone
+//! ([`GraspEvaluator::cone_bounds`]), or failing them [`SigmaBound`], cannot decide, with the
+//! results of solving every sample.
 
 mod evaluator;
 mod optimum;
 pub mod reference;
 
-pub use evaluator::{GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan};
+pub use evaluator::{
+    GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan, CONE_BOUND_EDGES, CONE_FINE_EDGES,
+};
 pub use optimum::{optimal_grasp, optimal_grasp_from_scans, Optimum, OptimumReport, REPLAY_MARGIN};
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};
