@@ -242,10 +242,11 @@ fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
             assert_same(&fast.quality(t).unwrap(), &full.quality(t).unwrap(), &what);
             grasp_samples += t.samples().len();
         }
-        // Every sample is solved or skipped (on the LP bounds: no constants of SigmaBound).
+        // Every sample is solved or skipped (on the LP bounds, the upper one at every sample:
+        // no constants of SigmaBound).
         let c = fast.solve_counts();
         assert_eq!(c.solves + c.skipped, grasp_samples, "grasp {gi}");
-        assert!(c.bound_solves >= 2 * grasp_samples, "grasp {gi}");
+        assert!(c.bound_solves > grasp_samples, "grasp {gi}");
         assert_eq!(full.solve_counts().skipped, 0);
         skipped += c.skipped;
         samples += grasp_samples;

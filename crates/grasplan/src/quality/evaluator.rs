@@ -404,34 +404,41 @@ impl GraspEvaluator {
         })
     }
 
-    /// The exact cone's LP bounds of σ_min at every sample, (lower, upper), each LP
-    /// warm-started along the task; `None` for the LP models, and where the inner pyramid
-    /// cannot equilibrate some sample (the exact cone may, and only its solve can tell).
+    /// The exact cone's LP bounds of σ_min along a task: the inner pyramid's upper bound at
+    /// every sample (warm-started along the task), and the outer pyramid's lower bound at
+    /// the sample of the largest upper bound (the lower bounds are only wanted near the top,
+    /// and elsewhere are -∞); `None` for the LP models, and where the inner pyramid cannot
+    /// equilibrate some sample (the exact cone may, and only its solve can tell).
     fn bound_scan(&mut self, samples: &[TaskSample]) -> Result<Option<SampleBounds>, QualityError> {
         let Some(cb) = self.bounds() else {
             return Ok(None);
         };
-        let mut lower = Vec::with_capacity(samples.len());
         let mut upper = Vec::with_capacity(samples.len());
         let mut solves = 0;
         let mut complete = true;
         for (k, s) in samples.iter().enumerate() {
             let b = -s.wrench;
-            let (l, u) = if k == 0 {
-                (cb.outer.cold(&b)?, cb.inner.cold(&b)?)
+            solves += 1;
+            match if k == 0 {
+                cb.inner.cold(&b)?
             } else {
-                (cb.outer.warm(&b)?, cb.inner.warm(&b)?)
-            };
-            solves += 2;
-            match (l, u) {
-                (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u }) => {
-                    lower.push(l);
-                    upper.push(u);
-                }
-                _ => {
+                cb.inner.warm(&b)?
+            } {
+                SigmaMin::Equilibrated { sigma } => upper.push(sigma),
+                SigmaMin::CannotEquilibrate => {
                     complete = false;
                     break;
                 }
+            }
+        }
+        let mut lower = vec![f64::NEG_INFINITY; samples.len()];
+        if complete {
+            let top = (0..samples.len())
+                .max_by(|&a, &b| upper[a].total_cmp(&upper[b]).then(b.cmp(&a)))
+                .expect("a task has samples");
+            solves += 1;
+            if let SigmaMin::Equilibrated { sigma } = cb.outer.cold(&-samples[top].wrench)? {
+                lower[top] = sigma;
             }
         }
         self.counts.bound_solves += solves;
