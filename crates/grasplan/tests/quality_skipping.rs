@@ -7,8 +7,9 @@
 #[path = "quality_fixtures/mod.rs"]
 mod quality_fixtures;
 
-use grasplan::contact::{ContactModel, GraspContact, TangentBasis, Wrench};
+use grasplan::contact::{contact_frames, ContactModel, GraspContact, TangentBasis, Wrench};
 use grasplan::geometry::{Point3, Vector3};
+use grasplan::quality::reference::sigma_min_exact_cone;
 use grasplan::quality::{GraspEvaluator, Quality, QualitySettings, SigmaMin};
 use grasplan::task::Task;
 use quality_fixtures::*;
@@ -141,8 +142,10 @@ fn the_pyramids_bound_the_exact_cones_sigma_from_both_sides() {
                 .cone_bounds(&w)
                 .unwrap()
                 .expect("the exact cone has bounds");
-            let s = ev
-                .sigma_cold(&w)
+            // The interior-point solve itself (the evaluator answers a wrench outside the
+            // outer pyramid from the LP).
+            let frames = contact_frames(&g, TangentBasis::Centroid).unwrap();
+            let s = sigma_min_exact_cone(&g, &frames, &-w)
                 .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
             match (lower, s, upper) {
                 (SigmaMin::CannotEquilibrate, s, _) => {
@@ -172,6 +175,49 @@ fn the_pyramids_bound_the_exact_cones_sigma_from_both_sides() {
     // The LP models have no such bounds.
     let mut ev = GraspEvaluator::new(&bulb_grasp_a(), &linear()).unwrap();
     assert_eq!(ev.cone_bounds(&Wrench::zeros()).unwrap(), None);
+}
+
+/// Regression: two frictional contacts and a wrench outside even the pyramid around their
+/// cones. The interior-point solve ended at its iteration limit here (an error that stopped
+/// the plan); the evaluator answers from the outer pyramid: it cannot be equilibrated.
+#[test]
+fn a_wrench_outside_the_outer_pyramid_cannot_be_equilibrated_without_the_conic_solve() {
+    let g = vec![
+        GraspContact::new(
+            Point3::new(14.256891861427954, 9.166927623078381, -10.61642465262161),
+            Vector3::new(-0.7031725332432126, -0.4972441704776024, 0.5082289084835339),
+            0.523407451033346,
+            11.314844460412218,
+        )
+        .unwrap(),
+        GraspContact::new(
+            Point3::new(-11.140256656911491, -5.414665699444185, 15.702741065858593),
+            Vector3::new(0.5692969990937014, 0.32184112281580585, -0.7565178243026186),
+            0.16244902589607677,
+            10.829955737982559,
+        )
+        .unwrap(),
+    ];
+    let w = Wrench::new(
+        4.493710392802528,
+        3.6914355799308147,
+        -2.3892656174784577,
+        -53.6041521001851,
+        -0.20711294352784648,
+        51.575065446308344,
+    );
+    let mut ev = GraspEvaluator::new(&g, &exact(false)).unwrap();
+    assert_eq!(ev.sigma_cold(&w).unwrap(), SigmaMin::CannotEquilibrate);
+    let c = ev.solve_counts();
+    assert_eq!((c.solves, c.decided_by_bounds), (0, 1));
+    // Along a task through it: "cannot hold" at that sample.
+    let t = Task::from_vertices("one", vec![Wrench::zeros(), w]).unwrap();
+    assert_eq!(
+        ev.quality(&t).unwrap(),
+        Quality::CannotHold {
+            first_failing_index: 1
+        }
+    );
 }
 
 /// Step 4's verdict (σ_min(w) < Q̂) from the exact cone's bounds is the solve's, for Q̂ far

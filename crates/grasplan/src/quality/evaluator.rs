@@ -252,7 +252,8 @@ pub struct SolveCounts {
     /// in `solves`.
     pub bound_solves: usize,
     /// Exact-cone σ's decided from their LP bounds alone (Step 4 of Algorithm 3, see
-    /// [`GraspEvaluator::sigma_below`]), not counted in `solves`.
+    /// [`GraspEvaluator::sigma_below`], and wrenches the pyramid around the cone cannot
+    /// equilibrate), not counted in `solves`.
     pub decided_by_bounds: usize,
 }
 
@@ -315,9 +316,21 @@ impl GraspEvaluator {
     }
 
     /// One σ_min solve for `w_ext`; the contacts apply −w_ext. The exact-cone backend has no
-    /// warm start.
+    /// warm start; a wrench that the pyramid around the cone cannot equilibrate
+    /// ([`GraspEvaluator::cone_bounds`]) the cone cannot either, and is answered so without
+    /// the interior-point solve (which can end at its iteration limit on such a wrench,
+    /// instead of proving it infeasible: a regression test).
     fn solve(&mut self, w_ext: &Wrench, warm: bool) -> Result<SigmaMin, QualityError> {
         let b = -w_ext;
+        if let Some(cb) = self.bounds() {
+            if cb.outer.cold(&b)? == SigmaMin::CannotEquilibrate {
+                self.counts.bound_solves += 1;
+                self.counts.decided_by_bounds += 1;
+                self.warm = false;
+                return Ok(SigmaMin::CannotEquilibrate);
+            }
+            self.counts.bound_solves += 1;
+        }
         let out = match &mut self.backend {
             Backend::Linear(s) if warm => s.warm(&b),
             Backend::Linear(s) => s.cold(&b),
