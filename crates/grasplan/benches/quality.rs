@@ -18,14 +18,19 @@
 //! - `algorithm3/bulb_176_w_a`: 1.6–4.5 ms (27 evaluations started, 25 stopped early,
 //!   149 pruned by Step 4); `bulb_176_w_b`: 16–20 ms (25 started, 12 stopped early,
 //!   151 pruned).
+//! - `exact_cone` (2026-12-17, a noisy machine: the same solves took about half as long an
+//!   hour earlier; `-- exact_cone --warm-up-time 1 --measurement-time 4`):
+//!   `sigma_cold_bulb` 292 µs per interior-point solve (sample 179 of task a);
+//!   `q_bulb_k500_from_bounds` 1.18 ms per Q along task a (its pyramids built per call);
+//!   `q_bulb_k500_every_sample` 116 ms (500 interior-point solves).
 
 #[path = "../tests/quality_fixtures/mod.rs"]
 mod quality_fixtures;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use grasplan::contact::GraspContact;
+use grasplan::contact::{ContactModel, GraspContact};
 use grasplan::geometry::Point3;
-use grasplan::quality::{optimal_grasp, q, GraspEvaluator};
+use grasplan::quality::{optimal_grasp, q, GraspEvaluator, QualitySettings};
 use nalgebra::{Rotation3, Vector3};
 use quality_fixtures::*;
 use std::hint::black_box;
@@ -87,6 +92,30 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("bulb_176_w_b", |b| {
         b.iter(|| black_box(optimal_grasp(&set, &s, &wb).unwrap()))
+    });
+    group.finish();
+
+    // The exact cone: one interior-point solve, and Q along task a from the LP bounds (the
+    // evaluator, and so its pyramids, built per call) against the scan of every sample.
+    let exact = QualitySettings {
+        model: ContactModel::ExactCone,
+        ..s
+    };
+    let recorded = QualitySettings {
+        record_sigmas: true,
+        ..exact
+    };
+    let mut group = c.benchmark_group("exact_cone");
+    group.sample_size(10);
+    let mut ev = GraspEvaluator::new(&ga, &exact).unwrap();
+    group.bench_function("sigma_cold_bulb", |b| {
+        b.iter(|| black_box(ev.sigma_cold(black_box(&w)).unwrap()))
+    });
+    group.bench_function("q_bulb_k500_from_bounds", |b| {
+        b.iter(|| black_box(q(black_box(&ga), &exact, &wa).unwrap()))
+    });
+    group.bench_function("q_bulb_k500_every_sample", |b| {
+        b.iter(|| black_box(q(black_box(&ga), &recorded, &wa).unwrap()))
     });
     group.finish();
 }
