@@ -7,7 +7,7 @@ use crate::canvas::{Anchor, Canvas, Fill, Rgb, Shape, Stroke};
 use crate::error::Error;
 use crate::model::{short_number, PlanData};
 use crate::plot::{ticks, Axes, SERIES, TEXT};
-use grasplan::quality::{sigma_min, Quality};
+use grasplan::quality::{GraspEvaluator, Quality, QualitySettings};
 use grasplan::task::SampleAt;
 
 /// σ_min of one grasp along one task.
@@ -38,7 +38,7 @@ pub struct SigmaPlot {
 
 /// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
 /// `optimum_of`): the library's Q with `record_sigmas` when the grasp holds the task, else a
-/// cold σ_min per sample.
+/// cold σ_min per sample (one evaluator for all).
 pub fn sigma_series(
     data: &PlanData,
     optimum_of: &str,
@@ -55,19 +55,21 @@ pub fn sigma_series(
             Some((q, critical_index)),
         ),
         Quality::CannotHold { .. } => {
+            // One evaluator for every sample's cold solve (a cold solve ignores the one
+            // before; the exact cone's bounding pyramids are built once).
             let scene = data.scene;
+            let mut ev = GraspEvaluator::new(
+                &data.contacts[grasp],
+                &QualitySettings {
+                    model: scene.contact.model,
+                    tangent_basis: scene.contact.tangent_basis,
+                    ..QualitySettings::default()
+                },
+            )?;
             let sigmas = scene.tasks[task]
                 .samples()
                 .iter()
-                .map(|s| {
-                    sigma_min(
-                        &data.contacts[grasp],
-                        &scene.contact.model,
-                        scene.contact.tangent_basis,
-                        &s.wrench,
-                    )
-                    .map(|r| r.sigma())
-                })
+                .map(|s| ev.sigma_cold(&s.wrench).map(|r| r.sigma()))
                 .collect::<Result<Vec<_>, _>>()?;
             (sigmas, None)
         }
