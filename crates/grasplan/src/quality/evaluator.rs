@@ -60,8 +60,9 @@ pub const CONE_FINE_EDGES: usize = 64;
 /// it; σ measures the same normalised normal force in all three. So fewer force systems
 /// equilibrate w inside the inner pyramid and more inside the outer one: the inner LP's σ
 /// is an upper bound of the exact σ, the outer LP's a lower bound, and a wrench the outer
-/// pyramid cannot equilibrate the exact cone cannot either. Each LP is warm-started along a
-/// task (22 ns a solve without a pivot) against an interior-point solve of about 0.1 ms.
+/// pyramid cannot equilibrate the exact cone cannot either. The inner LP is warm-started
+/// along a task (22 ns a solve without a pivot), against an interior-point solve of about
+/// 0.1 ms; the outer one is solved where a lower bound is wanted.
 struct ConeBounds {
     inner: LinearSolver,
     outer: LinearSolver,
@@ -109,7 +110,8 @@ impl ConeBounds {
     }
 }
 
-/// The exact cone's LP bounds of σ_min at every sample of a task: (lower, upper).
+/// The exact cone's LP bounds of σ_min at every sample of a task: (lower, upper), a lower
+/// bound of −∞ where none was solved.
 type SampleBounds = (Vec<f64>, Vec<f64>);
 
 /// Absolute slack (σ is dimensionless) added to [`SKIP_MARGIN`] where an exact-cone σ is
