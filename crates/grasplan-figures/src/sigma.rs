@@ -5,9 +5,9 @@
 
 use crate::canvas::{Anchor, Canvas, Fill, Rgb, Shape, Stroke};
 use crate::error::Error;
-use crate::model::{short_number, PlanData};
+use crate::model::{figure_quality_settings, short_number, PlanData};
 use crate::plot::{ticks, Axes, SERIES, TEXT};
-use grasplan::quality::{GraspEvaluator, Quality, QualitySettings};
+use grasplan::quality::{GraspEvaluator, Quality};
 use grasplan::task::SampleAt;
 
 /// σ_min of one grasp along one task.
@@ -60,11 +60,7 @@ pub fn sigma_series(
             let scene = data.scene;
             let mut ev = GraspEvaluator::new(
                 &data.contacts[grasp],
-                &QualitySettings {
-                    model: scene.contact.model,
-                    tangent_basis: scene.contact.tangent_basis,
-                    ..QualitySettings::default()
-                },
+                &figure_quality_settings(scene, false),
             )?;
             let sigmas = scene.tasks[task]
                 .samples()

@@ -32,14 +32,43 @@ impl SigmaMin {
 
 enum Backend {
     Linear(Box<LinearSolver>),
-    Cone {
-        contacts: Vec<GraspContact>,
-        frames: Vec<ContactFrame>,
-        tangent_basis: TangentBasis,
-        /// The polyhedral cones on either side of the exact one, built on first use;
-        /// `None` inside once they could not be built.
-        bounds: Option<Option<Box<ConeBounds>>>,
-    },
+    Cone(Box<ConeBackend>),
+}
+
+/// The exact cone's data: the contacts and their frames for the interior-point solve, and
+/// the LP pyramids that bound it ([`Pyramids`]).
+struct ConeBackend {
+    contacts: Vec<GraspContact>,
+    frames: Vec<ContactFrame>,
+    tangent_basis: TangentBasis,
+    /// The pair of [`CONE_BOUND_EDGES`] edges.
+    coarse: Pyramids,
+    /// The pair of [`CONE_FINE_EDGES`] edges, built on first use.
+    fine: Option<Pyramids>,
+}
+
+impl ConeBackend {
+    fn new(contacts: &[GraspContact], basis: TangentBasis) -> Result<Self, QualityError> {
+        Ok(ConeBackend {
+            frames: contact_frames(contacts, basis)?,
+            coarse: Pyramids::new(contacts, basis, CONE_BOUND_EDGES)?,
+            contacts: contacts.to_vec(),
+            tangent_basis: basis,
+            fine: None,
+        })
+    }
+
+    /// The finer pair, built on first use.
+    fn fine(&mut self) -> Result<&mut Pyramids, QualityError> {
+        if self.fine.is_none() {
+            self.fine = Some(Pyramids::new(
+                &self.contacts,
+                self.tangent_basis,
+                CONE_FINE_EDGES,
+            )?);
+        }
+        Ok(self.fine.as_mut().expect("just built"))
+    }
 }
 
 /// The number of edges of the polyhedral cones that bound the exact one along a whole task
@@ -63,17 +92,12 @@ pub const CONE_FINE_EDGES: usize = 64;
 /// pyramid cannot equilibrate the exact cone cannot either. The inner LP is warm-started
 /// along a task (22 ns a solve without a pivot), against an interior-point solve of about
 /// 0.1 ms; the outer one is solved where a lower bound is wanted.
-struct ConeBounds {
+struct Pyramids {
     inner: LinearSolver,
     outer: LinearSolver,
-    /// The pair of [`CONE_FINE_EDGES`] edges, built on first use (`None` inside when it
-    /// could not be).
-    fine: Option<Option<Box<ConeBounds>>>,
-    contacts: Vec<GraspContact>,
-    basis: TangentBasis,
 }
 
-impl ConeBounds {
+impl Pyramids {
     fn new(
         contacts: &[GraspContact],
         basis: TangentBasis,
@@ -88,36 +112,27 @@ impl ConeBounds {
                 ..c.clone()
             })
             .collect();
-        Ok(ConeBounds {
+        Ok(Pyramids {
             inner: LinearSolver::new(wrench_generators(contacts, &model, basis)?)?,
             outer: LinearSolver::new(wrench_generators(&outer, &model, basis)?)?,
-            fine: None,
-            contacts: contacts.to_vec(),
-            basis,
         })
     }
-
-    /// The finer pair, built on first use.
-    fn fine(&mut self) -> Option<&mut ConeBounds> {
-        let (contacts, basis) = (&self.contacts, self.basis);
-        self.fine
-            .get_or_insert_with(|| {
-                ConeBounds::new(contacts, basis, CONE_FINE_EDGES)
-                    .ok()
-                    .map(Box::new)
-            })
-            .as_deref_mut()
-    }
 }
-
-/// The exact cone's LP bounds of σ_min at every sample of a task: (lower, upper), a lower
-/// bound of −∞ where none was solved.
-type SampleBounds = (Vec<f64>, Vec<f64>);
 
 /// Absolute slack (σ is dimensionless) added to [`SKIP_MARGIN`] where an exact-cone σ is
 /// decided from its LP bounds: far above clarabel's tolerance ([`reference::CLARABEL_TOLERANCE`]),
 /// so that a wrench of σ near 0 is never decided on a bound.
 const BOUND_SLACK: f64 = 1e-9;
+
+/// Whether a lower bound `lower` of an exact-cone σ proves σ ≥ `q`, beyond the margins.
+fn proves_at_least(lower: f64, q: f64) -> bool {
+    lower >= q * (1.0 + SKIP_MARGIN) + BOUND_SLACK
+}
+
+/// Whether an upper bound `upper` of an exact-cone σ proves σ < `q`, beyond the margins.
+fn proves_below(upper: f64, q: f64) -> bool {
+    upper < q * (1.0 - SKIP_MARGIN) - BOUND_SLACK
+}
 
 /// The σ_min LP of one grasp (the dense simplex of [`crate::lp`]) with its warm-start basis.
 struct LinearSolver {
@@ -267,12 +282,10 @@ impl GraspEvaluator {
     ) -> Result<Self, QualityError> {
         settings.model.validate()?;
         let backend = match settings.model {
-            ContactModel::ExactCone => Backend::Cone {
-                frames: contact_frames(contacts, settings.tangent_basis)?,
-                contacts: contacts.to_vec(),
-                tangent_basis: settings.tangent_basis,
-                bounds: None,
-            },
+            ContactModel::ExactCone => Backend::Cone(Box::new(ConeBackend::new(
+                contacts,
+                settings.tangent_basis,
+            )?)),
             model => Backend::Linear(Box::new(LinearSolver::new(wrench_generators(
                 contacts,
                 &model,
@@ -302,7 +315,7 @@ impl GraspEvaluator {
                 self.counts.cold += usize::from(!st.warm_start || st.restarted);
                 self.counts.warm_zero_pivot += usize::from(st.warm_zero_pivot);
             }
-            Backend::Cone { .. } => self.counts.cold += 1,
+            Backend::Cone(_) => self.counts.cold += 1,
         }
     }
 
@@ -324,46 +337,28 @@ impl GraspEvaluator {
     /// instead of proving it infeasible: a regression test).
     fn solve(&mut self, w_ext: &Wrench, warm: bool) -> Result<SigmaMin, QualityError> {
         let b = -w_ext;
-        if let Some(cb) = self.bounds() {
-            if cb.outer.cold(&b)? == SigmaMin::CannotEquilibrate {
-                self.counts.bound_solves += 1;
+        if let Backend::Cone(cone) = &mut self.backend {
+            self.counts.bound_solves += 1;
+            if cone.coarse.outer.cold(&b)? == SigmaMin::CannotEquilibrate {
                 self.counts.decided_by_bounds += 1;
                 self.warm = false;
                 return Ok(SigmaMin::CannotEquilibrate);
             }
-            self.counts.bound_solves += 1;
         }
+        self.solve_unchecked(&b, warm)
+    }
+
+    /// The solve of [`GraspEvaluator::solve`] for b = −w_ext, without the exact cone's check
+    /// on the outer pyramid.
+    fn solve_unchecked(&mut self, b: &Wrench, warm: bool) -> Result<SigmaMin, QualityError> {
         let out = match &mut self.backend {
-            Backend::Linear(s) if warm => s.warm(&b),
-            Backend::Linear(s) => s.cold(&b),
-            Backend::Cone {
-                contacts, frames, ..
-            } => reference::sigma_min_exact_cone(contacts, frames, &b),
+            Backend::Linear(s) if warm => s.warm(b),
+            Backend::Linear(s) => s.cold(b),
+            Backend::Cone(c) => reference::sigma_min_exact_cone(&c.contacts, &c.frames, b),
         }?;
         self.count();
         self.warm = matches!(out, SigmaMin::Equilibrated { .. });
         Ok(out)
-    }
-
-    /// The exact cone's LP bounds, built on first use (`None` for the LP models, or when
-    /// they cannot be built: the exact solves are then made without them).
-    fn bounds(&mut self) -> Option<&mut ConeBounds> {
-        let Backend::Cone {
-            contacts,
-            tangent_basis,
-            bounds,
-            ..
-        } = &mut self.backend
-        else {
-            return None;
-        };
-        bounds
-            .get_or_insert_with(|| {
-                ConeBounds::new(contacts, *tangent_basis, CONE_BOUND_EDGES)
-                    .ok()
-                    .map(Box::new)
-            })
-            .as_deref_mut()
     }
 
     /// The exact cone's bounds (lower, upper) of σ_min(`w_ext`): σ_min of the pyramid of
@@ -376,12 +371,12 @@ impl GraspEvaluator {
         &mut self,
         w_ext: &Wrench,
     ) -> Result<Option<(SigmaMin, SigmaMin)>, QualityError> {
-        let b = -w_ext;
-        let Some(cb) = self.bounds() else {
+        let Backend::Cone(cone) = &mut self.backend else {
             return Ok(None);
         };
-        let lower = cb.outer.cold(&b)?;
-        let upper = cb.inner.cold(&b)?;
+        let b = -w_ext;
+        let lower = cone.coarse.outer.cold(&b)?;
+        let upper = cone.coarse.inner.cold(&b)?;
         self.counts.bound_solves += 2;
         Ok(Some((lower, upper)))
     }
@@ -393,86 +388,82 @@ impl GraspEvaluator {
     /// relative margin of 1e-9 and an absolute one of 1e-9), and the interior-point solve is
     /// made only between them: the same verdict as the solve's.
     pub fn sigma_below(&mut self, w_ext: &Wrench, q: f64) -> Result<bool, QualityError> {
-        if let Some((lower, upper)) = self.cone_bounds(w_ext)? {
-            let decided = match (lower, upper) {
-                (SigmaMin::CannotEquilibrate, _) => Some(false),
-                (SigmaMin::Equilibrated { sigma }, _)
-                    if sigma >= q * (1.0 + SKIP_MARGIN) + BOUND_SLACK =>
-                {
-                    Some(false)
+        let s = match self.cone_bounds(w_ext)? {
+            None => self.sigma_cold(w_ext)?,
+            Some((lower, upper)) => {
+                let decided = match (lower, upper) {
+                    (SigmaMin::CannotEquilibrate, _) => Some(false),
+                    (SigmaMin::Equilibrated { sigma }, _) if proves_at_least(sigma, q) => {
+                        Some(false)
+                    }
+                    (_, SigmaMin::Equilibrated { sigma }) if proves_below(sigma, q) => Some(true),
+                    _ => None,
+                };
+                if let Some(keep) = decided {
+                    self.counts.decided_by_bounds += 1;
+                    return Ok(keep);
                 }
-                (_, SigmaMin::Equilibrated { sigma })
-                    if sigma < q * (1.0 - SKIP_MARGIN) - BOUND_SLACK =>
-                {
-                    Some(true)
-                }
-                _ => None,
-            };
-            if let Some(keep) = decided {
-                self.counts.decided_by_bounds += 1;
-                return Ok(keep);
+                // The outer pyramid has just equilibrated w_ext: no need to ask it again.
+                self.solve_unchecked(&-w_ext, false)?
             }
-        }
-        Ok(match self.sigma_cold(w_ext)? {
-            SigmaMin::CannotEquilibrate => false,
-            SigmaMin::Equilibrated { sigma } => sigma < q,
-        })
+        };
+        Ok(matches!(s, SigmaMin::Equilibrated { sigma } if sigma < q))
     }
 
-    /// The exact cone's LP bounds of σ_min along a task: the inner pyramid's upper bound at
-    /// every sample (warm-started along the task), and the outer pyramid's lower bound at
-    /// the sample of the largest upper bound (the lower bounds are only wanted near the top,
-    /// and elsewhere are -∞); `None` for the LP models, and where the inner pyramid cannot
-    /// equilibrate some sample (the exact cone may, and only its solve can tell).
-    fn bound_scan(&mut self, samples: &[TaskSample]) -> Result<Option<SampleBounds>, QualityError> {
-        let Some(cb) = self.bounds() else {
+    /// The exact cone's LP bounds of Q along a task: the inner pyramid's upper bound of σ_min
+    /// at every sample (warm-started along the task), and a lower bound of Q, the outer
+    /// pyramid's σ at the sample of the largest upper bound (−∞ if it cannot be solved
+    /// there). `None` for the LP models, and where the inner pyramid cannot equilibrate some
+    /// sample (the exact cone may, and only its solve can tell).
+    fn bound_scan(
+        &mut self,
+        samples: &[TaskSample],
+    ) -> Result<Option<(Vec<f64>, f64)>, QualityError> {
+        let Backend::Cone(cone) = &mut self.backend else {
             return Ok(None);
         };
+        let pyramids = &mut cone.coarse;
         let mut upper = Vec::with_capacity(samples.len());
-        let mut solves = 0;
-        let mut complete = true;
         for (k, s) in samples.iter().enumerate() {
             let b = -s.wrench;
-            solves += 1;
-            match if k == 0 {
-                cb.inner.cold(&b)?
+            self.counts.bound_solves += 1;
+            let u = if k == 0 {
+                pyramids.inner.cold(&b)?
             } else {
-                cb.inner.warm(&b)?
-            } {
+                pyramids.inner.warm(&b)?
+            };
+            match u {
                 SigmaMin::Equilibrated { sigma } => upper.push(sigma),
-                SigmaMin::CannotEquilibrate => {
-                    complete = false;
-                    break;
-                }
+                SigmaMin::CannotEquilibrate => return Ok(None),
             }
         }
-        let mut lower = vec![f64::NEG_INFINITY; samples.len()];
-        if complete {
-            let top = (0..samples.len())
-                .max_by(|&a, &b| upper[a].total_cmp(&upper[b]).then(b.cmp(&a)))
-                .expect("a task has samples");
-            solves += 1;
-            if let SigmaMin::Equilibrated { sigma } = cb.outer.cold(&-samples[top].wrench)? {
-                lower[top] = sigma;
-            }
-        }
-        self.counts.bound_solves += solves;
-        Ok(complete.then_some((lower, upper)))
+        let top = (0..samples.len())
+            .max_by(|&a, &b| upper[a].total_cmp(&upper[b]).then(b.cmp(&a)))
+            .expect("a task has samples");
+        self.counts.bound_solves += 1;
+        let floor = pyramids
+            .outer
+            .cold(&-samples[top].wrench)?
+            .sigma()
+            .unwrap_or(f64::NEG_INFINITY);
+        Ok(Some((upper, floor)))
     }
 
-    /// Tightens the bounds of the samples `open` with the pair of [`CONE_FINE_EDGES`] edges
-    /// (left as they are where that pair is not available or cannot equilibrate a sample).
+    /// Tightens the upper bounds of the samples `open` with the pair of [`CONE_FINE_EDGES`]
+    /// edges (left as they are where that pair cannot equilibrate a sample), each LP
+    /// warm-started from the previous such sample; returns the largest of their lower
+    /// bounds (a lower bound of Q; −∞ if none).
     fn refine_bounds(
         &mut self,
         samples: &[TaskSample],
         open: &[usize],
-        lower: &mut [f64],
         upper: &mut [f64],
-    ) -> Result<(), QualityError> {
-        let Some(fine) = self.bounds().and_then(ConeBounds::fine) else {
-            return Ok(());
+    ) -> Result<f64, QualityError> {
+        let Backend::Cone(cone) = &mut self.backend else {
+            return Ok(f64::NEG_INFINITY);
         };
-        let mut solves = 0;
+        let fine = cone.fine()?;
+        let mut floor = f64::NEG_INFINITY;
         for (i, &k) in open.iter().enumerate() {
             let b = -samples[k].wrench;
             let (l, u) = if i == 0 {
@@ -480,19 +471,18 @@ impl GraspEvaluator {
             } else {
                 (fine.outer.warm(&b)?, fine.inner.warm(&b)?)
             };
-            solves += 2;
             if let (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u }) =
                 (l, u)
             {
-                lower[k] = lower[k].max(l);
+                floor = floor.max(l);
                 upper[k] = upper[k].min(u);
             }
         }
-        self.counts.bound_solves += solves;
-        Ok(())
+        self.counts.bound_solves += 2 * open.len();
+        Ok(floor)
     }
 
-    /// Q along `samples` with the exact cone, from its LP bounds ([`ConeBounds`]): the
+    /// Q along `samples` with the exact cone, from its LP bounds ([`Pyramids`]): the
     /// samples are solved in decreasing order of their upper bound until the next upper
     /// bound is below the largest σ found (by [`SKIP_MARGIN`] and [`BOUND_SLACK`]); every
     /// sample left has σ_min below it. Q and the critical sample (the lowest k with
@@ -506,23 +496,19 @@ impl GraspEvaluator {
         bound: f64,
         record: Option<&mut Vec<f64>>,
     ) -> Result<Option<Bounded>, QualityError> {
-        let Some((mut lower, mut upper)) = self.bound_scan(samples)? else {
+        let Some((mut upper, mut floor)) = self.bound_scan(samples)? else {
             return Ok(None);
         };
         let n = samples.len();
-        let mut floor = lower.iter().fold(f64::NEG_INFINITY, |m, &l| m.max(l));
-        if floor >= bound * (1.0 + SKIP_MARGIN) + BOUND_SLACK {
+        if proves_at_least(floor, bound) {
             return Ok(Some(Bounded::AtLeastBound));
         }
-        // The samples the coarse bounds cannot rule out get the finer pair's bounds (each
-        // LP warm-started from the previous such sample), which keep the tighter of the two.
-        let open: Vec<usize> = (0..n)
-            .filter(|&k| upper[k] >= floor * (1.0 - SKIP_MARGIN) - BOUND_SLACK)
-            .collect();
+        // The samples the coarse bounds cannot rule out get the finer pair's bounds, which
+        // keep the tighter of the two.
+        let open: Vec<usize> = (0..n).filter(|&k| !proves_below(upper[k], floor)).collect();
         if open.len() > 1 {
-            self.refine_bounds(samples, &open, &mut lower, &mut upper)?;
-            floor = open.iter().fold(floor, |m, &k| m.max(lower[k]));
-            if floor >= bound * (1.0 + SKIP_MARGIN) + BOUND_SLACK {
+            floor = floor.max(self.refine_bounds(samples, &open, &mut upper)?);
+            if proves_at_least(floor, bound) {
                 return Ok(Some(Bounded::AtLeastBound));
             }
         }
@@ -531,7 +517,7 @@ impl GraspEvaluator {
         let mut sigma = vec![f64::NAN; n];
         let mut best = f64::NEG_INFINITY;
         for (solved, &k) in order.iter().enumerate() {
-            if upper[k] < best * (1.0 - SKIP_MARGIN) - BOUND_SLACK {
+            if proves_below(upper[k], best) {
                 self.counts.skipped += n - solved;
                 break;
             }
@@ -581,7 +567,7 @@ impl GraspEvaluator {
     /// in force closure (every σ(±e_i) finite), so that every sample is proven to be
     /// equilibrated and the outcome is that of the full scan.
     fn skips_samples(&mut self, samples: usize) -> Result<Option<SigmaBound>, QualityError> {
-        if samples < SKIP_MIN_SAMPLES || !matches!(self.backend, Backend::Cone { .. }) {
+        if samples < SKIP_MIN_SAMPLES || !matches!(self.backend, Backend::Cone(_)) {
             return Ok(None);
         }
         let b = self.sigma_bound()?;
