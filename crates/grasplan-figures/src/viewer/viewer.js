@@ -819,12 +819,24 @@
       });
       triangles += 1;
     }
+    // The point where the edge from corner u to corner w (signed distances su, sw to the
+    // plane, of opposite signs) crosses the plane, projected, its shade interpolated.
+    function cutCorner(pos, u, w, su, sw) {
+      var f = su / (su - sw);
+      var pu = vertex(pos, u.vi);
+      var pj = project(add(pu, scale(sub(vertex(pos, w.vi), pu), f)));
+      return { x: pj.x, y: pj.y, z: pj.z, i: u.i + (w.i - u.i) * f };
+    }
     meshes.forEach(function (item) {
       var mesh = item.mesh;
       var n = mesh.count;
       var sx = new Float64Array(n);
       var sy = new Float64Array(n);
       var sz = new Float64Array(n);
+      // Each vertex's signed distance to the palm disc's plane (eye side positive), when the
+      // plane splits this mesh.
+      var cutting = plane && !item.disc;
+      var sd = cutting ? new Float64Array(n) : null;
       for (var i = 0; i < n; i += 1) {
         var d = [mesh.pos[3 * i] - cam.eye[0], mesh.pos[3 * i + 1] - cam.eye[1],
           mesh.pos[3 * i + 2] - cam.eye[2]];
@@ -832,6 +844,9 @@
         sz[i] = z;
         sx[i] = cam.cx + cam.focal * dot(d, cam.right) / z;
         sy[i] = cam.cy - cam.focal * dot(d, cam.up) / z;
+        if (cutting) {
+          sd[i] = sideOf(vertex(mesh.pos, i));
+        }
       }
       var rgb = rgbOf(item.color);
       for (var t = 0; t < mesh.idx.length; t += 3) {
@@ -851,50 +866,39 @@
         var cn = mesh.corners;
         var q = 3 * t;
         var corner = [a, b, c].map(function (vi, k) {
-          return { p: vertex(mesh.pos, vi), x: sx[vi], y: sy[vi], z: sz[vi],
+          return { vi: vi, x: sx[vi], y: sy[vi], z: sz[vi],
             i: lambert(side * (cn[q + 3 * k] * light[0] + cn[q + 3 * k + 1] * light[1] +
               cn[q + 3 * k + 2] * light[2])) };
         });
-        if (!plane) {
-          pushTriangle(0, corner, item, rgb);
+        if (!plane || item.disc) {
+          pushTriangle(plane ? 1 : 0, corner, item, rgb);
           continue;
         }
-        if (item.disc) {
-          pushTriangle(1, corner, item, rgb);
-          continue;
-        }
-        var sd = corner.map(function (v) { return sideOf(v.p); });
         var tol = plane.tol;
-        if (sd[0] <= tol && sd[1] <= tol && sd[2] <= tol) {
+        if (sd[a] <= tol && sd[b] <= tol && sd[c] <= tol) {
           pushTriangle(0, corner, item, rgb);
           continue;
         }
-        if (sd[0] >= -tol && sd[1] >= -tol && sd[2] >= -tol) {
+        if (sd[a] >= -tol && sd[b] >= -tol && sd[c] >= -tol) {
           pushTriangle(2, corner, item, rgb);
           continue;
         }
         // One corner alone on its side: a triangle there, a quadrilateral on the other.
         var lone = 0;
         for (var l = 0; l < 3; l += 1) {
-          var j = (l + 1) % 3;
-          var k2 = (l + 2) % 3;
-          if ((sd[l] > tol && sd[j] <= tol && sd[k2] <= tol) ||
-              (sd[l] < -tol && sd[j] >= -tol && sd[k2] >= -tol)) {
+          var sl = sd[corner[l].vi];
+          var sj = sd[corner[(l + 1) % 3].vi];
+          var sk = sd[corner[(l + 2) % 3].vi];
+          if ((sl > tol && sj <= tol && sk <= tol) || (sl < -tol && sj >= -tol && sk >= -tol)) {
             lone = l;
           }
         }
         var vi0 = corner[lone];
         var vj = corner[(lone + 1) % 3];
         var vk = corner[(lone + 2) % 3];
-        var cutAt = function (u, w, su, sw) {
-          var f = su / (su - sw);
-          var pt = add(u.p, scale(sub(w.p, u.p), f));
-          var pj = project(pt);
-          return { p: pt, x: pj.x, y: pj.y, z: pj.z, i: u.i + (w.i - u.i) * f };
-        };
-        var cj = cutAt(vi0, vj, sd[lone], sd[(lone + 1) % 3]);
-        var ck = cutAt(vi0, vk, sd[lone], sd[(lone + 2) % 3]);
-        var loneLayer = sd[lone] > 0 ? 2 : 0;
+        var cj = cutCorner(mesh.pos, vi0, vj, sd[vi0.vi], sd[vj.vi]);
+        var ck = cutCorner(mesh.pos, vi0, vk, sd[vi0.vi], sd[vk.vi]);
+        var loneLayer = sd[vi0.vi] > 0 ? 2 : 0;
         pushTriangle(loneLayer, [vi0, cj, ck], item, rgb);
         pushTriangle(2 - loneLayer, [cj, vj, vk], item, rgb);
         pushTriangle(2 - loneLayer, [cj, vk, ck], item, rgb);
