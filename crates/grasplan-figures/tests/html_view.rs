@@ -865,9 +865,53 @@ fn the_screenshot_shows_the_scene() {
     }
 }
 
-/// The bulb's own view data (from its plan): seen from the hand's side, as the view opens, no
-/// pixel of the palm disc shows sphere S (sorting by depth alone drew S's faces through the
-/// disc, in spokes about the palm contact). The page reports where the disc is.
+/// Reads the canvas after the first frame: of the pixels within 0.9 of the palm disc's
+/// smallest projected radius (`data-palm-disc`), how many are opaque and a shade of the
+/// object's first part (the test `is_shade_of`). Written to `data-disc-check` as
+/// "shaded,seen,x y;x y;..." (the first few shaded pixels, CSS pixels). In the page itself,
+/// so that the disc's position and the pixels come from the same window.
+const DISC_CHECK: &str = r#"<script>
+(function () {
+  function check() {
+    var b = document.body.dataset;
+    if (b.rendered !== '1' || !b.palmDisc) { setTimeout(check, 20); return; }
+    var d = b.palmDisc.split(',').map(Number);
+    var hex = b.partColors.split(',')[0];
+    var base = [1, 3, 5].map(function (i) { return parseInt(hex.substr(i, 2), 16); });
+    var bb = base[0] * base[0] + base[1] * base[1] + base[2] * base[2];
+    var canvas = document.getElementById('view');
+    var dpr = window.devicePixelRatio || 1;
+    var r = 0.9 * d[2];
+    var x0 = Math.floor((d[0] - r) * dpr), y0 = Math.floor((d[1] - r) * dpr);
+    var w = Math.ceil(2 * r * dpr) + 1, h = w;
+    var px = canvas.getContext('2d').getImageData(x0, y0, w, h).data;
+    var shaded = 0, seen = 0, where = [];
+    for (var y = 0; y < h; y += 1) {
+      for (var x = 0; x < w; x += 1) {
+        var cx = (x0 + x + 0.5) / dpr, cy = (y0 + y + 0.5) / dpr;
+        if (Math.hypot(cx - d[0], cy - d[1]) > r) { continue; }
+        var o = 4 * (y * w + x);
+        seen += 1;
+        var p = [px[o], px[o + 1], px[o + 2]];
+        var k = (p[0] * base[0] + p[1] * base[1] + p[2] * base[2]) / bb;
+        var shade = px[o + 3] > 250 && k >= 0.3 && k <= 1.02 &&
+          [0, 1, 2].every(function (i) { return Math.abs(p[i] - k * base[i]) <= 4; });
+        if (shade) {
+          shaded += 1;
+          if (where.length < 5) { where.push(cx.toFixed(0) + ' ' + cy.toFixed(0)); }
+        }
+      }
+    }
+    b.discCheck = shaded + ',' + seen + ',' + where.join(';');
+  }
+  window.addEventListener('load', check);
+})();
+</script>
+</body>"#;
+
+/// The bulb's own view data (from its plan), as the view opens: no pixel of the palm disc
+/// shows sphere S (sorting by depth alone drew S's faces through the disc, in spokes about
+/// the palm contact).
 #[test]
 fn the_palm_disc_hides_the_object_behind_it() {
     let Some(browser) = browser_or_skip("the_palm_disc_hides_the_object_behind_it") else {
@@ -881,45 +925,38 @@ fn the_palm_disc_hides_the_object_behind_it() {
     let data = grasplan_figures::model::PlanData::new(&scene, &report).unwrap();
     let view = grasplan_figures::model::view_data(&data, 1).unwrap();
     let page = write_page(&view);
+    let html = view_html(&view);
+    assert_eq!(html.matches("</body>").count(), 1);
+    std::fs::write(
+        page.dir.path().join("view.html"),
+        html.replace("</body>", DISC_CHECK),
+    )
+    .unwrap();
     let dom = Dom::load(&browser, &page, "");
     dom.assert_rendered_without_errors("the bulb's view");
-    let disc: Vec<f64> = dom
+    let reach: f64 = dom
         .body_attr("data-palm-disc")
         .expect("the palm disc splits the drawing")
         .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    let sphere = hex_rgb(
-        dom.body_attr("data-part-colors")
-            .unwrap()
-            .split(',')
-            .next()
-            .unwrap(),
-    );
-    let shot = tempfile::tempdir().unwrap();
-    let image = screenshot(&browser, &page, &shot.path().join("disc.png"));
-    let (cx, cy, reach) = (disc[0], disc[1], disc[2]);
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(
         reach > 15.0,
         "the disc is only {reach} px across its short axis"
     );
-    let mut sphere_pixels = Vec::new();
-    let mut seen = 0;
-    for k in 0..48 {
-        let a = std::f64::consts::TAU * k as f64 / 48.0;
-        for f in [0.3, 0.5, 0.7, 0.85] {
-            let (x, y) = (cx + f * reach * a.cos(), cy + f * reach * a.sin());
-            let p = image.rgb[y as usize * image.width + x as usize];
-            seen += 1;
-            if is_shade_of(p, sphere) {
-                sphere_pixels.push((x as usize, y as usize, p));
-            }
-        }
-    }
-    assert!(
-        sphere_pixels.is_empty(),
-        "{} of {seen} disc pixels show sphere S: {:?}",
-        sphere_pixels.len(),
-        &sphere_pixels[..sphere_pixels.len().min(5)]
+    let check = dom
+        .body_attr("data-disc-check")
+        .expect("the disc was checked");
+    let mut fields = check.splitn(3, ',');
+    let shaded: usize = fields.next().unwrap().parse().unwrap();
+    let seen: usize = fields.next().unwrap().parse().unwrap();
+    assert!(seen > 500, "only {seen} disc pixels read");
+    assert_eq!(
+        shaded,
+        0,
+        "{shaded} of {seen} disc pixels show sphere S, at {}",
+        fields.next().unwrap_or("")
     );
 }
