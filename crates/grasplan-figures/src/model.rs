@@ -17,7 +17,7 @@ use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
 use grasplan::plan::{all_scans, quality_settings};
-use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::quality::QualitySettings;
 use grasplan::task::Task;
 use rayon::prelude::*;
 
@@ -87,10 +87,10 @@ pub fn report_contacts(scene: &Scene, g: &GraspReport) -> Result<Vec<GraspContac
 }
 
 /// The settings of the quality criterion for the figures: the scene's, serial (the figures
-/// parallelise over grasps), with σ of every sample when `record_sigmas`.
-pub fn figure_quality_settings(scene: &Scene, record_sigmas: bool) -> QualitySettings {
+/// parallelise over grasps), no σ of every sample.
+pub fn figure_quality_settings(scene: &Scene) -> QualitySettings {
     QualitySettings {
-        record_sigmas,
+        record_sigmas: false,
         parallel: false,
         ..quality_settings(&scene.contact)
     }
@@ -180,7 +180,7 @@ impl<'a> PlanData<'a> {
             .iter()
             .map(|g| report_contacts(scene, g))
             .collect::<Result<Vec<_>, _>>()?;
-        let settings = figure_quality_settings(scene, false);
+        let settings = figure_quality_settings(scene);
         // The tasks whose Q of every grasp the report does not carry.
         let missing: Vec<usize> = report
             .tasks
@@ -231,17 +231,6 @@ impl<'a> PlanData<'a> {
                 .then(a.cmp(&b))
         });
         optimum.into_iter().chain(ids).collect()
-    }
-
-    /// The Q of grasp `grasp` under task `task` with σ_min of every sample: `Ok(Holds)` with
-    /// the σ's, or `CannotHold`.
-    pub fn quality_with_sigmas(&self, grasp: usize, task: usize) -> Result<Quality, Error> {
-        let settings = figure_quality_settings(self.scene, true);
-        Ok(q(
-            &self.contacts[grasp],
-            &settings,
-            &self.scene.tasks[task],
-        )?)
     }
 
     /// A legend text for a placement, e.g. "sphere S: φ = 0°, ψ = 180°, θ = 0°".

@@ -10,6 +10,13 @@ use crate::plot::{ticks, Axes, SERIES, TEXT};
 use grasplan::quality::{GraspEvaluator, Quality};
 use grasplan::task::SampleAt;
 
+/// How far a plotted σ may be from the exact σ_min (σ is dimensionless): the exact cone's
+/// σ at a sample is the midpoint of its LP bracket ([`GraspEvaluator::sigmas_within`]) when
+/// the bracket is at most this wide, so within half of it of the exact value. The σ axis
+/// spans at least 0 to 1.1 over its 370 pixels (a pixel is at least 0.003), so a plotted
+/// point is within 1/50 of a pixel of the exact one. The LP models' σ are exact.
+pub const SIGMA_TOLERANCE: f64 = 1e-4;
+
 /// σ_min of one grasp along one task.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SigmaSeries {
@@ -17,7 +24,9 @@ pub struct SigmaSeries {
     pub optimum_of: String,
     /// The grasp id.
     pub grasp: usize,
-    /// σ_min of every sample (`None`: that sample cannot be equilibrated).
+    /// σ_min of every sample (`None`: that sample cannot be equilibrated): exact with the LP
+    /// models; with the exact cone within [`SIGMA_TOLERANCE`] / 2 of the exact value, and
+    /// exact (Q) at the critical sample.
     pub sigmas: Vec<Option<f64>>,
     /// Q = max σ_min and the critical sample k̂, when every sample can be equilibrated.
     pub q: Option<(f64, usize)>,
@@ -37,39 +46,34 @@ pub struct SigmaPlot {
 }
 
 /// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
-/// `optimum_of`): the library's Q with `record_sigmas` when the grasp holds the task, else a
-/// cold σ_min per sample (one evaluator for all).
+/// `optimum_of`), from one evaluator: Q and k̂ as the plan finds them, then σ of every
+/// sample to [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
+/// (the exact cone's midpoint of a sample just below Q) is drawn at Q, which is nearer the
+/// exact value.
 pub fn sigma_series(
     data: &PlanData,
     optimum_of: &str,
     grasp: usize,
     task: usize,
 ) -> Result<SigmaSeries, Error> {
-    let (sigmas, q) = match data.quality_with_sigmas(grasp, task)? {
+    let task_data = &data.scene.tasks[task];
+    let mut ev = GraspEvaluator::new(
+        &data.contacts[grasp],
+        &figure_quality_settings(data.scene),
+    )?;
+    let q = match ev.quality(task_data)? {
         Quality::Holds {
-            q,
-            critical_index,
-            sigmas,
-        } => (
-            sigmas.unwrap_or_default().into_iter().map(Some).collect(),
-            Some((q, critical_index)),
-        ),
-        Quality::CannotHold { .. } => {
-            // One evaluator for every sample's cold solve (a cold solve ignores the one
-            // before; the exact cone's bounding pyramids are built once).
-            let scene = data.scene;
-            let mut ev = GraspEvaluator::new(
-                &data.contacts[grasp],
-                &figure_quality_settings(scene, false),
-            )?;
-            let sigmas = scene.tasks[task]
-                .samples()
-                .iter()
-                .map(|s| ev.sigma_cold(&s.wrench).map(|r| r.sigma()))
-                .collect::<Result<Vec<_>, _>>()?;
-            (sigmas, None)
-        }
+            q, critical_index, ..
+        } => Some((q, critical_index)),
+        Quality::CannotHold { .. } => None,
     };
+    let mut sigmas = ev.sigmas_within(task_data.samples(), SIGMA_TOLERANCE)?;
+    if let Some((q, k)) = q {
+        for s in sigmas.iter_mut().flatten() {
+            *s = s.min(q);
+        }
+        sigmas[k] = Some(q);
+    }
     Ok(SigmaSeries {
         optimum_of: optimum_of.to_string(),
         grasp,

@@ -6,13 +6,13 @@ use grasplan::contact::ContactModel;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::plan::report::Report;
 use grasplan::plan::{grasp_contacts, plan, PlanOptions, PlanResult};
-use grasplan::quality::{q, Quality, QualitySettings};
+use grasplan::quality::{q, GraspEvaluator, Quality, QualitySettings};
 use grasplan::task::Task;
 use grasplan_figures::camera::Camera;
 use grasplan_figures::grasp::{self, CONTACT_COLOR, ORIGIN_COLOR, VIEWPOINTS};
 use grasplan_figures::model::{view_data, PlanData};
 use grasplan_figures::qmap::{qmap_data, Cell};
-use grasplan_figures::sigma::sigma_plot_data;
+use grasplan_figures::sigma::{sigma_plot_data, SIGMA_TOLERANCE};
 use grasplan_figures::{render_all, RenderOptions};
 use nalgebra::{Vector3, Vector6};
 use std::path::{Path, PathBuf};
@@ -260,6 +260,51 @@ fn sigma_plot_data_is_the_librarys_sigma_and_the_cross_table() {
             1e-12
         ));
     }
+}
+
+/// With the exact cone the σ plot's values are the interior-point solves' to within half of
+/// [`SIGMA_TOLERANCE`] (most of them from the LP bracket), exact at the critical sample,
+/// never above Q; Q and k̂ are the report's.
+#[test]
+fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
+    let overrides = SceneOverrides {
+        model: Some(ContactModel::ExactCone),
+        ..SceneOverrides::default()
+    };
+    let (scene, result, report) =
+        planned(load_scene(&example("bulb.toml"), &overrides).unwrap());
+    let data = PlanData::new(&scene, &report).unwrap();
+    let settings = QualitySettings {
+        record_sigmas: false,
+        parallel: false,
+        ..grasplan::plan::quality_settings(&scene.contact)
+    };
+    let mut approximate = 0;
+    for (ti, task) in scene.tasks.iter().enumerate() {
+        let plot = sigma_plot_data(&data, ti).unwrap();
+        assert_eq!(plot.series.len(), 2);
+        for s in &plot.series {
+            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let mut ev = GraspEvaluator::new(&contacts, &settings).unwrap();
+            let (q, k) = s.q.unwrap();
+            for (j, (a, w)) in s.sigmas.iter().zip(task.samples()).enumerate() {
+                let a = a.unwrap();
+                let e = ev.sigma_cold(&w.wrench).unwrap().sigma().unwrap();
+                assert!(
+                    (a - e).abs() <= 0.5 * SIGMA_TOLERANCE + 1e-8 && a <= q,
+                    "task {ti}, grasp {}, sample {j}: {a} vs {e}",
+                    s.grasp
+                );
+                approximate += usize::from((a - e).abs() > 1e-8);
+            }
+            assert_eq!(s.sigmas[k], Some(q));
+            let row = report.cross.iter().find(|r| r.optimum_of == s.optimum_of).unwrap();
+            assert!(close(row.q[task.name()].unwrap(), q, 1e-12));
+        }
+        let opt = report.tasks[ti].optimum.as_ref().unwrap();
+        assert_eq!(plot.series[0].q, Some((opt.q, opt.critical.index)));
+    }
+    assert!(approximate > 1000, "{approximate} values from the bracket");
 }
 
 /// The Q map's cell at the optimum's placement shows the report's Q and grasp, and it is the

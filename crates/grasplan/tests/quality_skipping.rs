@@ -347,3 +347,75 @@ fn exact_cone_algorithm_3_finds_the_full_scans_optimum() {
     let o = report.optimum.unwrap();
     assert_eq!((o.index, o.q.to_bits()), (best.0, best.1.to_bits()));
 }
+
+/// σ of every sample to a tolerance ([`GraspEvaluator::sigmas_within`]): with the exact cone
+/// each value is within half the tolerance of the interior-point solve, and a sample is
+/// `None` exactly where that solve cannot equilibrate it; most samples are answered by the
+/// LP bracket alone. With tolerance 0 the values are the solves', and the LP models give
+/// their own warm scan, bit for bit.
+#[test]
+fn sigmas_within_a_tolerance_are_that_close_to_the_exact_solves() {
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
+    for i in 0..2 {
+        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let f: Vec<String> = (0..6)
+            .map(|j| {
+                let s = if j < 3 { 1.0 } else { 20.0 };
+                format!("{} * sin({} * t + {i})", s * a[j], 1.0 + j as f64 * 0.9)
+            })
+            .collect();
+        let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
+        tasks.push(Task::from_formulas(format!("random {i}"), refs, 5.0, 120).unwrap());
+    }
+    let tol = 1e-4;
+    let mut grasps = vec![bulb_grasp_a(), bulb_grasp_b()];
+    for m in [2, 3, 4] {
+        grasps.push(random_grasp(&mut rng, m));
+    }
+    let (mut samples, mut by_bracket, mut none, mut near) = (0, 0, 0, 0);
+    for (gi, g) in grasps.iter().enumerate() {
+        let mut ev = GraspEvaluator::new(g, &exact(false)).unwrap();
+        let mut reference = GraspEvaluator::new(g, &exact(false)).unwrap();
+        let mut lp = GraspEvaluator::new(g, &linear()).unwrap();
+        let mut lp_scan = GraspEvaluator::new(g, &linear()).unwrap();
+        for t in &tasks {
+            let what = format!("grasp {gi}, task {}", t.name());
+            let before = ev.solve_counts();
+            let approx = ev.sigmas_within(t.samples(), tol).unwrap();
+            let after = ev.solve_counts();
+            by_bracket += after.decided_by_bounds - before.decided_by_bounds;
+            let exact_ones = reference.sigmas_within(t.samples(), 0.0).unwrap();
+            assert_eq!(approx.len(), t.samples().len(), "{what}");
+            for (k, (a, s)) in approx.iter().zip(t.samples()).enumerate() {
+                let e = reference.sigma_cold(&s.wrench).unwrap().sigma();
+                assert_eq!(exact_ones[k], e, "{what}, sample {k}: tolerance 0 is the solve");
+                match (a, e) {
+                    (Some(a), Some(e)) => {
+                        assert!((a - e).abs() <= 0.5 * tol + 1e-8, "{what}, k {k}: {a} vs {e}");
+                        near += usize::from((a - e).abs() > 1e-7);
+                    }
+                    (None, None) => none += 1,
+                    _ => panic!("{what}, sample {k}: {a:?} vs the solve's {e:?}"),
+                }
+            }
+            samples += approx.len();
+            // The LP model: its warm scan, bit for bit.
+            let lp_sigmas = lp.sigmas_within(t.samples(), tol).unwrap();
+            let mut scan = Vec::new();
+            for (k, s) in t.samples().iter().enumerate() {
+                let r = if k == 0 {
+                    lp_scan.sigma_cold(&s.wrench)
+                } else {
+                    lp_scan.sigma_warm(&s.wrench)
+                };
+                scan.push(r.unwrap().sigma());
+            }
+            assert_eq!(lp_sigmas, scan, "{what}: the LP model's σ");
+        }
+    }
+    // Not vacuous: most samples come from the bracket, many of them not at the exact value,
+    // and some samples cannot be equilibrated.
+    assert!(by_bracket * 10 > samples * 8, "{by_bracket} of {samples} from the bracket");
+    assert!(near > samples / 4 && none > 0, "{near} approximate, {none} infeasible");
+}

@@ -45,6 +45,8 @@ struct ConeBackend {
     coarse: Pyramids,
     /// The pair of [`CONE_FINE_EDGES`] edges, built on first use.
     fine: Option<Pyramids>,
+    /// The pair of [`CONE_CURVE_EDGES`] edges, built on first use.
+    curve: Option<Pyramids>,
 }
 
 impl ConeBackend {
@@ -55,19 +57,30 @@ impl ConeBackend {
             contacts: contacts.to_vec(),
             tangent_basis: basis,
             fine: None,
+            curve: None,
         })
     }
 
     /// The finer pair, built on first use.
     fn fine(&mut self) -> Result<&mut Pyramids, QualityError> {
-        if self.fine.is_none() {
-            self.fine = Some(Pyramids::new(
-                &self.contacts,
-                self.tangent_basis,
-                CONE_FINE_EDGES,
-            )?);
+        Self::built(&mut self.fine, &self.contacts, self.tangent_basis, CONE_FINE_EDGES)
+    }
+
+    /// The pair of the σ curves, built on first use.
+    fn curve(&mut self) -> Result<&mut Pyramids, QualityError> {
+        Self::built(&mut self.curve, &self.contacts, self.tangent_basis, CONE_CURVE_EDGES)
+    }
+
+    fn built<'a>(
+        slot: &'a mut Option<Pyramids>,
+        contacts: &[GraspContact],
+        basis: TangentBasis,
+        edges: usize,
+    ) -> Result<&'a mut Pyramids, QualityError> {
+        if slot.is_none() {
+            *slot = Some(Pyramids::new(contacts, basis, edges)?);
         }
-        Ok(self.fine.as_mut().expect("just built"))
+        Ok(slot.as_mut().expect("just built"))
     }
 }
 
@@ -80,6 +93,11 @@ pub const CONE_BOUND_EDGES: usize = 16;
 /// The number of edges of the finer pair of pyramids that tightens the bounds of the samples
 /// the coarse pair cannot rule out (1/cos(π/64) ≈ 1.0012).
 pub const CONE_FINE_EDGES: usize = 64;
+
+/// The number of edges of the pair of pyramids that brackets σ_min of every sample for
+/// [`GraspEvaluator::sigmas_within`] (1/cos(π/128) ≈ 1.0003; the bracket's width falls as
+/// 1/l²: on the bulb's optima at most 9.4e-5 with 128 edges, 3.7e-4 with 64).
+pub const CONE_CURVE_EDGES: usize = 128;
 
 /// σ_min of the exact cone bounded by two LPs: σ_outer(w) ≤ σ_exact(w) ≤ σ_inner(w).
 ///
@@ -408,6 +426,57 @@ impl GraspEvaluator {
             }
         };
         Ok(matches!(s, SigmaMin::Equilibrated { sigma } if sigma < q))
+    }
+
+    /// σ_min of every sample of `samples` (`None` where it cannot be equilibrated), each
+    /// within `tolerance` / 2 of the exact value (σ is dimensionless): what a plot of σ along
+    /// a task draws. The LP models solve every sample, warm-started along the task (their
+    /// σ is exact). The exact cone brackets every sample between its pyramids of
+    /// [`CONE_CURVE_EDGES`] edges (each warm-started along the task), σ_outer ≤ σ_exact ≤
+    /// σ_inner, and reports the bracket's midpoint where it is at most `tolerance` wide;
+    /// the other samples get the interior-point solve. A sample the outer pyramid cannot
+    /// equilibrate the cone cannot either. `tolerance` = 0 solves every sample exactly.
+    pub fn sigmas_within(
+        &mut self,
+        samples: &[TaskSample],
+        tolerance: f64,
+    ) -> Result<Vec<Option<f64>>, QualityError> {
+        if !matches!(self.backend, Backend::Cone(_)) || !(tolerance > 0.0) {
+            self.warm = false;
+            return samples
+                .iter()
+                .map(|s| Ok(self.sigma_warm(&s.wrench)?.sigma()))
+                .collect();
+        }
+        let mut out = Vec::with_capacity(samples.len());
+        for (k, s) in samples.iter().enumerate() {
+            let b = -s.wrench;
+            let Backend::Cone(cone) = &mut self.backend else {
+                unreachable!("checked above");
+            };
+            let pair = cone.curve()?;
+            let (lower, upper) = if k == 0 {
+                (pair.outer.cold(&b)?, pair.inner.cold(&b)?)
+            } else {
+                (pair.outer.warm(&b)?, pair.inner.warm(&b)?)
+            };
+            self.counts.bound_solves += 2;
+            let sigma = match (lower, upper) {
+                (SigmaMin::CannotEquilibrate, _) => {
+                    self.counts.decided_by_bounds += 1;
+                    None
+                }
+                (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u })
+                    if u - l <= tolerance =>
+                {
+                    self.counts.decided_by_bounds += 1;
+                    Some(0.5 * (l + u))
+                }
+                _ => self.solve_unchecked(&b, false)?.sigma(),
+            };
+            out.push(sigma);
+        }
+        Ok(out)
     }
 
     /// The exact cone's LP bounds of Q along a task: the inner pyramid's upper bound of σ_min
