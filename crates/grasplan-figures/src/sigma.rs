@@ -10,11 +10,12 @@ use crate::plot::{ticks, Axes, SERIES, TEXT};
 use grasplan::quality::{GraspEvaluator, Quality};
 use grasplan::task::SampleAt;
 
-/// How far a plotted σ may be from the exact σ_min (σ is dimensionless): the exact cone's
-/// σ at a sample is the midpoint of its LP bracket ([`GraspEvaluator::sigmas_within`]) when
-/// the bracket is at most this wide, so within half of it of the exact value. The σ axis
-/// spans at least 0 to 1.1 over its 370 pixels (a pixel is at least 0.003), so a plotted
-/// point is within 1/50 of a pixel of the exact one. The LP models' σ are exact.
+/// How far a plotted σ may be from the exact σ_min, relative to max(1, Q) of its curve (σ
+/// is dimensionless): the exact cone's σ at a sample is the midpoint of its LP bracket
+/// ([`GraspEvaluator::sigmas_within`]) when the bracket is at most this wide, so within half
+/// of it of the exact value. The σ axis spans at least 0 to 1.08 max(1, Q) over its 370
+/// pixels, so a plotted point is within 1/50 of a pixel of the exact one. The LP models' σ
+/// are exact, and so are the exact cone's at the vertices of a wrench polytope.
 pub const SIGMA_TOLERANCE: f64 = 1e-4;
 
 /// σ_min of one grasp along one task.
@@ -25,8 +26,9 @@ pub struct SigmaSeries {
     /// The grasp id.
     pub grasp: usize,
     /// σ_min of every sample (`None`: that sample cannot be equilibrated): exact with the LP
-    /// models; with the exact cone within [`SIGMA_TOLERANCE`] / 2 of the exact value, and
-    /// exact (Q) at the critical sample.
+    /// models; with the exact cone along a trajectory within max(1, Q) [`SIGMA_TOLERANCE`] / 2
+    /// of the exact value (Q = 1 when the grasp cannot hold the task), and exact (Q) at the
+    /// critical sample.
     pub sigmas: Vec<Option<f64>>,
     /// Q = max σ_min and the critical sample k̂, when every sample can be equilibrated.
     pub q: Option<(f64, usize)>,
@@ -47,7 +49,7 @@ pub struct SigmaPlot {
 
 /// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
 /// `optimum_of`), from one evaluator: Q and k̂ as the plan finds them, then σ of every
-/// sample to [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
+/// sample to max(1, Q) [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
 /// (the exact cone's midpoint of a sample just below Q) is drawn at Q, which is nearer the
 /// exact value.
 pub fn sigma_series(
@@ -57,17 +59,15 @@ pub fn sigma_series(
     task: usize,
 ) -> Result<SigmaSeries, Error> {
     let task_data = &data.scene.tasks[task];
-    let mut ev = GraspEvaluator::new(
-        &data.contacts[grasp],
-        &figure_quality_settings(data.scene),
-    )?;
+    let mut ev = GraspEvaluator::new(&data.contacts[grasp], &figure_quality_settings(data.scene))?;
     let q = match ev.quality(task_data)? {
         Quality::Holds {
             q, critical_index, ..
         } => Some((q, critical_index)),
         Quality::CannotHold { .. } => None,
     };
-    let mut sigmas = ev.sigmas_within(task_data.samples(), SIGMA_TOLERANCE)?;
+    let scale = q.map_or(1.0, |(q, _)| q.max(1.0));
+    let mut sigmas = ev.sigmas_within(task_data.samples(), SIGMA_TOLERANCE * scale)?;
     if let Some((q, k)) = q {
         for s in sigmas.iter_mut().flatten() {
             *s = s.min(q);

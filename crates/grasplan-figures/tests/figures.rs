@@ -263,16 +263,16 @@ fn sigma_plot_data_is_the_librarys_sigma_and_the_cross_table() {
 }
 
 /// With the exact cone the σ plot's values are the interior-point solves' to within half of
-/// [`SIGMA_TOLERANCE`] (most of them from the LP bracket), exact at the critical sample,
-/// never above Q; Q and k̂ are the report's.
+/// max(1, Q) [`SIGMA_TOLERANCE`] (most of them from the LP bracket), exact at the critical
+/// sample, never above Q; Q and k̂ are the report's. The bottle's polytope vertices are the
+/// solves' own values.
 #[test]
 fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
     let overrides = SceneOverrides {
         model: Some(ContactModel::ExactCone),
         ..SceneOverrides::default()
     };
-    let (scene, result, report) =
-        planned(load_scene(&example("bulb.toml"), &overrides).unwrap());
+    let (scene, result, report) = planned(load_scene(&example("bulb.toml"), &overrides).unwrap());
     let data = PlanData::new(&scene, &report).unwrap();
     let settings = QualitySettings {
         record_sigmas: false,
@@ -291,20 +291,39 @@ fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
                 let a = a.unwrap();
                 let e = ev.sigma_cold(&w.wrench).unwrap().sigma().unwrap();
                 assert!(
-                    (a - e).abs() <= 0.5 * SIGMA_TOLERANCE + 1e-8 && a <= q,
+                    (a - e).abs() <= 0.5 * SIGMA_TOLERANCE * q.max(1.0) + 1e-8 && a <= q,
                     "task {ti}, grasp {}, sample {j}: {a} vs {e}",
                     s.grasp
                 );
                 approximate += usize::from((a - e).abs() > 1e-8);
             }
             assert_eq!(s.sigmas[k], Some(q));
-            let row = report.cross.iter().find(|r| r.optimum_of == s.optimum_of).unwrap();
+            let row = report
+                .cross
+                .iter()
+                .find(|r| r.optimum_of == s.optimum_of)
+                .unwrap();
             assert!(close(row.q[task.name()].unwrap(), q, 1e-12));
         }
         let opt = report.tasks[ti].optimum.as_ref().unwrap();
         assert_eq!(plot.series[0].q, Some((opt.q, opt.critical.index)));
     }
     assert!(approximate > 1000, "{approximate} values from the bracket");
+
+    let (scene, result, report) = planned(load_scene(&example("bottle.toml"), &overrides).unwrap());
+    let data = PlanData::new(&scene, &report).unwrap();
+    for (ti, task) in scene.tasks.iter().enumerate() {
+        for s in &sigma_plot_data(&data, ti).unwrap().series {
+            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let mut ev = GraspEvaluator::new(&contacts, &settings).unwrap();
+            let solves: Vec<Option<f64>> = task
+                .samples()
+                .iter()
+                .map(|w| ev.sigma_cold(&w.wrench).unwrap().sigma())
+                .collect();
+            assert_eq!(s.sigmas, solves, "bottle, task {ti}, grasp {}", s.grasp);
+        }
+    }
 }
 
 /// The Q map's cell at the optimum's placement shows the report's Q and grasp, and it is the

@@ -389,10 +389,16 @@ fn sigmas_within_a_tolerance_are_that_close_to_the_exact_solves() {
             assert_eq!(approx.len(), t.samples().len(), "{what}");
             for (k, (a, s)) in approx.iter().zip(t.samples()).enumerate() {
                 let e = reference.sigma_cold(&s.wrench).unwrap().sigma();
-                assert_eq!(exact_ones[k], e, "{what}, sample {k}: tolerance 0 is the solve");
+                assert_eq!(
+                    exact_ones[k], e,
+                    "{what}, sample {k}: tolerance 0 is the solve"
+                );
                 match (a, e) {
                     (Some(a), Some(e)) => {
-                        assert!((a - e).abs() <= 0.5 * tol + 1e-8, "{what}, k {k}: {a} vs {e}");
+                        assert!(
+                            (a - e).abs() <= 0.5 * tol + 1e-8,
+                            "{what}, k {k}: {a} vs {e}"
+                        );
                         near += usize::from((a - e).abs() > 1e-7);
                     }
                     (None, None) => none += 1,
@@ -414,8 +420,25 @@ fn sigmas_within_a_tolerance_are_that_close_to_the_exact_solves() {
             assert_eq!(lp_sigmas, scan, "{what}: the LP model's σ");
         }
     }
+    // A wrench polytope's vertices get the interior-point solve, whatever the tolerance.
+    for g in &grasps {
+        let t = bottle_task(true);
+        let mut ev = GraspEvaluator::new(g, &exact(false)).unwrap();
+        let solves: Vec<Option<f64>> = t
+            .samples()
+            .iter()
+            .map(|s| ev.sigma_cold(&s.wrench).unwrap().sigma())
+            .collect();
+        assert_eq!(ev.sigmas_within(t.samples(), tol).unwrap(), solves);
+    }
     // Not vacuous: most samples come from the bracket, many of them not at the exact value,
     // and some samples cannot be equilibrated.
-    assert!(by_bracket * 10 > samples * 8, "{by_bracket} of {samples} from the bracket");
-    assert!(near > samples / 4 && none > 0, "{near} approximate, {none} infeasible");
+    assert!(
+        by_bracket * 10 > samples * 8,
+        "{by_bracket} of {samples} from the bracket"
+    );
+    assert!(
+        near > samples / 4 && none > 0,
+        "{near} approximate, {none} infeasible"
+    );
 }

@@ -6,7 +6,7 @@ use crate::contact::{
     Wrench, WrenchGenerators,
 };
 use crate::lp::{LpError, SigmaOutcome, SigmaProblem, SigmaSolver, SimplexSettings};
-use crate::task::{Task, TaskSample};
+use crate::task::{SampleAt, Task, TaskSample};
 
 /// σ_min of one wrench.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,12 +63,22 @@ impl ConeBackend {
 
     /// The finer pair, built on first use.
     fn fine(&mut self) -> Result<&mut Pyramids, QualityError> {
-        Self::built(&mut self.fine, &self.contacts, self.tangent_basis, CONE_FINE_EDGES)
+        Self::built(
+            &mut self.fine,
+            &self.contacts,
+            self.tangent_basis,
+            CONE_FINE_EDGES,
+        )
     }
 
     /// The pair of the σ curves, built on first use.
     fn curve(&mut self) -> Result<&mut Pyramids, QualityError> {
-        Self::built(&mut self.curve, &self.contacts, self.tangent_basis, CONE_CURVE_EDGES)
+        Self::built(
+            &mut self.curve,
+            &self.contacts,
+            self.tangent_basis,
+            CONE_CURVE_EDGES,
+        )
     }
 
     fn built<'a>(
@@ -435,13 +445,18 @@ impl GraspEvaluator {
     /// [`CONE_CURVE_EDGES`] edges (each warm-started along the task), σ_outer ≤ σ_exact ≤
     /// σ_inner, and reports the bracket's midpoint where it is at most `tolerance` wide;
     /// the other samples get the interior-point solve. A sample the outer pyramid cannot
-    /// equilibrate the cone cannot either. `tolerance` = 0 solves every sample exactly.
+    /// equilibrate the cone cannot either. `tolerance` = 0 solves every sample exactly, and
+    /// so do the vertices of a wrench polytope: one far from the next, their LPs gain nothing
+    /// from the warm start, and with many edges cost as much as the interior-point solve
+    /// (measured on the bottle's, about 0.5 ms each).
     pub fn sigmas_within(
         &mut self,
         samples: &[TaskSample],
         tolerance: f64,
     ) -> Result<Vec<Option<f64>>, QualityError> {
-        if !matches!(self.backend, Backend::Cone(_)) || !(tolerance > 0.0) {
+        let along_time = samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)));
+        let bracket = matches!(self.backend, Backend::Cone(_)) && tolerance > 0.0 && along_time;
+        if !bracket {
             self.warm = false;
             return samples
                 .iter()

@@ -24,7 +24,8 @@ mod optimum;
 pub mod reference;
 
 pub use evaluator::{
-    GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan, CONE_BOUND_EDGES, CONE_CURVE_EDGES, CONE_FINE_EDGES,
+    GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan, CONE_BOUND_EDGES,
+    CONE_CURVE_EDGES, CONE_FINE_EDGES,
 };
 pub use optimum::{optimal_grasp, optimal_grasp_from_scans, Optimum, OptimumReport, REPLAY_MARGIN};
 
