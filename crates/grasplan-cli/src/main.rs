@@ -41,9 +41,8 @@ enum Command {
         /// PNG; the file names are listed in the README).
         #[arg(long, value_name = "DIR")]
         figures: Option<PathBuf>,
-        /// PNG compression of the figures: `fast` (default) or `high` (smaller files).
-        #[arg(long, value_enum, default_value = "fast")]
-        png_compression: PngArg,
+        #[command(flatten)]
+        drawing: FigureArgs,
     },
     /// Draw the figures of a saved JSON report (`plan --out`), as `plan --figures` does.
     Render {
@@ -58,9 +57,8 @@ enum Command {
         /// Number of threads (default: all cores).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
-        /// PNG compression of the figures: `fast` (default) or `high` (smaller files).
-        #[arg(long, value_enum, default_value = "fast")]
-        png_compression: PngArg,
+        #[command(flatten)]
+        drawing: FigureArgs,
     },
     /// Find every feasible grasp (Algorithm 1) only.
     Feasible {
@@ -90,7 +88,38 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+/// How the figures are written (`plan --figures`, `render`).
+#[derive(Args, Clone, Debug)]
+struct FigureArgs {
+    /// The picture formats, comma-separated: `svg`, `png` (default both). `view.json` and
+    /// `view.html` are always written.
+    #[arg(long, value_enum, value_delimiter = ',', num_args = 1.., default_values_t = [FormatArg::Svg, FormatArg::Png])]
+    formats: Vec<FormatArg>,
+    /// PNG compression of the figures: `fast` (default) or `high` (smaller files).
+    #[arg(long, value_enum, default_value = "fast")]
+    png_compression: PngArg,
+}
+
+impl FigureArgs {
+    fn options(&self) -> grasplan_figures::RenderOptions {
+        grasplan_figures::RenderOptions {
+            svg: self.formats.contains(&FormatArg::Svg),
+            png: self.formats.contains(&FormatArg::Png),
+            png_compression: self.png_compression.compression(),
+            ..grasplan_figures::RenderOptions::default()
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum FormatArg {
+    /// Vector pictures, crisp at any size.
+    Svg,
+    /// Raster pictures (800 × 640 grasp pictures, 900 × 500 plots).
+    Png,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
 enum PngArg {
     /// Fast deflate: figures cost little next to the plan.
     Fast,
@@ -294,7 +323,7 @@ fn run_plan(
     common: &Common,
     all_q: bool,
     feasible_only: bool,
-    figures: Option<(&Path, PngArg)>,
+    figures: Option<(&Path, grasplan_figures::RenderOptions)>,
 ) -> Result<Outcome, Failure> {
     let scene = load(scene_path, common)?;
     let pool = thread_pool(common)?;
@@ -338,12 +367,12 @@ fn run_plan(
             feasible_only,
         ))?;
     }
-    if let Some((dir, png)) = figures {
+    if let Some((dir, options)) = figures {
         let meshes = meshes.transpose().map_err(|e| {
             Failure::Other(anyhow::anyhow!(e).context(format!("figures in {}", dir.display())))
         })?;
-        let files = pool
-            .install(|| output::figures::write(&scene, &report, meshes, dir, png.compression()))?;
+        let files =
+            pool.install(|| output::figures::write(&scene, &report, meshes, dir, &options))?;
         if !common.json {
             print_out(&output::figures::summary_line(&files, dir))?;
         }
@@ -377,13 +406,13 @@ fn run() -> Result<Outcome, Failure> {
             common,
             all_q,
             figures,
-            png_compression,
+            drawing,
         } => run_plan(
             scene,
             common,
             *all_q,
             false,
-            figures.as_deref().map(|d| (d, *png_compression)),
+            figures.as_deref().map(|d| (d, drawing.options())),
         ),
         Command::Feasible { scene, common } => run_plan(scene, common, false, true, None),
         Command::Render {
@@ -391,16 +420,10 @@ fn run() -> Result<Outcome, Failure> {
             figures,
             scene,
             threads,
-            png_compression,
+            drawing,
         } => {
             let pool = thread_pool_of(*threads)?;
-            output::figures::render(
-                report,
-                scene.as_deref(),
-                figures,
-                png_compression.compression(),
-                &pool,
-            )
+            output::figures::render(report, scene.as_deref(), figures, &drawing.options(), &pool)
         }
         Command::Quality {
             scene,

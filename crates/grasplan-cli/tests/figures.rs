@@ -263,3 +263,75 @@ fn figures_do_not_change_the_report() {
         plain["feasible_count"].as_u64().map(|n| n as usize)
     );
 }
+
+/// `--formats` picks the picture formats: the pictures asked for are the default run's
+/// bytes, a picture of the other format left by an earlier run is removed (no stale picture
+/// of another plan), `view.json` and `view.html` are always written; an unknown or empty
+/// format is a usage error that writes nothing.
+#[test]
+fn formats_choose_the_pictures_and_remove_those_of_the_other_format() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (both, dir, report) = (
+        tmp.path().join("both"),
+        tmp.path().join("d"),
+        tmp.path().join("r.json"),
+    );
+    let run = |args: &[&str], dir: &Path| {
+        grasplan()
+            .arg("plan")
+            .arg(example("bulb.toml"))
+            .arg("--figures")
+            .arg(dir)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = run(&["--out", report.to_str().unwrap()], &both);
+    assert!(out.status.success());
+    let all = names(&both);
+    // The earlier run's PNGs and SVGs are in the folder.
+    assert!(run(&[], &dir).status.success());
+    for (formats, keep, gone) in [("svg", "svg", "png"), ("png", "png", "svg")] {
+        let out = run(&["--formats", formats], &dir);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).contains("figures    12 files in"));
+        let got = names(&dir);
+        let expected: Vec<String> = all
+            .iter()
+            .filter(|n| !n.ends_with(&format!(".{gone}")))
+            .cloned()
+            .collect();
+        assert_eq!(got, expected, "--formats {formats}");
+        assert_eq!(got.iter().filter(|n| n.ends_with(keep)).count(), 10);
+        for n in &got {
+            assert_eq!(
+                std::fs::read(dir.join(n)).unwrap(),
+                std::fs::read(both.join(n)).unwrap(),
+                "{n} differs"
+            );
+        }
+    }
+    // render takes the same option.
+    let r = tmp.path().join("r");
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--figures")
+        .arg(&r)
+        .args(["--formats", "png,svg"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(names(&r), all);
+    for bad in ["pdf", "", "svg,jpeg"] {
+        let fresh = tmp.path().join(format!("bad-{}", bad.len()));
+        let out = run(&["--formats", bad], &fresh);
+        assert_eq!(out.status.code(), Some(2), "--formats {bad:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--formats"));
+        assert!(!fresh.exists());
+    }
+}

@@ -30,7 +30,8 @@
 //! | `sigma-<task>.svg/.png` | σ_min of every sample for this task's optimum and every other task's optimum |
 //! | `qmap-<task>.svg/.png` | Q over the placements, infeasible and cannot-hold placements marked, the optimum ringed |
 //!
-//! and `view.json`, the [`view::ViewData`] of the plan (the best grasps of every task), and
+//! each picture in the formats [`RenderOptions`] asks for (both by default), and always
+//! `view.json`, the [`view::ViewData`] of the plan (the best grasps of every task), and
 //! `view.html`, the interactive view of the same data.
 
 pub mod camera;
@@ -61,7 +62,9 @@ use view::ViewData;
 pub struct RenderOptions {
     /// Grasps per task in `view.json` (the best first); the pictures show the optimum.
     pub best_n: usize,
-    /// Also write PNGs (SVGs are always written).
+    /// Write the pictures as SVG.
+    pub svg: bool,
+    /// Write the pictures as PNG.
     pub png: bool,
     /// PNG compression.
     pub png_compression: PngCompression,
@@ -71,6 +74,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         RenderOptions {
             best_n: 3,
+            svg: true,
             png: true,
             png_compression: PngCompression::Fast,
         }
@@ -170,35 +174,31 @@ fn figure_list(tasks: usize) -> Vec<(usize, Figure)> {
         .collect()
 }
 
-/// Draws one figure of task `ti`, with its file stem.
+/// The file stem of one figure of task `ti`.
+fn figure_stem(stems: &[String], ti: usize, figure: Figure) -> String {
+    match figure {
+        Figure::Grasp(vp) => format!("grasp-{}-{}", stems[ti], vp.name),
+        Figure::Sigma => format!("sigma-{}", stems[ti]),
+        Figure::Qmap => format!("qmap-{}", stems[ti]),
+    }
+}
+
+/// Draws one figure of task `ti`.
 fn draw_figure(
     data: &PlanData,
     view: &ViewData,
-    stems: &[String],
     ti: usize,
     figure: Figure,
-) -> Result<(String, Canvas), Error> {
+) -> Result<Canvas, Error> {
     Ok(match figure {
         Figure::Grasp(vp) => {
             let optimum = view.tasks[ti].grasps.first();
             let cam = grasp::grasp_camera(view, optimum, vp);
             let legend = grasp_legend(data, ti, vp);
-            (
-                format!("grasp-{}-{}", stems[ti], vp.name),
-                grasp::draw_grasp(view, optimum, &cam, &legend),
-            )
+            grasp::draw_grasp(view, optimum, &cam, &legend)
         }
-        Figure::Sigma => {
-            let plot = sigma::sigma_plot_data(data, ti)?;
-            (
-                format!("sigma-{}", stems[ti]),
-                sigma::draw_sigma(data, &plot),
-            )
-        }
-        Figure::Qmap => {
-            let map = qmap::qmap_data(data, ti);
-            (format!("qmap-{}", stems[ti]), qmap::draw_qmap(data, &map))
-        }
+        Figure::Sigma => sigma::draw_sigma(data, &sigma::sigma_plot_data(data, ti)?),
+        Figure::Qmap => qmap::draw_qmap(data, &qmap::qmap_data(data, ti)),
     })
 }
 
@@ -208,7 +208,7 @@ pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)
     let stems = task_stems(data.report);
     figure_list(data.report.tasks.len())
         .into_par_iter()
-        .map(|(ti, f)| draw_figure(data, view, &stems, ti, f))
+        .map(|(ti, f)| Ok((figure_stem(&stems, ti, f), draw_figure(data, view, ti, f)?)))
         .collect::<Vec<_>>()
         .into_iter()
         .collect()
@@ -224,8 +224,21 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     })
 }
 
+/// Removes `path` if it exists; the error names the file.
+fn remove_if_present(path: &Path) -> Result<(), Error> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Draws every figure of `report` (a plan of `scene`) into `dir` (created if missing) and
-/// returns the files written, in a fixed order. The same scene and report give byte-identical
+/// returns the files written, in a fixed order. A picture file of a format that `options`
+/// does not ask for is removed if present (no stale picture of another plan is left beside
+/// the new ones). The same scene and report give byte-identical
 /// files.
 pub fn render_all(
     scene: &Scene,
@@ -283,13 +296,25 @@ pub fn render_all_with(
             figure_list(report.tasks.len())
                 .into_par_iter()
                 .map(|(ti, f)| -> Result<Vec<PathBuf>, Error> {
-                    let (stem, canvas) = draw_figure(&data, &view, &stems, ti, f)?;
-                    let mut paths = vec![write(format!("{stem}.svg"), canvas.to_svg().as_bytes())?];
+                    let stem = figure_stem(&stems, ti, f);
+                    let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
+                    // A picture of a format not asked for is removed, so that the folder
+                    // never holds pictures of two plans under one name.
+                    for (wanted, name) in [(options.svg, &svg), (options.png, &png)] {
+                        if !wanted {
+                            remove_if_present(&dir.join(name))?;
+                        }
+                    }
+                    if !options.svg && !options.png {
+                        return Ok(Vec::new());
+                    }
+                    let canvas = draw_figure(&data, &view, ti, f)?;
+                    let mut paths = Vec::with_capacity(2);
+                    if options.svg {
+                        paths.push(write(svg, canvas.to_svg().as_bytes())?);
+                    }
                     if options.png {
-                        paths.push(write(
-                            format!("{stem}.png"),
-                            &canvas.to_png(options.png_compression),
-                        )?);
+                        paths.push(write(png, &canvas.to_png(options.png_compression))?);
                     }
                     Ok(paths)
                 })

@@ -453,6 +453,19 @@ fn figures_are_identical_across_runs_and_thread_counts() {
             x.display()
         );
     }
+    // No picture format: only the view files, and the pictures of the run before removed.
+    let none = RenderOptions {
+        svg: false,
+        png: false,
+        ..opts
+    };
+    let fc = render_all(&scene, &report, a.path(), &none).unwrap();
+    let names: Vec<_> = fc
+        .iter()
+        .map(|p| p.file_name().unwrap().to_owned())
+        .collect();
+    assert_eq!(names, ["view.json", "view.html"]);
+    assert_eq!(std::fs::read_dir(a.path()).unwrap().count(), 2);
 }
 
 /// A report of another scene is refused, naming both scenes.

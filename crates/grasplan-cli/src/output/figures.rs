@@ -10,7 +10,7 @@ use grasplan::files::FileError;
 use grasplan::plan::report::{Report, REPORT_SCHEMA};
 use grasplan::task::TaskKind;
 use grasplan_figures::model::SceneMeshes;
-use grasplan_figures::{render_all_with, Error, PngCompression, RenderOptions};
+use grasplan_figures::{render_all_with, Error, RenderOptions};
 use std::path::{Path, PathBuf};
 
 /// Writes every figure of `report` into `dir`.
@@ -19,13 +19,9 @@ pub fn write(
     report: &Report,
     meshes: Option<SceneMeshes>,
     dir: &Path,
-    png_compression: PngCompression,
+    options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Failure> {
-    let options = RenderOptions {
-        png_compression,
-        ..RenderOptions::default()
-    };
-    render_all_with(scene, report, meshes, dir, &options).map_err(|e| match e {
+    render_all_with(scene, report, meshes, dir, options).map_err(|e| match e {
         Error::Mismatch(_) => Failure::Input(anyhow!(e)),
         other => Failure::Other(anyhow!(other).context(format!("figures in {}", dir.display()))),
     })
@@ -91,7 +87,7 @@ pub fn render(
     report_path: &Path,
     scene_path: Option<&Path>,
     dir: &Path,
-    png_compression: PngCompression,
+    options: &RenderOptions,
     pool: &rayon::ThreadPool,
 ) -> Result<Outcome, Failure> {
     let report = read_report(report_path)?;
@@ -133,7 +129,7 @@ pub fn render(
         )));
     }
     let files = pool
-        .install(|| write(&scene, &report, None, dir, png_compression))
+        .install(|| write(&scene, &report, None, dir, options))
         .map_err(|f| match f {
             Failure::Input(e) => Failure::Input(e.context(format!(
                 "{} and {}",
