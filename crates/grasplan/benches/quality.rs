@@ -23,6 +23,9 @@
 //!   `sigma_cold_bulb` 292 µs per interior-point solve (sample 179 of task a);
 //!   `q_bulb_k500_from_bounds` 1.18 ms per Q along task a (its pyramids built per call);
 //!   `q_bulb_k500_every_sample` 116 ms (500 interior-point solves).
+//!   The next day (noisier still: 594 µs, 2.74 ms and 299 ms for the same three):
+//!   `sigmas_bulb_k500_within_1e-4` 4.98 ms, σ of all 500 samples from the LP bracket of
+//!   128 edges (the σ plot's curve), 60 times faster than solving every sample.
 
 #[path = "../tests/quality_fixtures/mod.rs"]
 mod quality_fixtures;
@@ -116,6 +119,14 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("q_bulb_k500_every_sample", |b| {
         b.iter(|| black_box(q(black_box(&ga), &recorded, &wa).unwrap()))
+    });
+    // σ of every sample to 1e-4 (the σ plot's curve; its pyramids of 128 edges built per
+    // call, as the figures do).
+    group.bench_function("sigmas_bulb_k500_within_1e-4", |b| {
+        b.iter(|| {
+            let mut ev = GraspEvaluator::new(black_box(&ga), &exact).unwrap();
+            black_box(ev.sigmas_within(wa.samples(), 1e-4).unwrap())
+        })
     });
     group.finish();
 }
