@@ -48,8 +48,10 @@ pub struct SigmaPlot {
 }
 
 /// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
-/// `optimum_of`), from one evaluator: Q and k̂ as the plan finds them, then σ of every
-/// sample to max(1, Q) [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
+/// `optimum_of`), from one evaluator. Where every sample is solved (the LP models, a wrench
+/// polytope's vertices) Q and k̂ are read from the σ's; along a trajectory with the exact
+/// cone, Q and k̂ come first as the plan finds them, then σ of every sample to max(1, Q)
+/// [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
 /// (the exact cone's midpoint of a sample just below Q) is drawn at Q, which is nearer the
 /// exact value.
 pub fn sigma_series(
@@ -59,7 +61,27 @@ pub fn sigma_series(
     task: usize,
 ) -> Result<SigmaSeries, Error> {
     let task_data = &data.scene.tasks[task];
+    let samples = task_data.samples();
     let mut ev = GraspEvaluator::new(&data.contacts[grasp], &figure_quality_settings(data.scene))?;
+    if !ev.brackets_sigmas(samples) {
+        // Every σ solved, in the order of the plan's scan: Q is their maximum and k̂ the
+        // first sample that reaches it, bit for bit the plan's.
+        let sigmas = ev.sigmas_within(samples, 0.0)?;
+        let mut q: Option<(f64, usize)> = None;
+        if sigmas.iter().all(Option::is_some) {
+            for (k, &s) in sigmas.iter().flatten().enumerate() {
+                if q.is_none_or(|(best, _)| s > best) {
+                    q = Some((s, k));
+                }
+            }
+        }
+        return Ok(SigmaSeries {
+            optimum_of: optimum_of.to_string(),
+            grasp,
+            sigmas,
+            q,
+        });
+    }
     let q = match ev.quality(task_data)? {
         Quality::Holds {
             q, critical_index, ..
@@ -67,7 +89,7 @@ pub fn sigma_series(
         Quality::CannotHold { .. } => None,
     };
     let scale = q.map_or(1.0, |(q, _)| q.max(1.0));
-    let mut sigmas = ev.sigmas_within(task_data.samples(), SIGMA_TOLERANCE * scale)?;
+    let mut sigmas = ev.sigmas_within(samples, SIGMA_TOLERANCE * scale)?;
     if let Some((q, k)) = q {
         for s in sigmas.iter_mut().flatten() {
             *s = s.min(q);

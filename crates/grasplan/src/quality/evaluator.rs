@@ -438,6 +438,13 @@ impl GraspEvaluator {
         Ok(matches!(s, SigmaMin::Equilibrated { sigma } if sigma < q))
     }
 
+    /// Whether [`GraspEvaluator::sigmas_within`] brackets the σ of `samples` with a positive
+    /// tolerance (the exact cone along a trajectory); otherwise it solves every sample.
+    pub fn brackets_sigmas(&self, samples: &[TaskSample]) -> bool {
+        matches!(self.backend, Backend::Cone(_))
+            && samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)))
+    }
+
     /// σ_min of every sample of `samples` (`None` where it cannot be equilibrated), each
     /// within `tolerance` / 2 of the exact value (σ is dimensionless): what a plot of σ along
     /// a task draws. The LP models solve every sample, warm-started along the task (their
@@ -454,9 +461,7 @@ impl GraspEvaluator {
         samples: &[TaskSample],
         tolerance: f64,
     ) -> Result<Vec<Option<f64>>, QualityError> {
-        let along_time = samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)));
-        let bracket = matches!(self.backend, Backend::Cone(_)) && tolerance > 0.0 && along_time;
-        if !bracket {
+        if !(tolerance > 0.0 && self.brackets_sigmas(samples)) {
             self.warm = false;
             return samples
                 .iter()
