@@ -32,6 +32,28 @@ fn linear() -> QualitySettings {
     }
 }
 
+/// A random smooth trajectory over 5 s: component j is a·sin((1 + 0.7j) t + i) + offset, with
+/// amplitudes and offsets up to `amplitude` (N; ×20 for the moments, N·mm).
+fn random_smooth_task(rng: &mut ChaCha8Rng, i: usize, amplitude: f64, samples: usize) -> Task {
+    let a: Vec<f64> = (0..6)
+        .map(|_| rng.random_range(-amplitude..amplitude))
+        .collect();
+    let f: Vec<String> = (0..6)
+        .map(|j| {
+            let s = if j < 3 { 1.0 } else { 20.0 };
+            format!(
+                "{} * sin({} * t + {}) + {}",
+                s * a[j],
+                1.0 + j as f64 * 0.7,
+                i as f64,
+                s * 0.3 * a[(j + 1) % 6]
+            )
+        })
+        .collect();
+    let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
+    Task::from_formulas(format!("random {i}"), refs, 5.0, samples).unwrap()
+}
+
 /// The bound holds for random grasps, wrenches and changes, for the LP and the exact cone.
 #[test]
 fn the_bound_is_an_upper_bound_of_sigma_of_a_changed_wrench() {
@@ -261,21 +283,7 @@ fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
     for i in 0..3 {
-        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-2.0..2.0)).collect();
-        let f: Vec<String> = (0..6)
-            .map(|j| {
-                let s = if j < 3 { 1.0 } else { 20.0 };
-                format!(
-                    "{} * sin({} * t + {}) + {}",
-                    s * a[j],
-                    1.0 + j as f64 * 0.7,
-                    i as f64,
-                    s * 0.3 * a[(j + 1) % 6]
-                )
-            })
-            .collect();
-        let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
-        tasks.push(Task::from_formulas(format!("random {i}"), refs, 5.0, 200).unwrap());
+        tasks.push(random_smooth_task(&mut rng, i, 2.0, 200));
     }
     let grasps = [bulb_grasp_a(), bulb_grasp_b()];
     let (mut skipped, mut samples) = (0, 0);
@@ -358,15 +366,7 @@ fn sigmas_within_a_tolerance_are_that_close_to_the_exact_solves() {
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
     for i in 0..2 {
-        let a: Vec<f64> = (0..6).map(|_| rng.random_range(-3.0..3.0)).collect();
-        let f: Vec<String> = (0..6)
-            .map(|j| {
-                let s = if j < 3 { 1.0 } else { 20.0 };
-                format!("{} * sin({} * t + {i})", s * a[j], 1.0 + j as f64 * 0.9)
-            })
-            .collect();
-        let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
-        tasks.push(Task::from_formulas(format!("random {i}"), refs, 5.0, 120).unwrap());
+        tasks.push(random_smooth_task(&mut rng, i, 3.0, 120));
     }
     let tol = 1e-4;
     let mut grasps = vec![bulb_grasp_a(), bulb_grasp_b()];
