@@ -7,7 +7,7 @@ use crate::canvas::{Anchor, Canvas, Fill, Rgb, Shape, Stroke};
 use crate::error::Error;
 use crate::model::{figure_quality_settings, short_number, PlanData};
 use crate::plot::{ticks, Axes, SERIES, TEXT};
-use grasplan::quality::{GraspEvaluator, Quality};
+use grasplan::quality::{GraspEvaluator, Quality, QualitySettings};
 use grasplan::task::SampleAt;
 
 /// How far a plotted σ may be from the exact σ_min, relative to max(1, Q) of its curve (σ
@@ -48,12 +48,12 @@ pub struct SigmaPlot {
 }
 
 /// σ_min of every sample of task `task` under grasp `grasp` (the optimum of task
-/// `optimum_of`), from one evaluator. Where every sample is solved (the LP models, a wrench
-/// polytope's vertices) Q and k̂ are read from the σ's; along a trajectory with the exact
-/// cone, Q and k̂ come first as the plan finds them, then σ of every sample to max(1, Q)
-/// [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]). A plotted σ above Q
-/// (the exact cone's midpoint of a sample just below Q) is drawn at Q, which is nearer the
-/// exact value.
+/// `optimum_of`), with Q and k̂ as the plan finds them, from one evaluator. Where every
+/// sample is solved (the LP models, a wrench polytope's vertices) the σ's are those of Q's
+/// own scan (`record_sigmas`), or of a scan of every sample when the grasp cannot hold the
+/// task; along a trajectory with the exact cone they are bracketed to max(1, Q)
+/// [`SIGMA_TOLERANCE`] ([`GraspEvaluator::sigmas_within`]), and a plotted σ above Q (a
+/// midpoint for a sample just below Q) is drawn at Q, which is nearer the exact value.
 pub fn sigma_series(
     data: &PlanData,
     optimum_of: &str,
@@ -62,34 +62,29 @@ pub fn sigma_series(
 ) -> Result<SigmaSeries, Error> {
     let task_data = &data.scene.tasks[task];
     let samples = task_data.samples();
-    let mut ev = GraspEvaluator::new(&data.contacts[grasp], &figure_quality_settings(data.scene))?;
-    if !ev.brackets_sigmas(samples) {
-        // Every σ solved, in the order of the plan's scan: Q is their maximum and k̂ the
-        // first sample that reaches it, bit for bit the plan's.
-        let sigmas = ev.sigmas_within(samples, 0.0)?;
-        let mut q: Option<(f64, usize)> = None;
-        if sigmas.iter().all(Option::is_some) {
-            for (k, &s) in sigmas.iter().flatten().enumerate() {
-                if q.is_none_or(|(best, _)| s > best) {
-                    q = Some((s, k));
-                }
-            }
-        }
-        return Ok(SigmaSeries {
-            optimum_of: optimum_of.to_string(),
-            grasp,
-            sigmas,
-            q,
-        });
-    }
-    let q = match ev.quality(task_data)? {
-        Quality::Holds {
-            q, critical_index, ..
-        } => Some((q, critical_index)),
-        Quality::CannotHold { .. } => None,
+    let settings = figure_quality_settings(data.scene);
+    let bracketed = GraspEvaluator::brackets_sigmas(&settings.model, samples);
+    let settings = QualitySettings {
+        record_sigmas: !bracketed,
+        ..settings
     };
-    let scale = q.map_or(1.0, |(q, _)| q.max(1.0));
-    let mut sigmas = ev.sigmas_within(samples, SIGMA_TOLERANCE * scale)?;
+    let mut ev = GraspEvaluator::new(&data.contacts[grasp], &settings)?;
+    let (q, recorded) = match ev.quality(task_data)? {
+        Quality::Holds {
+            q,
+            critical_index,
+            sigmas,
+        } => (Some((q, critical_index)), sigmas),
+        Quality::CannotHold { .. } => (None, None),
+    };
+    let mut sigmas = match recorded {
+        Some(s) => s.into_iter().map(Some).collect(),
+        None if bracketed => {
+            let scale = q.map_or(1.0, |(q, _)| q.max(1.0));
+            ev.sigmas_within(samples, SIGMA_TOLERANCE * scale)?
+        }
+        None => ev.sigmas_within(samples, 0.0)?,
+    };
     if let Some((q, k)) = q {
         for s in sigmas.iter_mut().flatten() {
             *s = s.min(q);

@@ -54,6 +54,18 @@ fn random_smooth_task(rng: &mut ChaCha8Rng, i: usize, amplitude: f64, samples: u
     Task::from_formulas(format!("random {i}"), refs, 5.0, samples).unwrap()
 }
 
+/// The paper's two bulb trajectories and `n` random smooth ones ([`random_smooth_task`]).
+fn bulb_and_random_tasks(
+    rng: &mut ChaCha8Rng,
+    n: usize,
+    amplitude: f64,
+    samples: usize,
+) -> Vec<Task> {
+    let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
+    tasks.extend((0..n).map(|i| random_smooth_task(rng, i, amplitude, samples)));
+    tasks
+}
+
 /// The bound holds for random grasps, wrenches and changes, for the LP and the exact cone.
 #[test]
 fn the_bound_is_an_upper_bound_of_sigma_of_a_changed_wrench() {
@@ -281,10 +293,7 @@ fn step_4s_verdict_from_the_bounds_is_the_solves() {
 #[test]
 fn exact_cone_q_skips_samples_and_equals_the_full_scan() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
-    for i in 0..3 {
-        tasks.push(random_smooth_task(&mut rng, i, 2.0, 200));
-    }
+    let tasks = bulb_and_random_tasks(&mut rng, 3, 2.0, 200);
     let grasps = [bulb_grasp_a(), bulb_grasp_b()];
     let (mut skipped, mut samples) = (0, 0);
     for (gi, g) in grasps.iter().enumerate() {
@@ -364,10 +373,7 @@ fn exact_cone_algorithm_3_finds_the_full_scans_optimum() {
 #[test]
 fn sigmas_within_a_tolerance_are_that_close_to_the_exact_solves() {
     let mut rng = ChaCha8Rng::seed_from_u64(23);
-    let mut tasks = vec![bulb_task(1.0), bulb_task(-1.0)];
-    for i in 0..2 {
-        tasks.push(random_smooth_task(&mut rng, i, 3.0, 120));
-    }
+    let tasks = bulb_and_random_tasks(&mut rng, 2, 3.0, 120);
     let tol = 1e-4;
     let mut grasps = vec![bulb_grasp_a(), bulb_grasp_b()];
     for m in [2, 3, 4] {

@@ -270,6 +270,7 @@ pub(crate) enum Bounded {
 ///
 /// Per-candidate state: cheap to build, not shared between threads.
 pub struct GraspEvaluator {
+    model: ContactModel,
     backend: Backend,
     record_sigmas: bool,
     warm: bool,
@@ -321,6 +322,7 @@ impl GraspEvaluator {
             )?)?)),
         };
         Ok(GraspEvaluator {
+            model: settings.model,
             backend,
             record_sigmas: settings.record_sigmas,
             warm: false,
@@ -438,10 +440,11 @@ impl GraspEvaluator {
         Ok(matches!(s, SigmaMin::Equilibrated { sigma } if sigma < q))
     }
 
-    /// Whether [`GraspEvaluator::sigmas_within`] brackets the σ of `samples` with a positive
-    /// tolerance (the exact cone along a trajectory); otherwise it solves every sample.
-    pub fn brackets_sigmas(&self, samples: &[TaskSample]) -> bool {
-        matches!(self.backend, Backend::Cone(_))
+    /// Whether [`GraspEvaluator::sigmas_within`] under contact model `model` brackets the σ
+    /// of `samples` with a positive tolerance (the exact cone along a trajectory); otherwise
+    /// it solves every sample.
+    pub fn brackets_sigmas(model: &ContactModel, samples: &[TaskSample]) -> bool {
+        matches!(model, ContactModel::ExactCone)
             && samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)))
     }
 
@@ -461,7 +464,7 @@ impl GraspEvaluator {
         samples: &[TaskSample],
         tolerance: f64,
     ) -> Result<Vec<Option<f64>>, QualityError> {
-        if !(tolerance > 0.0 && self.brackets_sigmas(samples)) {
+        if !(tolerance > 0.0 && Self::brackets_sigmas(&self.model, samples)) {
             self.warm = false;
             return samples
                 .iter()
