@@ -224,15 +224,13 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     })
 }
 
-/// Removes `path` if it exists; the error names the file.
+/// Removes `path` if it exists ([`grasplan::atomic_file::remove_if_present`]); the error
+/// names the file.
 fn remove_if_present(path: &Path) -> Result<(), Error> {
-    match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::Io {
-            path: path.to_path_buf(),
-            source: e,
-        }),
-        _ => Ok(()),
-    }
+    grasplan::atomic_file::remove_if_present(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Draws every figure of `report` (a plan of `scene`) into `dir` (created if missing) and

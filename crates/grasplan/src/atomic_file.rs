@@ -23,6 +23,14 @@ pub fn write_regenerable(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_with(path, bytes, true)
 }
 
+/// Removes the file `path` if it exists (a missing file is not an error).
+pub fn remove_if_present(path: &Path) -> std::io::Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    }
+}
+
 fn write_with(path: &Path, bytes: &[u8], remove_first: bool) -> std::io::Result<()> {
     let name = path
         .file_name()
@@ -41,10 +49,7 @@ fn write_with(path: &Path, bytes: &[u8], remove_first: bool) -> std::io::Result<
         f.write_all(bytes)?;
         drop(f);
         if remove_first {
-            match std::fs::remove_file(path) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
-                _ => {}
-            }
+            remove_if_present(path)?;
         }
         std::fs::rename(&tmp, path)
     })();
