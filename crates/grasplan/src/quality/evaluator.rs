@@ -167,6 +167,11 @@ struct LinearSolver {
     solver: SigmaSolver,
 }
 
+/// Whether `samples` are the samples of a trajectory (in time), not a polytope's vertices.
+fn along_a_trajectory(samples: &[TaskSample]) -> bool {
+    samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)))
+}
+
 fn lp_error(e: LpError) -> QualityError {
     QualityError::Lp(e.to_string())
 }
@@ -270,7 +275,6 @@ pub(crate) enum Bounded {
 ///
 /// Per-candidate state: cheap to build, not shared between threads.
 pub struct GraspEvaluator {
-    model: ContactModel,
     backend: Backend,
     record_sigmas: bool,
     warm: bool,
@@ -322,7 +326,6 @@ impl GraspEvaluator {
             )?)?)),
         };
         Ok(GraspEvaluator {
-            model: settings.model,
             backend,
             record_sigmas: settings.record_sigmas,
             warm: false,
@@ -444,8 +447,7 @@ impl GraspEvaluator {
     /// of `samples` with a positive tolerance (the exact cone along a trajectory); otherwise
     /// it solves every sample.
     pub fn brackets_sigmas(model: &ContactModel, samples: &[TaskSample]) -> bool {
-        matches!(model, ContactModel::ExactCone)
-            && samples.iter().all(|s| matches!(s.at, SampleAt::Time(_)))
+        matches!(model, ContactModel::ExactCone) && along_a_trajectory(samples)
     }
 
     /// σ_min of every sample of `samples` (`None` where it cannot be equilibrated), each
@@ -464,42 +466,46 @@ impl GraspEvaluator {
         samples: &[TaskSample],
         tolerance: f64,
     ) -> Result<Vec<Option<f64>>, QualityError> {
-        if !(tolerance > 0.0 && Self::brackets_sigmas(&self.model, samples)) {
-            self.warm = false;
-            return samples
-                .iter()
-                .map(|s| Ok(self.sigma_warm(&s.wrench)?.sigma()))
-                .collect();
-        }
+        let cone = match &mut self.backend {
+            Backend::Cone(cone) if tolerance > 0.0 && along_a_trajectory(samples) => cone,
+            _ => {
+                self.warm = false;
+                return samples
+                    .iter()
+                    .map(|s| Ok(self.sigma_warm(&s.wrench)?.sigma()))
+                    .collect();
+            }
+        };
+        // The brackets along the task (`None`: too wide, solved below).
+        let pair = cone.curve()?;
         let mut out = Vec::with_capacity(samples.len());
         for (k, s) in samples.iter().enumerate() {
             let b = -s.wrench;
-            let Backend::Cone(cone) = &mut self.backend else {
-                unreachable!("checked above");
-            };
-            let pair = cone.curve()?;
             let (lower, upper) = if k == 0 {
                 (pair.outer.cold(&b)?, pair.inner.cold(&b)?)
             } else {
                 (pair.outer.warm(&b)?, pair.inner.warm(&b)?)
             };
-            self.counts.bound_solves += 2;
-            let sigma = match (lower, upper) {
-                (SigmaMin::CannotEquilibrate, _) => {
-                    self.counts.decided_by_bounds += 1;
-                    None
-                }
+            out.push(match (lower, upper) {
+                (SigmaMin::CannotEquilibrate, _) => Some(None),
                 (SigmaMin::Equilibrated { sigma: l }, SigmaMin::Equilibrated { sigma: u })
                     if u - l <= tolerance =>
                 {
-                    self.counts.decided_by_bounds += 1;
-                    Some(0.5 * (l + u))
+                    Some(Some(0.5 * (l + u)))
                 }
-                _ => self.solve_unchecked(&b, false)?.sigma(),
-            };
-            out.push(sigma);
+                _ => None,
+            });
         }
-        Ok(out)
+        self.counts.bound_solves += 2 * samples.len();
+        self.counts.decided_by_bounds += out.iter().filter(|o| o.is_some()).count();
+        samples
+            .iter()
+            .zip(out)
+            .map(|(s, o)| match o {
+                Some(sigma) => Ok(sigma),
+                None => Ok(self.solve_unchecked(&-s.wrench, false)?.sigma()),
+            })
+            .collect()
     }
 
     /// The exact cone's LP bounds of Q along a task: the inner pyramid's upper bound of σ_min
