@@ -23,6 +23,17 @@ fn names(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Files `names` of folders `a` and `b` are byte-identical.
+fn assert_same_files<'a>(a: &Path, b: &Path, names: impl IntoIterator<Item = &'a str>) {
+    for n in names {
+        assert_eq!(
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+            "{n} differs"
+        );
+    }
+}
+
 #[test]
 fn plan_figures_writes_every_figure_and_render_of_the_saved_report_gives_the_same_files() {
     let tmp = tempfile::tempdir().unwrap();
@@ -78,13 +89,7 @@ fn plan_figures_writes_every_figure_and_render_of_the_saved_report_gives_the_sam
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(names(&b), expected);
-    for n in &expected {
-        assert_eq!(
-            std::fs::read(a.join(n)).unwrap(),
-            std::fs::read(b.join(n)).unwrap(),
-            "{n} differs"
-        );
-    }
+    assert_same_files(&a, &b, expected.iter().map(String::as_str));
 }
 
 #[test]
@@ -132,13 +137,7 @@ fn render_reproduces_the_settings_of_the_plan() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for n in ["sigma-a.svg", "qmap-b.svg", "grasp-a-side.svg"] {
-        assert_eq!(
-            std::fs::read(a.join(n)).unwrap(),
-            std::fs::read(b.join(n)).unwrap(),
-            "{n}"
-        );
-    }
+    assert_same_files(&a, &b, ["sigma-a.svg", "qmap-b.svg", "grasp-a-side.svg"]);
 }
 
 fn expect_exit_2(report_text: &str, extra: &[&str], needles: &[&str]) {
@@ -307,13 +306,7 @@ fn formats_choose_the_pictures_and_remove_those_of_the_other_format() {
             .collect();
         assert_eq!(got, expected, "--formats {formats}");
         assert_eq!(got.iter().filter(|n| n.ends_with(keep)).count(), 10);
-        for n in &got {
-            assert_eq!(
-                std::fs::read(dir.join(n)).unwrap(),
-                std::fs::read(both.join(n)).unwrap(),
-                "{n} differs"
-            );
-        }
+        assert_same_files(&dir, &both, got.iter().map(String::as_str));
     }
     // render takes the same option.
     let r = tmp.path().join("r");

@@ -48,6 +48,16 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
 }
 
+/// The report's cross table: Q under `task` of the optimum of task `optimum_of`.
+fn cross_q(report: &Report, optimum_of: &str, task: &Task) -> f64 {
+    let row = report
+        .cross
+        .iter()
+        .find(|r| r.optimum_of == optimum_of)
+        .unwrap();
+    row.q[task.name()].unwrap()
+}
+
 /// Task a's optimum (the paper's φ = 0, ψ = π, θ = 0) has its palm contact at (−20, 0, 0)
 /// with inward normal +x, so the hand comes from −x: the oblique view looks from azimuth
 /// π + π/4, elevation 35°. The palm contact and the object's origin must land where the
@@ -242,12 +252,7 @@ fn sigma_plot_data_is_the_librarys_sigma_and_the_cross_table() {
             }
             let (sq, sk) = s.q.unwrap();
             assert!(close(sq, qv, 1e-12) && sk == critical_index);
-            let row = report
-                .cross
-                .iter()
-                .find(|r| r.optimum_of == s.optimum_of)
-                .unwrap();
-            assert!(close(row.q[task.name()].unwrap(), sq, 1e-12));
+            assert!(close(cross_q(&report, &s.optimum_of, task), sq, 1e-12));
         }
         let own = &plot.series[0];
         let opt = report.tasks[ti].optimum.as_ref().unwrap();
@@ -298,12 +303,7 @@ fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
                 approximate += usize::from((a - e).abs() > 1e-8);
             }
             assert_eq!(s.sigmas[k], Some(q));
-            let row = report
-                .cross
-                .iter()
-                .find(|r| r.optimum_of == s.optimum_of)
-                .unwrap();
-            assert!(close(row.q[task.name()].unwrap(), q, 1e-12));
+            assert!(close(cross_q(&report, &s.optimum_of, task), q, 1e-12));
         }
         let opt = report.tasks[ti].optimum.as_ref().unwrap();
         assert_eq!(plot.series[0].q, Some((opt.q, opt.critical.index)));
