@@ -37,8 +37,9 @@ enum Command {
         /// Also report Q of every feasible grasp under every task (`q_by_grasp`).
         #[arg(long)]
         all_q: bool,
-        /// Write the figures of the plan into DIR (grasp pictures, σ plots, Q maps; SVG and
-        /// PNG; the file names are listed in the README).
+        /// Write the figures of the plan into DIR (grasp pictures, σ plots, Q maps in the
+        /// `--formats` asked for; the interactive view; the file names are listed in the
+        /// README).
         #[arg(long, value_name = "DIR")]
         figures: Option<PathBuf>,
         #[command(flatten)]
@@ -115,7 +116,8 @@ impl FigureArgs {
 enum FormatArg {
     /// Vector pictures, crisp at any size.
     Svg,
-    /// Raster pictures (800 × 640 grasp pictures, 900 × 500 plots).
+    /// Raster pictures (800 × 640 grasp pictures, 900 × 500 σ plots, Q maps sized to their
+    /// grid).
     Png,
 }
 
