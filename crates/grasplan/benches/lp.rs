@@ -29,26 +29,16 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::lp::{SigmaProblem, SigmaSolver, SimplexSettings, Wrench};
 use nalgebra::{Matrix6xX, Vector3};
 
+#[path = "../tests/quality_fixtures/mod.rs"]
+mod quality_fixtures;
+
 const K: usize = 500;
-const PERIOD: f64 = 5.0;
 
-/// The bulb task's external wrench (N, N·mm).
-fn w_ext(t: f64) -> Wrench {
-    let a = 2.0 + 0.5 * (2.4 * PI * t).sin();
-    Wrench::from_column_slice(&[
-        0.5 * (2.4 * PI * t).cos() + 10.0,
-        a * (0.4 * PI * t).sin(),
-        a * (0.4 * PI * t).cos(),
-        (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().sin(),
-        (1.2 * PI * t).sin().sin(),
-        (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().cos(),
-    ])
-}
-
+/// b = −w_ext(t_k) of the bulb's task a, as `examples/bulb.toml` defines it (N, N·mm).
 fn trajectory() -> Vec<Wrench> {
-    (0..K)
-        .map(|k| -w_ext(PERIOD * k as f64 / K as f64))
-        .collect()
+    let samples = quality_fixtures::bulb_task(1.0).samples().to_vec();
+    assert_eq!(samples.len(), K);
+    samples.iter().map(|s| -s.wrench).collect()
 }
 
 /// Four contacts on a 20 mm sphere (tetrahedral directions), inward normals, 10-edge

@@ -3,6 +3,7 @@
 //! basis stays primal feasible, and follows a task out of the cone and back.
 
 mod lp_support;
+mod quality_fixtures;
 
 use std::f64::consts::PI;
 
@@ -12,18 +13,13 @@ use nalgebra::Matrix6xX;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The paper's bulb wrench w_ext(t) (N, N·length), with the moments scaled by `length`/20.
-fn bulb(t: f64, length: f64) -> Wrench {
-    let a = 2.0 + 0.5 * (2.4 * PI * t).sin();
-    let k = length / 20.0;
-    Wrench::from_column_slice(&[
-        0.5 * (2.4 * PI * t).cos() + 10.0,
-        a * (0.4 * PI * t).sin(),
-        a * (0.4 * PI * t).cos(),
-        k * (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().sin(),
-        k * (1.2 * PI * t).sin().sin(),
-        k * (1.2 * PI * t).sin().sin().cos() * (0.4 * PI * t).cos().cos(),
-    ])
+/// The bulb's task a (`examples/bulb.toml`, N and N·mm) at its 500 samples.
+fn bulb_task_a() -> Vec<Wrench> {
+    quality_fixtures::bulb_task(1.0)
+        .samples()
+        .iter()
+        .map(|s| s.wrench)
+        .collect()
 }
 
 fn assert_same(cold: SigmaOutcome, warm: SigmaOutcome, ctx: &str) {
@@ -41,6 +37,7 @@ fn assert_same(cold: SigmaOutcome, warm: SigmaOutcome, ctx: &str) {
 #[test]
 fn warm_start_matches_cold_start_along_the_bulb_trajectory_on_random_grasps() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x3a51_0001);
+    let bulb = bulb_task_a();
     let (mut steps, mut zero, mut feasible_grasps) = (0usize, 0usize, 0usize);
     for _ in 0..200 {
         let m = rng.random_range(3..=5);
@@ -50,8 +47,8 @@ fn warm_start_matches_cold_start_along_the_bulb_trajectory_on_random_grasps() {
         let mut cold = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
         let mut warm = SigmaSolver::new(&p, SimplexSettings::default()).unwrap();
         let mut all_feasible = true;
-        for k in 0..500 {
-            let b = -bulb(5.0 * k as f64 / 500.0, 20.0);
+        for (k, w) in bulb.iter().enumerate() {
+            let b = -w;
             let c = cold.solve_cold(&b).unwrap();
             let w = warm.solve_warm(&b).unwrap();
             assert_same(c, w, &format!("step {k}"));

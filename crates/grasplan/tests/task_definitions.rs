@@ -24,6 +24,60 @@ fn wa_exact(t: f64) -> [f64; 6] {
     ]
 }
 
+/// The paper's wᵇ (Example 1): wᵃ with f_x's constant −10 instead of +10.
+fn wb_exact(t: f64) -> [f64; 6] {
+    let mut w = wa_exact(t);
+    w[0] -= 20.0;
+    w
+}
+
+/// Every bundled file that states the bulb's tasks states the paper's (Section 5, Example 1)
+/// at t_k = k·5 s/500: the scenes (`bulb.toml`, `bulb_approach.toml`) and the printed grasp's
+/// contacts file. The tests and benches take the bulb's tasks from `examples/bulb.toml`, so
+/// this ties them to the paper's formulas as well.
+#[test]
+fn the_bundled_bulb_files_state_the_papers_tasks() {
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let none = grasplan::files::scene::SceneOverrides::default();
+    let scene_tasks = |name: &str| {
+        grasplan::files::scene::load_scene(&examples.join(name), &none)
+            .unwrap()
+            .tasks
+    };
+    let contacts =
+        grasplan::files::contacts::load_contacts(&examples.join("contacts/bulb_grasp_a.toml"))
+            .unwrap()
+            .tasks;
+    let files = [
+        ("bulb.toml", scene_tasks("bulb.toml")),
+        ("bulb_approach.toml", scene_tasks("bulb_approach.toml")),
+        ("contacts/bulb_grasp_a.toml", contacts),
+    ];
+    for (file, tasks) in &files {
+        assert!(!tasks.is_empty(), "{file}");
+        for (task, exact) in tasks
+            .iter()
+            .zip([wa_exact as fn(f64) -> [f64; 6], wb_exact])
+        {
+            assert_eq!(task.samples().len(), 500, "{file}");
+            for (k, s) in task.samples().iter().enumerate() {
+                let t = k as f64 * 5.0 / 500.0;
+                assert_eq!(s.at, SampleAt::Time(t), "{file}");
+                for (c, v) in exact(t).iter().enumerate() {
+                    assert!(
+                        (s.wrench[c] - v).abs() < 1e-13,
+                        "{file}, task {}, k = {k}, component {c}: {} vs {v}",
+                        task.name(),
+                        s.wrench[c]
+                    );
+                }
+            }
+        }
+    }
+    assert_eq!(files[0].1.len(), 2);
+    assert_eq!(files[1].1.len(), 2);
+}
+
 #[test]
 fn paper_formulas_parse_and_sample_at_k_t_over_k() {
     let task = Task::from_formulas("w_a", WA, 5.0, 500).unwrap();

@@ -66,27 +66,41 @@ pub fn bulb_grasp_b() -> Vec<GraspContact> {
     ]
 }
 
-/// The bulb task formulas (N, N·mm, t in s), `sign` = +1 for wᵃ and −1 for wᵇ.
-pub fn bulb_formulas(sign: f64) -> [String; 6] {
-    [
-        if sign > 0.0 {
-            "0.5*cos(2.4*pi*t) + 10".to_string()
-        } else {
-            "0.5*cos(2.4*pi*t) - 10".to_string()
-        },
-        "(2 + 0.5*sin(2.4*pi*t))*sin(0.4*pi*t)".to_string(),
-        "(2 + 0.5*sin(2.4*pi*t))*cos(0.4*pi*t)".to_string(),
-        "cos(sin(1.2*pi*t))*sin(cos(0.4*pi*t))".to_string(),
-        "sin(sin(1.2*pi*t))".to_string(),
-        "cos(sin(1.2*pi*t))*cos(cos(0.4*pi*t))".to_string(),
-    ]
+/// The bundled bulb scene, `examples/bulb.toml`: the one source of the bulb's tasks for the
+/// tests and benches (the paper's w_a, w_b of Example 1).
+pub fn bulb_scene_path() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/bulb.toml")
 }
 
-/// wᵃ (sign +1) or wᵇ (sign −1): period 5 s, K = 500.
+/// The scene's tasks, loaded once through the library.
+fn bulb_scene_tasks() -> &'static [Task] {
+    static TASKS: std::sync::OnceLock<Vec<Task>> = std::sync::OnceLock::new();
+    TASKS.get_or_init(|| {
+        let scene = grasplan::files::scene::load_scene(
+            &bulb_scene_path(),
+            &grasplan::files::scene::SceneOverrides::default(),
+        )
+        .expect("examples/bulb.toml loads");
+        assert_eq!(scene.tasks.len(), 2, "the bulb scene has tasks a and b");
+        scene.tasks
+    })
+}
+
+/// The bulb task formulas (N, N·mm, t in s) as `examples/bulb.toml` writes them, `sign` = +1
+/// for task a (wᵃ) and −1 for task b (wᵇ).
+pub fn bulb_formulas(sign: f64) -> [String; 6] {
+    let text = std::fs::read_to_string(bulb_scene_path()).expect("examples/bulb.toml reads");
+    let scene: toml::Table = toml::from_str(&text).expect("examples/bulb.toml is TOML");
+    let tasks = scene["task"].as_array().expect("[[task]] tables");
+    let task = &tasks[if sign > 0.0 { 0 } else { 1 }];
+    let wrench = task["wrench"].as_array().expect("a wrench of formulas");
+    std::array::from_fn(|i| wrench[i].as_str().expect("a formula").to_string())
+}
+
+/// wᵃ (sign +1) or wᵇ (sign −1) of `examples/bulb.toml` (period 5 s, K = 500), loaded
+/// through the library as the CLI loads it.
 pub fn bulb_task(sign: f64) -> Task {
-    let f = bulb_formulas(sign);
-    let refs = [&*f[0], &*f[1], &*f[2], &*f[3], &*f[4], &*f[5]];
-    Task::from_formulas(if sign > 0.0 { "w_a" } else { "w_b" }, refs, 5.0, 500).unwrap()
+    bulb_scene_tasks()[if sign > 0.0 { 0 } else { 1 }].clone()
 }
 
 /// The bottle's wrench boxes Wᵃ (`a` = true) and Wᵇ (N, N·mm).
