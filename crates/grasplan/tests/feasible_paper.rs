@@ -2,13 +2,15 @@
 //! paper's three-finger hand.
 
 use grasplan::feasible::{search, FeasibleGrasp, FeasibleSettings, SearchResult};
-use grasplan::geometry::paper_objects::{bottle, bulb};
-use grasplan::geometry::{Point3, Vector3};
+use grasplan::geometry::object::{Object, Part};
+use grasplan::geometry::paper_objects::{bottle, bottle_ellipsoid, bottle_hexahedron, bulb};
+use grasplan::geometry::{Isometry3, Point3, Vector3};
 use grasplan::hand::placement::{
     paper_bottle_placements, paper_bulb_placements, Grid, Patch, PlacementSet,
 };
 use grasplan::hand::HandModel;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 fn bulb_placements() -> PlacementSet {
     paper_bulb_placements()
@@ -66,9 +68,28 @@ fn bulb_example_1_grasp_a_matches_the_printed_contacts() {
     let gs = grasp_at(&result, 0.0, PI, 0.0);
     assert_eq!(gs.len(), 1, "one grasp at φ = 0, ψ = π, θ = 0");
     let g = gs[0];
+    // REPRODUCTION.md: β̂1 = β̂2 = β̂3 = 0.0723838π (0.227400318 rad), equal to 1e-15.
     for f in &g.fingers {
-        assert!((f.s / PI - 0.0724).abs() < 5e-5, "β = {}π", f.s / PI);
+        assert!((f.s / PI - 0.0723838).abs() <= 5e-8, "β = {}π", f.s / PI);
+        assert!((f.s - 0.227400318).abs() <= 5e-10, "β = {}", f.s);
+        assert!((f.s - g.fingers[0].s).abs() <= 1e-15, "β not equal");
         assert_eq!(f.part, 0, "on the sphere S");
+    }
+    // Ours, to the digits REPRODUCTION.md prints.
+    let ours = [
+        [6.7643, 0.0, 18.8214],
+        [6.7643, -16.2998, -9.4107],
+        [6.7643, 16.2998, -9.4107],
+    ];
+    for (f, p) in g.fingers.iter().zip(ours) {
+        for (k, &p_k) in p.iter().enumerate() {
+            assert!(
+                (f.position[k] - p_k).abs() <= 5e-5,
+                "finger {} coord {k}: {} vs {p_k}",
+                f.finger,
+                f.position[k]
+            );
+        }
     }
     let printed = [
         [6.764, 0.0, 18.820],
@@ -91,10 +112,11 @@ fn bulb_example_1_grasp_a_matches_the_printed_contacts() {
             );
         }
         // On the sphere and the inward normal points to its centre.
-        assert!((f.position.coords.norm() - 20.0).abs() < 1e-9);
-        assert!((f.inward_normal.into_inner() + f.position.coords / 20.0).norm() < 1e-9);
+        assert!((f.position.coords.norm() - 20.0).abs() < 1e-12);
+        assert!((f.inward_normal.into_inner() + f.position.coords / 20.0).norm() < 1e-12);
     }
-    assert!((Vector3::new(6.764, 0.0, 18.820).norm() - 20.0).abs() > 1.3e-3);
+    // The printed r1 is 1.4e-3 mm inside the sphere: |r1| = 19.9986.
+    assert!((Vector3::new(6.764, 0.0, 18.820).norm() - 19.9986).abs() <= 5e-5);
     assert!((g.palm.position - Point3::new(-20.0, 0.0, 0.0)).norm() < 1e-12);
 }
 
@@ -190,13 +212,60 @@ fn bottle_printed_grasp_a_is_not_coupled_in_the_model() {
     assert_eq!(result.grasps.len(), 1);
     let g = &result.grasps[0];
     let beta: Vec<f64> = g.fingers.iter().map(|f| f.s / PI).collect();
-    assert!((beta[0] - 0.06589).abs() < 1e-5, "{beta:?}");
-    assert!((beta[1] - 0.07438).abs() < 1e-5, "{beta:?}");
-    assert!((beta[2] - 0.07438).abs() < 1e-5, "{beta:?}");
+    assert!((beta[0] - 0.06589).abs() <= 5e-6, "{beta:?}");
+    assert!((beta[1] - 0.07438).abs() <= 5e-6, "{beta:?}");
+    assert!((beta[2] - 0.07438).abs() <= 5e-6, "{beta:?}");
     assert!(
         g.fingers.iter().all(|f| f.part == 1),
         "all on the hexahedron H"
     );
-    // r1 printed [11.326 0 −18.576]; ours lies 2 mm further out (the rounding r0).
-    assert!((g.fingers[0].position - Point3::new(13.359, 0.0, -18.196)).norm() < 1e-3);
+    // REPRODUCTION.md's table, to its printed digits: r1 (printed [11.326 0 −18.576]) lies
+    // about 2 mm further out (the rounding r0), r2 likewise.
+    let close = |p: Point3, want: [f64; 3]| (0..3).all(|k| (p[k] - want[k]).abs() <= 5e-4);
+    assert!(
+        close(g.fingers[0].position, [13.359, 0.0, -18.196]),
+        "{:?}",
+        g.fingers[0].position
+    );
+    assert!(
+        close(g.fingers[1].position, [-12.726, -16.939, -17.635]),
+        "{:?}",
+        g.fingers[1].position
+    );
+    // The hexahedron without the rounding ("hexahedron, no rounding" row).
+    let unrounded = Object::new(vec![
+        Part::new(
+            "ellipsoid",
+            Arc::new(bottle_ellipsoid()),
+            Isometry3::identity(),
+            0.0,
+        )
+        .unwrap(),
+        Part::new(
+            "hexahedron",
+            Arc::new(bottle_hexahedron()),
+            Isometry3::identity(),
+            0.0,
+        )
+        .unwrap(),
+    ])
+    .unwrap();
+    let result = run(&unrounded, &set, 0.03);
+    assert_eq!(result.grasps.len(), 1);
+    let g = &result.grasps[0];
+    let beta: Vec<f64> = g.fingers.iter().map(|f| f.s / PI).collect();
+    assert!((beta[0] - 0.05480).abs() <= 5e-6, "{beta:?}");
+    assert!((beta[1] - 0.06273).abs() <= 5e-6, "{beta:?}");
+    assert!((beta[2] - 0.06273).abs() <= 5e-6, "{beta:?}");
+    assert!(g.fingers.iter().all(|f| f.part == 1));
+    assert!(
+        close(g.fingers[0].position, [11.306, 0.0, -18.590]),
+        "{:?}",
+        g.fingers[0].position
+    );
+    assert!(
+        close(g.fingers[1].position, [-11.358, -15.358, -18.102]),
+        "{:?}",
+        g.fingers[1].position
+    );
 }

@@ -1308,10 +1308,10 @@ fn zero_and_non_finite_queries_do_not_panic() {
 #[test]
 fn support_map_only_parts_fall_back_to_the_support_search() {
     // A box ⊕ ball has no exact point distance as a Minkowski sum; as a rounded box it does.
-    // Object::ball_contact answers the sum through the support-function search (the seam of
-    // the general path). This stand-in stalls where the optimum is on a kink of the support
-    // function (here the box's faces and edges): the two agree only to 1e-2 of the size, and
-    // the search never beats the exact value (it is a lower bound).
+    // Object::ball_contact answers the sum through `ball_vs_support_map` (GJK, then EPA when
+    // the centre is inside; relative tolerance 1e-10 of the general path). Over 300 points
+    // it agrees with the exact rounded box to 1.2e-10 in the distance, 2.6e-7 in the normal
+    // and 1.8e-7 in the witness points (size 4): asserted to 5e-10, 1e-6 and 1e-6.
     let h = Vector3::new(1.0, 2.0, 3.0);
     let sum = MinkowskiSum::new(Cuboid::new(h).unwrap(), Ball::new(0.5).unwrap());
     let pose = Isometry3::translation(1.0, -1.0, 0.5);
@@ -1323,11 +1323,19 @@ fn support_map_only_parts_fall_back_to_the_support_search() {
         let q = random_point(&mut r, 6.0);
         let a = as_sum.ball_contact(&q, 0.25).contact;
         let b = as_rounded.ball_contact(&q, 0.25).contact;
-        assert_close(a.dist, b.dist, 1e-2 * 4.0, "fallback vs exact");
+        assert_close(a.dist, b.dist, 5e-10, "support path vs exact: distance");
+        let normal = (a.normal.into_inner() - b.normal.into_inner()).norm();
         assert!(
-            a.dist <= b.dist + 1e-12 * 4.0,
-            "the search is a lower bound"
+            normal <= 1e-6,
+            "support path vs exact: normals {normal:e} apart"
         );
+        for (p, q, which) in [(a.point1, b.point1, "ball"), (a.point2, b.point2, "part")] {
+            assert!(
+                (p - q).norm() <= 1e-6,
+                "support path vs exact: {which} witness {:e} apart",
+                (p - q).norm()
+            );
+        }
         assert_close(
             a.dist,
             a.normal.dot(&(a.point1 - a.point2)),
