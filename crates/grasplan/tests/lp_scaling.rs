@@ -52,7 +52,7 @@ fn same(a: SigmaOutcome, b: SigmaOutcome, tol: f64) -> bool {
 #[test]
 fn converting_lengths_between_m_and_mm_leaves_sigma_unchanged() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5ca1_0001);
-    let (mut cases, mut boundary) = (0, 0);
+    let (mut cases, mut boundary, mut optimal, mut infeasible) = (0, 0, 0, 0);
     for _ in 0..1500 {
         let m = rng.random_range(1..=5);
         let l = rng.random_range(1..=10);
@@ -72,6 +72,8 @@ fn converting_lengths_between_m_and_mm_leaves_sigma_unchanged() {
             let (c_m, c_mm) = (s_m.solve_cold(&b).unwrap(), s_mm.solve_cold(&b_mm).unwrap());
             cases += 1;
             if same(c_m, c_mm, INVARIANCE_TOL) && same(o_m, o_mm, INVARIANCE_TOL) {
+                optimal += c_m.sigma().is_some() as usize;
+                infeasible += c_m.is_infeasible() as usize;
                 continue;
             }
             // A different verdict is only acceptable on the cone boundary, certified on
@@ -90,8 +92,13 @@ fn converting_lengths_between_m_and_mm_leaves_sigma_unchanged() {
             certify_optimal(opt, opt_b, opt_s, opt_len).unwrap();
         }
     }
-    eprintln!("m vs mm: {cases} cases, {boundary} boundary cases decided by certificate");
+    eprintln!(
+        "m vs mm: {cases} cases ({optimal} optimal, {infeasible} infeasible), {boundary} \
+         boundary cases decided by certificate"
+    );
     assert!(boundary * 1000 <= cases);
+    // Both verdicts were compared.
+    assert!(optimal * 3 >= cases && infeasible * 10 >= cases);
 }
 
 #[test]
@@ -173,7 +180,7 @@ fn refactorising_every_pivot_or_bland_from_the_start_gives_the_same_sigma() {
         bland_after_degenerate: 1,
         ..SimplexSettings::default()
     };
-    let mut cases = 0;
+    let (mut refactored, mut optimal) = (0, 0);
     for _ in 0..800 {
         let m = rng.random_range(1..=5);
         let g = sphere_grasp(&mut rng, m, 10, 0.4, 1.0);
@@ -192,11 +199,16 @@ fn refactorising_every_pivot_or_bland_from_the_start_gives_the_same_sigma() {
             assert!(same(o, o2, INVARIANCE_TOL), "{o:?} vs Bland {o2:?}");
             if s1.stats().pivots > 0 {
                 assert!(s1.stats().refactorisations >= s1.stats().pivots);
+                refactored += 1;
             }
-            cases += 1;
+            optimal += o.sigma().is_some() as usize;
         }
     }
-    assert!(cases >= 8000);
+    // The settings were exercised: warm solves that pivoted (and refactorised at each
+    // pivot), and optimal outcomes whose σ's were compared, in a quarter of the cases each.
+    eprintln!("{refactored} of 8000 warm solves pivoted, {optimal} optimal");
+    assert!(refactored >= 2000, "{refactored} warm solves pivoted");
+    assert!(optimal >= 2000, "{optimal} optimal cases");
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! Warm starts along a task (the paper's Proposition 5): the warm start gives the cold
-//! start's σ at every step (1e-10 relative to max(1, σ)), needs no pivot when the previous
+//! start's σ at every step (`WARM_TOL` relative), needs no pivot when the previous
 //! basis stays primal feasible, and follows a task out of the cone and back.
 
 mod lp_support;
@@ -25,10 +25,7 @@ fn bulb_task_a() -> Vec<Wrench> {
 fn assert_same(cold: SigmaOutcome, warm: SigmaOutcome, ctx: &str) {
     match (cold, warm) {
         (SigmaOutcome::Optimal { sigma: c }, SigmaOutcome::Optimal { sigma: w }) => {
-            assert!(
-                (c - w).abs() <= WARM_TOL * c.max(1.0),
-                "{ctx}: cold {c}, warm {w}"
-            )
+            assert!(rel_err(c, w) <= WARM_TOL, "{ctx}: cold {c}, warm {w}")
         }
         (c, w) => assert_eq!(c, w, "{ctx}"),
     }

@@ -92,7 +92,8 @@
 //! in m agree to rounding (tested to 1e-9 relative on 15,000 cases). Every tolerance in
 //! [`SimplexSettings`] is dimensionless and applies to the scaled problem: primal and dual
 //! feasibility 1e-11 (so σ is exact to about 1e-11 relative, and warm and cold starts
-//! agree to 1e-10), pivots above 1e-9, residual 1e-10.
+//! agree to about 1e-10: 1.8e-10 at worst on 105,000 random cases, `tests/lp_random.rs`),
+//! pivots above 1e-9, residual 1e-10.
 //!
 //! # Conventions
 //!

@@ -17,7 +17,7 @@ pub struct SimplexSettings {
     /// A basic variable counts as non-negative when ≥ −`primal_feasibility_tol`, and an
     /// artificial (equality-row) variable as zero when |x| ≤ this. Default 1e-11: σ is then
     /// exact to ~1e-11 relative (a basis accepted with x_B ≥ −tol underestimates σ by about
-    /// that much), which keeps warm and cold starts within 1e-10 of each other.
+    /// that much), which keeps warm and cold starts within about 1e-10 of each other.
     pub primal_feasibility_tol: f64,
     /// A reduced cost counts as non-negative when ≥ −`dual_feasibility_tol`; also the width
     /// of the ratio-test window in which the largest pivot is preferred (Harris). Default

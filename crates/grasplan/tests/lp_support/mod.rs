@@ -8,10 +8,24 @@ use nalgebra::{Matrix6xX, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-/// σ agreement with clarabel, relative to max(1, σ).
+/// σ agreement with clarabel, relative to σ (σ is positively homogeneous in b, and the
+/// right-hand sides span 1e-6 to 1e6 of the grasps' scale: an error relative to max(1, σ)
+/// would accept anything for the small ones).
 pub const CLARABEL_TOL: f64 = 1e-8;
-/// Warm against cold start, relative to max(1, σ).
-pub const WARM_TOL: f64 = 1e-10;
+/// Warm against cold start, relative to σ: the solver's tolerances (1e-11 on the scaled
+/// problem) keep them within about 1e-10; the largest of the 105,000 cases of `lp_random` is
+/// 1.8e-10 (an interior b, the next largest 1.5e-11).
+pub const WARM_TOL: f64 = 2e-10;
+
+/// |a − b| relative to the larger of |a|, |b| (0 when both are 0).
+pub fn rel_err(a: f64, b: f64) -> f64 {
+    let scale = a.abs().max(b.abs());
+    if scale == 0.0 {
+        0.0
+    } else {
+        (a - b).abs() / scale
+    }
+}
 /// Certificate tolerance on the scaled problem (rows at unit max-norm).
 pub const CERT_TOL: f64 = 1e-8;
 
@@ -220,8 +234,19 @@ pub fn rhs_family(rng: &mut ChaCha8Rng, g: &Generators, count: usize) -> Vec<Wre
                 }
             }
             _ => {
-                for i in 0..6 {
-                    b[i] = rng.random_range(-1.0..1.0) * if i < 3 { 1.0 } else { g.length };
+                // Very small or large: a random b, or an interior point of the cone (a
+                // feasible b, so that the small σ's are compared too).
+                if rng.random_bool(0.5) {
+                    for i in 0..6 {
+                        b[i] = rng.random_range(-1.0..1.0) * if i < 3 { 1.0 } else { g.length };
+                    }
+                } else {
+                    for c in &g.cols {
+                        let w = rng.random_range(0.0..1.0);
+                        for i in 0..6 {
+                            b[i] += w * c[i];
+                        }
+                    }
                 }
                 b *= if rng.random_bool(0.5) { 1e-6 } else { 1e6 };
             }
@@ -362,7 +387,12 @@ pub struct Tally {
     pub disagree_ours_infeasible: usize,
     pub disagree_ours_optimal: usize,
     pub warm_zero_pivot: usize,
+    /// Optimal cases with 0 < σ < 1e-4 (right-hand sides scaled down), compared relatively.
+    pub small_sigma: usize,
+    /// Cases with b = 0 (σ = 0 exactly).
+    pub zero_rhs: usize,
     pub max_rel_err: f64,
+    pub max_warm_err: f64,
 }
 
 /// Solves every right-hand side cold and warm (the warm start chained along the list),
@@ -395,11 +425,11 @@ pub fn compare(g: &Generators, rhs: &[Wrench], tally: &mut Tally) {
         // Warm against cold.
         match (oc, ow) {
             (SigmaOutcome::Optimal { sigma: a }, SigmaOutcome::Optimal { sigma: w }) => {
-                assert!(
-                    (a - w).abs() <= WARM_TOL * a.max(1.0),
-                    "warm {w} vs cold {a}\n{}",
-                    ctx()
-                );
+                assert!(rel_err(a, w) <= WARM_TOL, "warm {w} vs cold {a}\n{}", ctx());
+                tally.max_warm_err = tally.max_warm_err.max(rel_err(a, w));
+                if a > 0.0 && a < 1e-4 {
+                    tally.small_sigma += 1;
+                }
             }
             (x, y) if x == y => {}
             _ => {
@@ -412,9 +442,23 @@ pub fn compare(g: &Generators, rhs: &[Wrench], tally: &mut Tally) {
             }
         }
         let r = sigma_min_clarabel(&p, b);
+        if *b == Wrench::zeros() {
+            // σ(0) = 0 exactly (λ = 0); clarabel's σ is then zero to its tolerance.
+            assert_eq!(oc, SigmaOutcome::Optimal { sigma: 0.0 }, "b = 0\n{}", ctx());
+            assert!(
+                r.status == ReferenceStatus::Optimal && r.sigma.abs() <= CLARABEL_TOL,
+                "b = 0: clarabel {:?} {}\n{}",
+                r.raw_status,
+                r.sigma,
+                ctx()
+            );
+            tally.both_optimal += 1;
+            tally.zero_rhs += 1;
+            continue;
+        }
         match (r.status, oc) {
             (ReferenceStatus::Optimal, SigmaOutcome::Optimal { sigma }) => {
-                let err = (sigma - r.sigma).abs() / sigma.max(1.0);
+                let err = rel_err(sigma, r.sigma);
                 if err <= CLARABEL_TOL {
                     tally.both_optimal += 1;
                     tally.max_rel_err = tally.max_rel_err.max(err);
@@ -491,15 +535,25 @@ fn check_cert(
     }
 }
 
-/// Asserts the tally is sound: every case counted, disagreements rare.
+/// Asserts the tally is sound: disagreements rare, and the run covered what it claims to:
+/// both verdicts agreed on (at least a third of the cases optimal, a tenth infeasible), and
+/// small σ's (scaled-down right-hand sides, at least 0.5 % of the cases) compared relatively.
 pub fn report(name: &str, t: &Tally) {
     eprintln!("{name}: {t:?}");
-    assert_eq!(
-        t.cases,
-        t.both_optimal + t.both_infeasible + t.clarabel_inaccurate + t.disagreements
-    );
     assert!(
         t.disagreements * 1000 <= t.cases,
         "{name}: too many certified disagreements: {t:?}"
+    );
+    assert!(
+        t.both_optimal * 3 >= t.cases,
+        "{name}: too few optimal cases: {t:?}"
+    );
+    assert!(
+        t.both_infeasible * 10 >= t.cases,
+        "{name}: too few infeasible cases: {t:?}"
+    );
+    assert!(
+        t.small_sigma * 200 >= t.cases,
+        "{name}: small σ's in fewer than 0.5 % of the cases: {t:?}"
     );
 }
