@@ -102,6 +102,110 @@ fn report_is_identical_across_runs_and_thread_counts() {
     }
 }
 
+/// The JSON report's bytes with the members that measure time rather than the plan removed:
+/// `timing`, and each mesh's `decomposition_s`. The rest stays byte for byte as written.
+fn report_bytes_without_timing(stdout: &[u8]) -> String {
+    let mut text = String::from_utf8(stdout.to_vec()).unwrap();
+    for key in ["\"timing\":", "\"decomposition_s\":"] {
+        while let Some(start) = text.find(key) {
+            // The member's value: a balanced {...} or a scalar up to the next , or }.
+            let bytes = text.as_bytes();
+            let mut end = start + key.len();
+            while bytes[end].is_ascii_whitespace() {
+                end += 1;
+            }
+            if bytes[end] == b'{' {
+                let mut depth = 0;
+                loop {
+                    match bytes[end] {
+                        b'{' => depth += 1,
+                        b'}' => depth -= 1,
+                        _ => {}
+                    }
+                    end += 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+            } else {
+                while !matches!(bytes[end], b',' | b'}' | b'\n') {
+                    end += 1;
+                }
+            }
+            // With its separating comma, before or after it.
+            let before = text[..start].trim_end();
+            let (start, end) = if before.ends_with(',') {
+                (before.len() - 1, end)
+            } else {
+                let after = text[end..].trim_start();
+                let comma = after.starts_with(',') as usize;
+                (start, text.len() - after.len() + comma)
+            };
+            text.replace_range(start..end, "");
+        }
+    }
+    let v: Value = serde_json::from_str(&text).expect("still JSON");
+    assert!(v.get("timing").is_none());
+    text
+}
+
+/// A copy of the mug scene, its mesh and the hand in a fresh directory (an empty
+/// decomposition cache, the repository left clean).
+fn mug_copy() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    for sub in ["hands", "meshes"] {
+        std::fs::create_dir(dir.path().join(sub)).unwrap();
+    }
+    for f in ["hands/paper_hand.toml", "meshes/mug.obj", "mug.toml"] {
+        std::fs::copy(example(f), dir.path().join(f)).unwrap();
+    }
+    let path = dir.path().join("mug.toml");
+    (dir, path)
+}
+
+/// The default path (Algorithm 3 with its pruning, no `--all-q`) writes the same report,
+/// byte for byte but the timing, on one thread, on two, on four and on the default count,
+/// for the bulb, the bottle and the mug (each mug run decomposes its mesh afresh).
+#[test]
+fn default_plan_report_bytes_are_identical_across_thread_counts() {
+    let (mug_dir, mug) = mug_copy();
+    for scene in ["bulb.toml", "bottle.toml", "mug.toml"] {
+        let mut reports = Vec::new();
+        for threads in [Some("1"), Some("2"), Some("4"), None] {
+            let path = if scene == "mug.toml" {
+                // The same paths in the report, the cache emptied.
+                let cache = mug_dir.path().join(".grasplan-cache");
+                if cache.exists() {
+                    std::fs::remove_dir_all(&cache).unwrap();
+                }
+                mug.clone()
+            } else {
+                example(scene)
+            };
+            let mut cmd = grasplan();
+            cmd.arg("plan").arg(&path).arg("--json");
+            if let Some(n) = threads {
+                cmd.args(["--threads", n]);
+            }
+            let out = cmd.output().unwrap();
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            reports.push((threads, report_bytes_without_timing(&out.stdout)));
+        }
+        let (first_threads, first) = &reports[0];
+        assert!(first.contains("\"optimum\""), "{scene}: {first}");
+        for (threads, r) in &reports[1..] {
+            assert!(
+                r == first,
+                "{scene}: --threads {threads:?} differs from {first_threads:?}:\n{r}\n{first}"
+            );
+        }
+    }
+}
+
 #[test]
 fn all_q_lists_the_q_of_every_grasp_and_its_minimum_is_the_optimum() {
     let r = plan_json(&example("bulb.toml"), &["--all-q"]);

@@ -3,8 +3,10 @@
 //! `view.html#task=N&grasp=M`.
 //!
 //! Chromium is the file `GRASPLAN_CHROMIUM` names, else `/usr/bin/chromium` or `chromium` /
-//! `chromium-browser` on `PATH` (Debian's `chromium` package; CI installs it). Without it the browser tests print a notice and
-//! pass, unless `GRASPLAN_REQUIRE_BROWSER=1`, which makes them fail (CI sets it). The
+//! `chromium-browser` on `PATH` (Debian's `chromium` package; CI installs it). Without it the
+//! browser tests pass with a `*** SKIPPED` line written straight to stderr (not captured by
+//! the test harness, so every run shows it), unless `GRASPLAN_REQUIRE_BROWSER=1`, which makes
+//! them fail (CI sets it). The
 //! screenshot and its page are kept as `target/tmp/html_view.png` and `.html`.
 
 use std::collections::HashMap;
@@ -349,9 +351,15 @@ fn browser_or_skip(test: &str) -> Option<PathBuf> {
              `chromium` package"
         ),
         None => {
-            eprintln!(
-                "{test}: skipped, no Chromium found (install Debian's `chromium` package, or \
-                 set GRASPLAN_REQUIRE_BROWSER=1 to make this a failure)"
+            // Written to the process's stderr itself rather than through `eprintln!`, which
+            // the test harness captures and shows only for failing tests: a skip must be
+            // seen in every run, interactive or logged.
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "\n*** SKIPPED {test}: no Chromium found, the page was NOT checked in a browser \
+                 (install Debian's `chromium` package or set GRASPLAN_CHROMIUM=PATH; \
+                 GRASPLAN_REQUIRE_BROWSER=1 makes this a failure, as in CI) ***"
             );
             None
         }

@@ -92,10 +92,30 @@ fn grasp_matrix_columns_are_direction_and_moment() {
     let f = contact_frames(&g, TangentBasis::Paper).unwrap()[0];
     let r = Vector3::new(1.0, 2.0, 3.0);
     let m = grasp_matrix(&r, &f);
-    for (col, axis) in [f.normal, f.o, f.t].iter().enumerate() {
-        let top = m.fixed_view::<3, 1>(0, col).into_owned();
-        let bottom = m.fixed_view::<3, 1>(3, col).into_owned();
-        assert!((top - axis).norm() < TOL && (bottom - r.cross(axis)).norm() < TOL);
+    // The law, not the formula: G·(f_n, f_o, f_t) is the wrench about the origin of the
+    // force F = f_n n + f_o o + f_t t applied at r. Its moment about any axis u through the
+    // origin is the triple product det[u, r, F] (here a 3×3 determinant, no cross product),
+    // and the force part has the frame coordinates F·n, F·o, F·t (an orthonormal frame).
+    let local = [
+        (1.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0),
+        (0.0, 0.0, 1.0),
+        (0.7, -0.2, 0.4),
+    ];
+    for (fn_, fo, ft) in local {
+        let force = f.normal * fn_ + f.o * fo + f.t * ft;
+        let w = m * Vector3::new(fn_, fo, ft);
+        let (wf, wm) = (
+            Vector3::new(w[0], w[1], w[2]),
+            Vector3::new(w[3], w[4], w[5]),
+        );
+        assert!((wf - force).norm() < TOL);
+        assert!((wf.dot(&f.normal) - fn_).abs() < TOL);
+        assert!((wf.dot(&f.o) - fo).abs() < TOL && (wf.dot(&f.t) - ft).abs() < TOL);
+        for u in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            let triple = nalgebra::Matrix3::from_columns(&[u, r, force]).determinant();
+            assert!((wm.dot(&u) - triple).abs() < TOL, "moment about {u:?}");
+        }
     }
 }
 

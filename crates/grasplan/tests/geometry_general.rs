@@ -702,10 +702,46 @@ fn rounding_rule_subtracts_the_radii_and_moves_the_witnesses_along_the_normal() 
     let p2 = Isometry3::identity();
     let core = general(&a, &p1, &b, &p2);
     let rounded = round_contact(&core, 0.3, 0.2);
-    assert_close(rounded.dist, core.dist - 0.5, 1e-15, "ρ(S1^r1, S2^r2)");
-    let n = core.normal.into_inner();
-    assert!((rounded.point1 - (core.point1 - n * 0.3)).norm() < 1e-15);
-    assert!((rounded.point2 - (core.point2 + n * 0.2)).norm() < 1e-15);
+    // Independently: the rounded shapes as support maps of their own (a Minkowski sum with a
+    // ball adds r d/|d| to the support point), their distance by the general path.
+    #[derive(Debug)]
+    struct Grown<'a>(&'a dyn ConvexShape, f64);
+    impl SupportMap for Grown<'_> {
+        fn local_support_point(&self, d: &Vector3) -> Point3 {
+            self.0.local_support_point(d) + d.normalize() * self.1
+        }
+    }
+    impl ConvexShape for Grown<'_> {
+        fn kind(&self) -> &'static str {
+            "test grown shape"
+        }
+        fn bounding_radius(&self) -> f64 {
+            self.0.bounding_radius() + self.1
+        }
+    }
+    let direct = general(&Grown(&a, 0.3), &p1, &Grown(&b, 0.2), &p2);
+    assert_close(rounded.dist, direct.dist, 1e-9, "ρ(S1^r1, S2^r2)");
+    assert!((rounded.normal.into_inner() - direct.normal.into_inner()).norm() < 1e-6);
+    // The ellipsoid rounded is strictly convex: its witness is unique.
+    assert!(
+        (rounded.point2 - direct.point2).norm() < 1e-6,
+        "{rounded:?} vs {direct:?}"
+    );
+    // The rounded witness on S1 lies on S1 ⊕ B(r1): at distance r1 from the core's witness
+    // point, which is on S1.
+    assert_close(
+        (rounded.point1 - core.point1).norm(),
+        0.3,
+        1e-12,
+        "|p1 − p1_core|",
+    );
+    assert_close(
+        (rounded.point2 - core.point2).norm(),
+        0.2,
+        1e-12,
+        "|p2 − p2_core|",
+    );
+    let n = rounded.normal.into_inner();
     assert_close(
         n.dot(&(rounded.point1 - rounded.point2)),
         rounded.dist,
