@@ -19,8 +19,11 @@
 //! within noise (2.54 → 2.60 µs over all 500 samples; 2.64 → 2.55 µs on sample 179); of a
 //! zero-pivot warm solve 26.4 → 20.0 ns.
 //!
-//! Trajectory statistics (printed by the bench): Q = 0.884322 for this tetrahedral grasp,
-//! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots.
+//! Trajectory statistics (printed by the bench): Q = 0.884321 for this tetrahedral grasp,
+//! 483 of 500 warm steps need no pivot, 26 pivots in all; a cold start takes 9 pivots. (The
+//! timings above were measured with moments of cos(sin(sin(1.2πt))) where the scene has
+//! cos(sin(1.2πt)); the task now comes from `examples/bulb.toml`, with the same pivots and
+//! Q = 0.884322 before.)
 
 use std::f64::consts::PI;
 use std::hint::black_box;
