@@ -374,7 +374,7 @@ fn run_plan(
             Failure::Other(anyhow::anyhow!(e).context(format!("figures in {}", dir.display())))
         })?;
         let files =
-            pool.install(|| output::figures::write(&scene, &report, meshes, dir, &options))?;
+            pool.install(|| output::figures::write(&scene, &report, None, meshes, dir, &options))?;
         if !common.json {
             print_out(&output::figures::summary_line(&files, dir))?;
         }

@@ -15,6 +15,15 @@ pub enum Error {
     /// hand differ).
     #[error("the report does not fit the scene: {0}")]
     Mismatch(String),
+    /// A value of the report is invalid: an index past the end of its list, a list of the
+    /// wrong length, a number out of range (a report edited by hand, or corrupted).
+    #[error("field `{field}`: {message}")]
+    Report {
+        /// The field, a path such as `tasks[0].optimum.grasp`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A reported contact is invalid.
     #[error("grasp {grasp}, contact of {by}: {source}")]
     Contact {

@@ -11,6 +11,7 @@
 use crate::error::Error;
 use crate::view::{ContactView, GraspView, HandView, MeshView, TaskView, ViewData, VIEW_SCHEMA};
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
+use grasplan::files::limits::MAX_NUMBER;
 use grasplan::files::scene::Scene;
 use grasplan::geometry::{fibonacci_directions, ConvexPolytope, Isometry3, Part, Point3, Vector3};
 use grasplan::hand::placement::{Patch, Placement};
@@ -61,6 +62,220 @@ fn contact_names(scene: &Scene) -> (&'static str, Option<usize>, &'static str) {
 fn mismatch(msg: impl Into<String>) -> Error {
     Error::Mismatch(msg.into())
 }
+
+fn report_err(field: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::Report {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// Whether every entry of `v` is at most [`MAX_NUMBER`] in magnitude (and so finite).
+fn in_range(v: &[f64]) -> bool {
+    v.iter().all(|x| x.abs() <= MAX_NUMBER)
+}
+
+/// Checks every index, length and number of `report` that the figures read against the
+/// scene (`placements` placements): grasp ids, placement indices, joints per finger and
+/// within the joints' limits, contacts per finger and the palm, poses (finite, rotations
+/// orthonormal), each task's optimum and critical sample, `q_by_grasp` (one value per grasp,
+/// each finite and ≥ 0) and the cross table's grasps. The error names the field.
+pub fn check_report(scene: &Scene, report: &Report, placements: usize) -> Result<(), Error> {
+    let fingers = scene.hand.fingers();
+    let n_grasps = report.grasps.len();
+    let contacts_expected = fingers.len() + usize::from(scene.contact.palm);
+    for (i, g) in report.grasps.iter().enumerate() {
+        let field = |f: &str| format!("grasps[{i}].{f}");
+        if g.id != i {
+            return Err(report_err(
+                field("id"),
+                format!("{} (a grasp's id is its index in `grasps`, {i})", g.id),
+            ));
+        }
+        if g.placement_index >= placements {
+            return Err(report_err(
+                field("placement_index"),
+                format!(
+                    "placement {} does not exist (the scene has {placements} placements)",
+                    g.placement_index
+                ),
+            ));
+        }
+        if let Some(p) = g.same_pose_as_placement {
+            if p >= placements {
+                return Err(report_err(
+                    field("same_pose_as_placement"),
+                    format!("placement {p} does not exist (the scene has {placements} placements)"),
+                ));
+            }
+        }
+        if g.joints.len() != fingers.len() {
+            return Err(report_err(
+                field("joints"),
+                format!(
+                    "{} fingers' joint values, the hand has {} fingers",
+                    g.joints.len(),
+                    fingers.len()
+                ),
+            ));
+        }
+        for (fi, (values, finger)) in g.joints.iter().zip(fingers).enumerate() {
+            let joints = finger.joints();
+            if values.len() != joints.len() {
+                return Err(report_err(
+                    field(&format!("joints[{fi}]")),
+                    format!(
+                        "{} joint values, finger `{}` has {} joints",
+                        values.len(),
+                        finger.name(),
+                        joints.len()
+                    ),
+                ));
+            }
+            for (ji, (&v, j)) in values.iter().zip(joints).enumerate() {
+                let slack = JOINT_SLACK * (1.0 + (j.upper - j.lower).abs());
+                if !(v >= j.lower - slack && v <= j.upper + slack) {
+                    return Err(report_err(
+                        field(&format!("joints[{fi}][{ji}]")),
+                        format!(
+                            "{v} is outside the joint's limits [{}, {}]",
+                            j.lower, j.upper
+                        ),
+                    ));
+                }
+            }
+        }
+        let pose = &g.hand_pose;
+        if !in_range(&pose.translation) {
+            return Err(report_err(
+                field("hand_pose.translation"),
+                format!(
+                    "{:?} is out of range (at most {MAX_NUMBER:e})",
+                    pose.translation
+                ),
+            ));
+        }
+        let r = nalgebra::Matrix3::from_fn(|a, b| pose.rotation[a][b]);
+        let off = (r.transpose() * r - nalgebra::Matrix3::identity())
+            .abs()
+            .max();
+        if !(off <= ROTATION_TOLERANCE && r.determinant() > 0.0) {
+            return Err(report_err(
+                field("hand_pose.rotation"),
+                format!(
+                    "not a rotation (|RᵀR − I| = {off:e}, det R = {})",
+                    r.determinant()
+                ),
+            ));
+        }
+        if g.contacts.len() != contacts_expected {
+            return Err(report_err(
+                field("contacts"),
+                format!(
+                    "{} contacts, the scene's grasps have {contacts_expected} (one per finger{})",
+                    g.contacts.len(),
+                    if scene.contact.palm {
+                        " and the palm"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+        let names = fingers
+            .iter()
+            .map(|f| f.name())
+            .chain(std::iter::once("palm"));
+        for (ci, (c, name)) in g.contacts.iter().zip(names).enumerate() {
+            if c.by != name {
+                return Err(report_err(
+                    field(&format!("contacts[{ci}].by")),
+                    format!("`{}`, expected `{name}`", c.by),
+                ));
+            }
+            let tangents = c.tangents.map_or(Vec::new(), |[o, t]| [o, t].concat());
+            if !(in_range(&c.position) && in_range(&tangents)) {
+                return Err(report_err(
+                    field(&format!("contacts[{ci}]")),
+                    format!("a position or tangent is out of range (at most {MAX_NUMBER:e})"),
+                ));
+            }
+        }
+        // Unit normals, orthonormal tangents: what the quality criterion needs.
+        if let Err(Error::Contact { by, source, .. }) = report_contacts(scene, g) {
+            let ci = g.contacts.iter().position(|c| c.by == by).unwrap_or(0);
+            return Err(report_err(
+                field(&format!("contacts[{ci}]")),
+                source.to_string(),
+            ));
+        }
+    }
+    for (ti, (t, st)) in report.tasks.iter().zip(&scene.tasks).enumerate() {
+        let field = |f: &str| format!("tasks[{ti}].{f}");
+        if let Some(o) = &t.optimum {
+            if o.grasp >= n_grasps {
+                return Err(report_err(
+                    field("optimum.grasp"),
+                    format!(
+                        "grasp {} does not exist (the report has {n_grasps} grasps)",
+                        o.grasp
+                    ),
+                ));
+            }
+            if !(o.q.is_finite() && o.q >= 0.0) {
+                return Err(report_err(
+                    field("optimum.q"),
+                    format!("{} (Q is finite and ≥ 0)", o.q),
+                ));
+            }
+            if o.critical.index >= st.samples().len() {
+                return Err(report_err(
+                    field("optimum.critical.index"),
+                    format!(
+                        "sample {} does not exist (the task has {} samples)",
+                        o.critical.index,
+                        st.samples().len()
+                    ),
+                ));
+            }
+        }
+        if let Some(q) = &t.q_by_grasp {
+            if q.len() != n_grasps {
+                return Err(report_err(
+                    field("q_by_grasp"),
+                    format!("{} values, the report has {n_grasps} grasps", q.len()),
+                ));
+            }
+            if let Some(k) = q
+                .iter()
+                .position(|v| v.is_some_and(|v| !(v.is_finite() && v >= 0.0)))
+            {
+                return Err(report_err(
+                    field(&format!("q_by_grasp[{k}]")),
+                    format!("{} (Q is finite and ≥ 0)", q[k].unwrap_or_default()),
+                ));
+            }
+        }
+    }
+    for (ci, c) in report.cross.iter().enumerate() {
+        if let Some(g) = c.grasp {
+            if g >= n_grasps {
+                return Err(report_err(
+                    format!("cross[{ci}].grasp"),
+                    format!("grasp {g} does not exist (the report has {n_grasps} grasps)"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// How far (relative to 1 + the joint's range) a reported joint value may lie outside the
+/// joint's limits: the search's roots lie within them up to rounding.
+pub const JOINT_SLACK: f64 = 1e-6;
+
+/// The largest |RᵀR − I| entry of a reported rotation (the report writes 17 digits).
+pub const ROTATION_TOLERANCE: f64 = 1e-6;
 
 /// The contacts of a reported grasp: the scene's μ and f^U, the palm with its tangents.
 pub fn report_contacts(scene: &Scene, g: &GraspReport) -> Result<Vec<GraspContact>, Error> {
@@ -153,28 +368,7 @@ impl<'a> PlanData<'a> {
         for (i, set) in scene.placement_sets.iter().enumerate() {
             placements.extend(set.placements(i, &scene.hand.palm().point, &scene.object)?);
         }
-        let fingers = scene.hand.fingers();
-        for g in &report.grasps {
-            if g.placement_index >= placements.len() {
-                return Err(mismatch(format!(
-                    "grasp {}: placement index {} but the scene has {} placements",
-                    g.id,
-                    g.placement_index,
-                    placements.len()
-                )));
-            }
-            let shape_ok = g.joints.len() == fingers.len()
-                && g.joints
-                    .iter()
-                    .zip(fingers)
-                    .all(|(j, f)| j.len() == f.joints().len());
-            if !shape_ok {
-                return Err(mismatch(format!(
-                    "grasp {}: joint values do not fit the hand's fingers",
-                    g.id
-                )));
-            }
-        }
+        check_report(scene, report, placements.len())?;
         let contacts = report
             .grasps
             .iter()
@@ -186,7 +380,7 @@ impl<'a> PlanData<'a> {
             .tasks
             .iter()
             .enumerate()
-            .filter(|(_, tr)| !matches!(&tr.q_by_grasp, Some(v) if v.len() == contacts.len()))
+            .filter(|(_, tr)| tr.q_by_grasp.is_none())
             .map(|(i, _)| i)
             .collect();
         // Q as `plan --all-q` computes it (one evaluator per grasp for every missing task).

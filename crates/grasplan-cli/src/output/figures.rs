@@ -13,15 +13,21 @@ use grasplan_figures::model::SceneMeshes;
 use grasplan_figures::{render_all_with, Error, RenderOptions};
 use std::path::{Path, PathBuf};
 
-/// Writes every figure of `report` into `dir`.
+/// Writes every figure of `report` into `dir`. A bad value of a report read from
+/// `report_path` is an error naming that file and the field.
 pub fn write(
     scene: &Scene,
     report: &Report,
+    report_path: Option<&Path>,
     meshes: Option<SceneMeshes>,
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Failure> {
     render_all_with(scene, report, meshes, dir, options).map_err(|e| match e {
+        Error::Report { field, message } => match report_path {
+            Some(path) => FileError::field(path, field, message).into(),
+            None => Failure::Other(anyhow!(Error::Report { field, message })),
+        },
         Error::Mismatch(_) => Failure::Input(anyhow!(e)),
         other => Failure::Other(anyhow!(other).context(format!("figures in {}", dir.display()))),
     })
@@ -129,8 +135,10 @@ pub fn render(
         )));
     }
     let files = pool
-        .install(|| write(&scene, &report, None, dir, options))
+        .install(|| write(&scene, &report, Some(report_path), None, dir, options))
         .map_err(|f| match f {
+            // A bad value of the report already names the report and the field.
+            Failure::Input(e) if e.downcast_ref::<FileError>().is_some() => Failure::Input(e),
             Failure::Input(e) => Failure::Input(e.context(format!(
                 "{} and {}",
                 report_path.display(),

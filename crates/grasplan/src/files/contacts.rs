@@ -21,8 +21,8 @@
 //! ```
 
 use super::scene::{build_tasks, TaskFile};
-use super::{read, FileError, LengthUnit, Units};
-use crate::contact::{ContactModel, GraspContact, TangentBasis};
+use super::{parse_toml, read, FileError, LengthUnit, Units};
+use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis};
 use crate::geometry::{Point3, Vector3};
 use crate::task::Task;
 use serde::Deserialize;
@@ -101,17 +101,21 @@ pub fn parse_model(
 /// Loads a contacts file.
 pub fn load_contacts(path: &Path) -> Result<ContactSet, FileError> {
     let text = read(path)?;
-    let file: ContactsFile = toml::from_str(&text).map_err(|e| FileError::toml(path, &text, &e))?;
+    let (file, doc) = parse_toml::<ContactsFile>(path, &text)?;
+    build_contacts(path, file).map_err(|e| doc.locate(path, e))
+}
+
+fn build_contacts(path: &Path, file: ContactsFile) -> Result<ContactSet, FileError> {
     if file.schema != CONTACTS_SCHEMA {
         return Err(FileError::field(
             path,
             "schema",
             format!("expected \"{CONTACTS_SCHEMA}\", found \"{}\"", file.schema),
-        )
-        .with_line_of_key(&text, "schema"));
+        ));
     }
     let model = parse_model(&file.model, file.edges, file.torsion_coefficient)
-        .map_err(|e| FileError::field(path, "model", e).with_line_of_key(&text, "model"))?;
+        .map_err(|e| FileError::field(path, "model", e))?;
+    super::scene::check_edges(&model).map_err(|e| FileError::field(path, "edges", e))?;
     if file.contact.is_empty() {
         return Err(FileError::field(
             path,
@@ -121,17 +125,18 @@ pub fn load_contacts(path: &Path) -> Result<ContactSet, FileError> {
     }
     let mut contacts = Vec::with_capacity(file.contact.len());
     for (i, c) in file.contact.iter().enumerate() {
-        let err = |e: String| {
-            let line = text
-                .match_indices("[[contact]]")
-                .nth(i)
-                .map(|(pos, _)| text[..pos].matches('\n').count() + 1);
-            FileError {
-                path: path.to_path_buf(),
-                line,
-                field: Some(format!("contact[{i}]")),
-                message: e,
-            }
+        let err = |e: String| FileError::field(path, format!("contact[{i}]"), e);
+        // The field of the contact an error is about.
+        let sub = |e: ContactError| {
+            let key = match e {
+                ContactError::BadFriction(_) => "mu",
+                ContactError::BadForceBound(_) => "f_max",
+                ContactError::NonFinite { field } if field == "position" => "position",
+                ContactError::NonFinite { .. } | ContactError::NotUnitNormal(_) => "normal",
+                ContactError::BadTangents(_) => "o",
+                _ => return err(e.to_string()),
+            };
+            FileError::field(path, format!("contact[{i}].{key}"), e.to_string())
         };
         let mut gc = GraspContact::new(
             Point3::from(c.position),
@@ -139,12 +144,12 @@ pub fn load_contacts(path: &Path) -> Result<ContactSet, FileError> {
             c.mu,
             c.f_max,
         )
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(sub)?;
         match (c.o, c.t) {
             (Some(o), Some(t)) => {
                 gc = gc
                     .with_tangents(Vector3::from(o), Vector3::from(t))
-                    .map_err(|e| err(e.to_string()))?
+                    .map_err(sub)?
             }
             (None, None) => {}
             _ => return Err(err("give both `o` and `t`, or neither".into())),
@@ -152,7 +157,7 @@ pub fn load_contacts(path: &Path) -> Result<ContactSet, FileError> {
         contacts.push(gc);
     }
     let dir = path.parent().unwrap_or(Path::new("."));
-    let tasks = build_tasks(path, &text, dir, &file.task, None)?;
+    let tasks = build_tasks(path, dir, &file.task, None)?;
     Ok(ContactSet {
         length_unit: file.units.length,
         model,

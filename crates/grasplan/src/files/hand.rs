@@ -30,7 +30,7 @@
 //! `polytope` tip whose points are not all vertices of their hull is rejected as non-convex.
 
 use super::object::{PoseFile, ShapeFile};
-use super::{read, FileError, LengthUnit, Units};
+use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::geometry::{Isometry3, Point3, Vector3};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Palm};
 use nalgebra::{Translation3, UnitQuaternion};
@@ -128,14 +128,21 @@ pub fn parse_hand(
     text: &str,
     length_unit: LengthUnit,
 ) -> Result<HandModel, FileError> {
-    let file: HandFile = toml::from_str(text).map_err(|e| FileError::toml(path, text, &e))?;
+    let (file, doc) = parse_toml::<HandFile>(path, text)?;
+    build_hand(path, file, length_unit).map_err(|e| doc.locate(path, e))
+}
+
+fn build_hand(
+    path: &Path,
+    file: HandFile,
+    length_unit: LengthUnit,
+) -> Result<HandModel, FileError> {
     if file.schema != HAND_SCHEMA {
         return Err(FileError::field(
             path,
             "schema",
             format!("expected \"{HAND_SCHEMA}\", found \"{}\"", file.schema),
-        )
-        .with_line_of_key(text, "schema"));
+        ));
     }
     let k = file.units.length.to(length_unit);
     let a = file.units.angle.radians();
@@ -159,8 +166,7 @@ pub fn parse_hand(
                     path,
                     field("axis"),
                     "must be a finite non-zero vector",
-                )
-                .with_line_of_key(text, "axis"));
+                ));
             }
             let (kind, limit_scale) = match j.kind {
                 JointKindFile::Revolute => (JointKind::Revolute, a),
@@ -177,8 +183,7 @@ pub fn parse_hand(
                         "[{}, {}] are inverted or not finite",
                         j.limits[0], j.limits[1]
                     ),
-                )
-                .with_line_of_key(text, "limits"));
+                ));
             }
             joints.push(Joint {
                 kind,

@@ -3,7 +3,9 @@
 //! once, at load time, with every length and angle converted to the caller's units.
 
 pub mod contacts;
+mod document;
 pub mod hand;
+pub mod limits;
 pub mod object;
 pub mod placement;
 pub mod scene;
@@ -58,26 +60,19 @@ impl FileError {
             message: err.message().trim().to_string(),
         }
     }
-
-    /// Attaches the line of `key = ` (first occurrence) in `text` if none is known.
-    pub fn with_line_of_key(mut self, text: &str, key: &str) -> Self {
-        if self.line.is_none() {
-            self.line = find_key_line(text, key);
-        }
-        self
-    }
 }
 
-/// The 1-based line of the first `key =` or `[key` in a TOML text.
-pub fn find_key_line(text: &str, key: &str) -> Option<usize> {
-    text.lines()
-        .position(|l| {
-            let t = l.trim_start();
-            (t.starts_with(key) && t[key.len()..].trim_start().starts_with('='))
-                || t.starts_with(&format!("[{key}"))
-                || t.starts_with(&format!("[[{key}"))
-        })
-        .map(|i| i + 1)
+/// Parses the TOML `text` of `path` as a `T`, and checks that every number in it is finite
+/// and in range ([`limits::MAX_NUMBER`]). The document it returns locates the errors found
+/// later by their field ([`document::Document::locate`]).
+pub(crate) fn parse_toml<'a, T: serde::de::DeserializeOwned>(
+    path: &Path,
+    text: &'a str,
+) -> Result<(T, document::Document<'a>), FileError> {
+    let file: T = toml::from_str(text).map_err(|e| FileError::toml(path, text, &e))?;
+    let doc = document::Document::parse(text);
+    doc.check_numbers(path)?;
+    Ok((file, doc))
 }
 
 /// Reads a file to a string, with a clear error.

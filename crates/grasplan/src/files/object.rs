@@ -39,7 +39,7 @@
 //! file; a repaired mesh (degenerate triangles dropped, orientation fixed) and a mesh of a
 //! size far from the hand's (a unit mistake) give warnings.
 
-use super::{read, FileError, LengthUnit, Units};
+use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::geometry::object::{Object, Part};
 use crate::geometry::shapes::{
     Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,
@@ -312,10 +312,8 @@ pub struct MeshContext<'a> {
 
 /// Builds an object from the parts and meshes read from `path`, lengths scaled by `k`, angles
 /// by `a`. `prefix` names the lists in errors (`object` in a scene, empty in an object file).
-#[allow(clippy::too_many_arguments)] // one call site per file kind; a struct would only rename them
 pub fn build_object(
     path: &Path,
-    text: &str,
     parts: &[PartFile],
     meshes: &[MeshEntryFile],
     k: f64,
@@ -334,10 +332,9 @@ pub fn build_object(
         let list = key("part");
         return Err(FileError::field(
             path,
-            list.clone(),
+            list,
             "an object needs at least one part or mesh",
-        )
-        .with_line_of_key(text, &list));
+        ));
     }
     let mut out = Vec::with_capacity(parts.len());
     for (i, p) in parts.iter().enumerate() {
@@ -360,16 +357,7 @@ pub fn build_object(
     let list = key("mesh");
     for (i, m) in meshes.iter().enumerate() {
         let field = format!("{list}[{i}] (`{}`)", m.name);
-        let line = text
-            .match_indices(&format!("[[{list}]]"))
-            .nth(i)
-            .map(|(pos, _)| text[..pos].matches('\n').count() + 1);
-        let err = |sub: &str, msg: String| FileError {
-            path: path.to_path_buf(),
-            line,
-            field: Some(format!("{field}{sub}")),
-            message: msg,
-        };
+        let err = |sub: &str, msg: String| FileError::field(path, format!("{field}{sub}"), msg);
         if !(m.scale.is_finite() && m.scale > 0.0) {
             return Err(err(
                 ".scale",
@@ -511,19 +499,20 @@ pub fn load_object(
     cache_dir: Option<&Path>,
 ) -> Result<BuiltObject, FileError> {
     let text = read(path)?;
-    let file: ObjectFile = toml::from_str(&text).map_err(|e| FileError::toml(path, &text, &e))?;
+    let (file, doc) = parse_toml::<ObjectFile>(path, &text)?;
     if file.schema != OBJECT_SCHEMA {
-        return Err(FileError::field(
+        return Err(doc.locate(
             path,
-            "schema",
-            format!("expected \"{OBJECT_SCHEMA}\", found \"{}\"", file.schema),
-        )
-        .with_line_of_key(&text, "schema"));
+            FileError::field(
+                path,
+                "schema",
+                format!("expected \"{OBJECT_SCHEMA}\", found \"{}\"", file.schema),
+            ),
+        ));
     }
     let _ = file.name;
     build_object(
         path,
-        &text,
         &file.part,
         &file.mesh,
         file.units.length.to(length_unit),
@@ -534,4 +523,5 @@ pub fn load_object(
             cache_dir,
         },
     )
+    .map_err(|e| doc.locate(path, e))
 }

@@ -275,3 +275,27 @@ impl PlacementFile {
         })
     }
 }
+
+/// The number of values of a grid, 0 when the grid is not valid (its enumeration reports
+/// why).
+fn grid_len(grid: &Grid) -> usize {
+    grid.values("", "").map_or(0, |v| v.len())
+}
+
+/// An upper bound of the number of placements of `set`, computed without enumerating them
+/// (an approach direction may miss the object and give none): the product of its grids'
+/// sizes, saturating.
+pub fn placement_count(set: &PlacementSet) -> usize {
+    let patch = match &set.patch {
+        Patch::Sphere { phi, psi, .. } | Patch::Disc { phi, psi, .. } => {
+            grid_len(phi).saturating_mul(grid_len(psi))
+        }
+        Patch::Approach { directions, .. } => match directions {
+            Directions::Fibonacci { count } => *count,
+            Directions::Grid { elevation, azimuth } => {
+                grid_len(elevation).saturating_mul(grid_len(azimuth))
+            }
+        },
+    };
+    patch.saturating_mul(grid_len(&set.theta))
+}

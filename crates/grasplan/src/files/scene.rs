@@ -42,19 +42,20 @@
 //! header `t,fx,fy,fz,mx,my,mz`}; `box` {lower, upper: six limits each}; `vertices`
 //! {vertices: list of six-component wrenches}. Forces in N, moments in N·(length unit).
 
+use super::limits::{MAX_EDGES, MAX_NUMBER, MAX_PLACEMENTS, MAX_SAMPLES};
 use super::object::{
     build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, MeshStats,
     PartFile,
 };
 use super::placement::PlacementFile;
-use super::{read, FileError, LengthUnit, Units};
+use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::contact::ContactModel;
 use crate::contact::TangentBasis;
 use crate::feasible::FeasibleSettings;
 use crate::geometry::object::Object;
 use crate::hand::placement::PlacementSet;
 use crate::hand::HandModel;
-use crate::task::Task;
+use crate::task::{SampleAt, Task, TaskError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -223,26 +224,28 @@ pub fn cache_dir(scene_path: &Path) -> PathBuf {
         .join(crate::mesh::cache::DIR_NAME)
 }
 
-fn field_err(
-    path: &Path,
-    text: &str,
-    key: &str,
-    field: impl Into<String>,
-    msg: impl Into<String>,
-) -> FileError {
-    FileError::field(path, field, msg).with_line_of_key(text, key)
+/// An error about `field` of the scene file (its line is found from the field when the
+/// error leaves [`load_scene`]).
+fn field_err(path: &Path, field: impl Into<String>, msg: impl Into<String>) -> FileError {
+    FileError::field(path, field, msg)
 }
 
 /// Loads a scene file and everything it names (hand file, object file, CSV tables), applying
 /// `overrides`.
 pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, FileError> {
     let text = read(path)?;
-    let file: SceneFile = toml::from_str(&text).map_err(|e| FileError::toml(path, &text, &e))?;
+    let (file, doc) = parse_toml::<SceneFile>(path, &text)?;
+    build_scene(path, file, overrides).map_err(|e| doc.locate(path, e))
+}
+
+fn build_scene(
+    path: &Path,
+    file: SceneFile,
+    overrides: &SceneOverrides,
+) -> Result<Scene, FileError> {
     if file.schema != SCENE_SCHEMA {
         return Err(field_err(
             path,
-            &text,
-            "schema",
             "schema",
             format!("expected \"{SCENE_SCHEMA}\", found \"{}\"", file.schema),
         ));
@@ -256,8 +259,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     if !hand_path.is_file() {
         return Err(field_err(
             path,
-            &text,
-            "hand",
             "hand",
             format!("hand file {} does not exist", hand_path.display()),
         ));
@@ -277,8 +278,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
             if !p.is_file() {
                 return Err(field_err(
                     path,
-                    &text,
-                    "file",
                     "object.file",
                     format!("object file {} does not exist", p.display()),
                 ));
@@ -287,7 +286,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         }
         (None, true) => build_object(
             path,
-            &text,
             &file.object.part,
             &file.object.mesh,
             1.0,
@@ -301,8 +299,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         (Some(_), true) => {
             return Err(field_err(
                 path,
-                &text,
-                "object",
                 "object",
                 "give either `file` or `part`/`mesh` entries, not both",
             ))
@@ -310,8 +306,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         (None, false) => {
             return Err(field_err(
                 path,
-                &text,
-                "object",
                 "object",
                 "an object needs `file` or at least one `[[object.part]]` or `[[object.mesh]]`",
             ))
@@ -334,17 +328,23 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         .enumerate()
         .map(|(i, p)| p.to_set(path, i, 1.0, a))
         .collect::<Result<Vec<_>, _>>()?;
+    let mut total = 0usize;
+    for (i, set) in placement_sets.iter().enumerate() {
+        total = total.saturating_add(super::placement::placement_count(set));
+        if total > MAX_PLACEMENTS {
+            return Err(FileError::field(
+                path,
+                format!("placements[{i}]"),
+                format!(
+                    "the placement sets up to this one have {total} placements, more than the \
+                     limit of {MAX_PLACEMENTS}"
+                ),
+            ));
+        }
+    }
     for (i, set) in placement_sets.iter().enumerate() {
         set.placements(i, &hand.palm().point, &object)
-            .map_err(|e| {
-                field_err(
-                    path,
-                    &text,
-                    "placements",
-                    format!("placements[{i}]"),
-                    e.to_string(),
-                )
-            })?;
+            .map_err(|e| field_err(path, format!("placements[{i}]"), e.to_string()))?;
     }
 
     // Search settings.
@@ -355,15 +355,9 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     {
         feasible.coupling_tolerance = t;
     }
-    feasible.validate().map_err(|e| {
-        field_err(
-            path,
-            &text,
-            "coupling_tolerance",
-            "search.coupling_tolerance",
-            e.to_string(),
-        )
-    })?;
+    feasible
+        .validate()
+        .map_err(|e| field_err(path, "search.coupling_tolerance", e.to_string()))?;
 
     // Contact model.
     let c = &file.contact;
@@ -381,8 +375,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     if c.edges.is_some() && !matches!(c.model, ModelFile::Linearized | ModelFile::SoftFinger) {
         return Err(field_err(
             path,
-            &text,
-            "edges",
             "contact.edges",
             "only for `linearized` and `soft_finger`",
         ));
@@ -390,8 +382,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     if c.torsion_coefficient.is_some() && c.model != ModelFile::SoftFinger {
         return Err(field_err(
             path,
-            &text,
-            "torsion_coefficient",
             "contact.torsion_coefficient",
             "only for `soft_finger`",
         ));
@@ -399,12 +389,11 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     let model = overrides.model.unwrap_or(model);
     model
         .validate()
-        .map_err(|e| field_err(path, &text, "model", "contact.model", e.to_string()))?;
+        .map_err(|e| field_err(path, "contact.model", e.to_string()))?;
+    check_edges(&model).map_err(|e| FileError::field(path, "contact.edges", e))?;
     if !(c.mu.is_finite() && c.mu >= 0.0) {
         return Err(field_err(
             path,
-            &text,
-            "mu",
             "contact.mu",
             format!("must be finite and ≥ 0, got {}", c.mu),
         ));
@@ -412,8 +401,6 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     if !(c.f_max.is_finite() && c.f_max > 0.0) {
         return Err(field_err(
             path,
-            &text,
-            "f_max",
             "contact.f_max",
             format!("must be finite and > 0, got {}", c.f_max),
         ));
@@ -434,7 +421,7 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
             "at least one `[[task]]` is needed",
         ));
     }
-    let tasks = build_tasks(path, &text, dir, &file.task, overrides.samples)?;
+    let tasks = build_tasks(path, dir, &file.task, overrides.samples)?;
 
     Ok(Scene {
         path: path.to_path_buf(),
@@ -453,10 +440,23 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     })
 }
 
+/// Checks that a linearised model has at most [`MAX_EDGES`] edges.
+pub(crate) fn check_edges(model: &ContactModel) -> Result<(), String> {
+    match *model {
+        ContactModel::LinearizedFriction { edges } | ContactModel::SoftFinger { edges, .. }
+            if edges > MAX_EDGES =>
+        {
+            Err(format!(
+                "{edges} edges exceed the limit of {MAX_EDGES} edges of a linearised cone"
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Builds the `[[task]]` entries of a file (`dir` resolves table files).
 pub(crate) fn build_tasks(
     path: &Path,
-    text: &str,
     dir: &Path,
     entries: &[TaskFile],
     samples_override: Option<usize>,
@@ -465,16 +465,9 @@ pub(crate) fn build_tasks(
     for (i, t) in entries.iter().enumerate() {
         let name = t.name();
         let field = format!("task[{i}] (`{name}`)");
-        let line = text
-            .match_indices("[[task]]")
-            .nth(i)
-            .map(|(pos, _)| text[..pos].matches('\n').count() + 1);
-        let err = |msg: String| FileError {
-            path: path.to_path_buf(),
-            line,
-            field: Some(field.clone()),
-            message: msg,
-        };
+        let err = |msg: String| FileError::field(path, field.clone(), msg);
+        let sub_err =
+            |sub: &str, msg: String| FileError::field(path, format!("{field}.{sub}"), msg);
         if tasks.iter().any(|x: &Task| x.name() == name) {
             return Err(err(format!("duplicate task name `{name}`")));
         }
@@ -493,20 +486,36 @@ pub(crate) fn build_tasks(
                         )))
                     }
                 };
-                Task::from_formulas(
-                    name,
-                    formulas,
-                    *period,
-                    samples_override.unwrap_or(*samples),
-                )
-                .map_err(|e| err(e.to_string()))?
+                let samples = samples_override.unwrap_or(*samples);
+                if samples > MAX_SAMPLES {
+                    return Err(sub_err(
+                        "samples",
+                        format!("{samples} samples exceed the limit of {MAX_SAMPLES}"),
+                    ));
+                }
+                let task =
+                    Task::from_formulas(name, formulas, *period, samples).map_err(|e| match e {
+                        TaskError::ZeroSamples => sub_err("samples", e.to_string()),
+                        TaskError::BadPeriod(_) => sub_err("period", e.to_string()),
+                        _ => sub_err("wrench", e.to_string()),
+                    })?;
+                check_wrenches(&task)
+                    .map_err(|(_, c, msg)| sub_err(&format!("wrench[{c}]"), msg))?;
+                task
             }
             TaskFile::Table { file: csv, .. } => {
                 let p = dir.join(csv);
                 let data = std::fs::read_to_string(&p)
                     .map_err(|e| err(format!("cannot read table {}: {e}", p.display())))?;
                 // Errors in the table name the table file and its line.
-                Task::from_csv_str(name, &data).map_err(|e| FileError::file(&p, e.to_string()))?
+                let task = Task::from_csv_str(name, &data)
+                    .map_err(|e| FileError::file(&p, e.to_string()))?;
+                // Row k of the table is on line k + 2 (after the header).
+                check_wrenches(&task).map_err(|(k, _, msg)| FileError {
+                    line: Some(k + 2),
+                    ..FileError::file(&p, msg)
+                })?;
+                task
             }
             TaskFile::Box { lower, upper, .. } => {
                 Task::from_box(name, *lower, *upper).map_err(|e| err(e.to_string()))?
@@ -524,4 +533,28 @@ pub(crate) fn build_tasks(
     }
 
     Ok(tasks)
+}
+
+/// Checks that every component of every wrench of `task` is finite and at most
+/// [`MAX_NUMBER`] in magnitude; the error gives the sample, the component and a message.
+pub(crate) fn check_wrenches(task: &Task) -> Result<(), (usize, usize, String)> {
+    const NAMES: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
+    for (k, s) in task.samples().iter().enumerate() {
+        if let Some(c) = (0..6).find(|&c| !(s.wrench[c].abs() <= MAX_NUMBER)) {
+            let at = match s.at {
+                SampleAt::Time(t) => format!("sample {k} (t = {t})"),
+                SampleAt::Vertex(v) => format!("vertex {v}"),
+            };
+            return Err((
+                k,
+                c,
+                format!(
+                    "`{}` = {:e} at {at} is out of range: every wrench component must be \
+                     finite and at most {MAX_NUMBER:e} in magnitude",
+                    NAMES[c], s.wrench[c]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
