@@ -131,7 +131,7 @@ fn build_contacts(path: &Path, file: ContactsFile) -> Result<ContactSet, FileErr
             let key = match e {
                 ContactError::BadFriction(_) => "mu",
                 ContactError::BadForceBound(_) => "f_max",
-                ContactError::NonFinite { field } if field == "position" => "position",
+                ContactError::NonFinite { field: "position" } => "position",
                 ContactError::NonFinite { .. } | ContactError::NotUnitNormal(_) => "normal",
                 ContactError::BadTangents(_) => "o",
                 _ => return err(e.to_string()),

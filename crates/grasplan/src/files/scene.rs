@@ -540,7 +540,9 @@ pub(crate) fn build_tasks(
 pub(crate) fn check_wrenches(task: &Task) -> Result<(), (usize, usize, String)> {
     const NAMES: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
     for (k, s) in task.samples().iter().enumerate() {
-        if let Some(c) = (0..6).find(|&c| !(s.wrench[c].abs() <= MAX_NUMBER)) {
+        if let Some(c) =
+            (0..6).find(|&c| !(s.wrench[c].is_finite() && s.wrench[c].abs() <= MAX_NUMBER))
+        {
             let at = match s.at {
                 SampleAt::Time(t) => format!("sample {k} (t = {t})"),
                 SampleAt::Vertex(v) => format!("vertex {v}"),
