@@ -444,3 +444,202 @@ theta = { values = [0] }"#,
         .unwrap();
     assert_eq!(pls.len(), 7 * 12);
 }
+
+/// A small seeded generator (64-bit LCG), uniform in [−0.5, 0.5).
+fn lcg(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((s >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+    }
+}
+
+/// A wide, shallow, thin-walled cup (wall 0.8, radius 60, height 20, bottom 2) with every
+/// vertex moved by up to ±0.08 per axis, as a scanned one is: V-HACD cuts it into thin
+/// parts, and on one of them (part 7, 59 faces) the polytope's closest-point descent from
+/// the approach start of the direction at elevation −2.39°, azimuth 245.5° stops at a point
+/// 27.51 away where the closest is 27.45: Newton stepped past the surface into the part.
+fn scanned_thin_cup() -> (Object, Vec<grasplan::geometry::shapes::ConvexPolytope>) {
+    use grasplan::mesh::procedural::{mug, MugDimensions};
+    use grasplan::mesh::{decompose, DecompositionSettings, TriMesh};
+    let d = MugDimensions {
+        wall: 0.8,
+        outer_radius: 60.0,
+        height: 20.0,
+        bottom: 2.0,
+        ..Default::default()
+    };
+    let m = mug(&d).unwrap();
+    let mut rnd = lcg(2);
+    let v: Vec<Point3> = m
+        .vertices
+        .iter()
+        .map(|p| p + Vector3::new(rnd(), rnd(), rnd()) * 0.16)
+        .collect();
+    let m = TriMesh::from_raw(Path::new("cup"), v, m.triangles.clone())
+        .unwrap()
+        .0;
+    let settings = DecompositionSettings {
+        concavity: 0.002,
+        max_parts: 64,
+        ..Default::default()
+    };
+    let polys = decompose(Path::new("cup"), &m, &settings).unwrap().parts;
+    let parts = polys
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            Part::new(
+                format!("cup#{i}"),
+                Arc::new(p.clone()),
+                Isometry3::identity(),
+                0.0,
+            )
+            .unwrap()
+        })
+        .collect();
+    (Object::new(parts).unwrap(), polys)
+}
+
+/// Where the ray enters the union of polytope parts: the least entry over the parts, each by
+/// clipping the ray against the part's face planes (independent of any distance query).
+fn clipped_entry(
+    polys: &[grasplan::geometry::shapes::ConvexPolytope],
+    origin: &Point3,
+    dir: &Vector3,
+) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for poly in polys {
+        let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
+        for f in poly.faces() {
+            let nd = f.normal.dot(dir);
+            let s = f.normal.dot(&origin.coords) - f.offset;
+            if nd == 0.0 {
+                if s > 0.0 {
+                    hi = f64::NEG_INFINITY;
+                }
+                continue;
+            }
+            if nd < 0.0 {
+                lo = lo.max(-s / nd);
+            } else {
+                hi = hi.min(-s / nd);
+            }
+        }
+        if lo <= hi && best.is_none_or(|b| lo < b) {
+            best = Some(lo);
+        }
+    }
+    best
+}
+
+#[test]
+fn approach_hits_on_a_scanned_thin_cup_are_on_its_surface_where_the_ray_enters_the_parts() {
+    let (object, polys) = scanned_thin_cup();
+    let r = object.bounding_radius();
+    let set = approach(None, fibonacci(120), &[0.0]);
+    let e = set.enumerate(0, &PALM, &object).unwrap();
+    assert_eq!((e.missed_rays, e.dropped_placements), (0, 0));
+    assert_eq!(e.placements.len(), 120);
+    let (c, half) = object.bounding_box();
+    let start = 1.01 * half.norm() + f64::MIN_POSITIVE;
+    for pl in &e.placements {
+        let d = object.ball_contact(&pl.palm_point, 0.0).contact.dist;
+        assert!(d.abs() <= 1e-9 * r, "{:?}: {d}", pl.params);
+        let u = direction_of(&pl.params);
+        let origin = c + u * start;
+        let entry = clipped_entry(&polys, &origin, &-u).unwrap();
+        let t = (pl.palm_point - origin).norm();
+        assert!(
+            (t - entry).abs() <= 1e-9 * r,
+            "{:?}: t {t}, entry {entry}",
+            pl.params
+        );
+    }
+}
+
+/// A ball of radius `radius` whose point query reports only the side of the surface (±1,
+/// with the radial normal), not the distance: a part whose distance query is off, as a
+/// user-added shape's may be. Ray casts against it land inside it.
+#[derive(Debug)]
+struct SideOnlyBall {
+    radius: f64,
+}
+
+impl grasplan::geometry::support::SupportMap for SideOnlyBall {
+    fn local_support_point(&self, dir: &Vector3) -> Point3 {
+        Point3::from(dir.normalize() * self.radius)
+    }
+}
+
+impl grasplan::geometry::ConvexShape for SideOnlyBall {
+    fn local_point_signed_distance(
+        &self,
+        point: &Point3,
+    ) -> Option<grasplan::geometry::PointProjection> {
+        let r = point.coords.norm();
+        let normal = UnitVector3::new_normalize(point.coords);
+        Some(grasplan::geometry::PointProjection {
+            dist: if r > self.radius { 1.0 } else { -1.0 },
+            point: Point3::from(normal.into_inner() * self.radius),
+            normal,
+        })
+    }
+
+    fn kind(&self) -> &'static str {
+        "side-only ball"
+    }
+
+    fn bounding_radius(&self) -> f64 {
+        self.radius
+    }
+}
+
+#[test]
+fn approach_placements_whose_palm_point_is_off_the_surface_are_dropped_and_counted() {
+    use grasplan::plan::report::Report;
+    use grasplan::plan::{plan, search_scene, PlanOptions};
+    // The bulb with a side-only ball of radius 8 above it (z from 22 to 38): the approach
+    // rays from above stop inside that ball, 1 inside by its own measure.
+    let mut scene = load_scene(
+        &examples().join("bulb_approach.toml"),
+        &SceneOverrides::default(),
+    )
+    .unwrap();
+    let mut parts = scene.object.parts().to_vec();
+    parts.push(
+        Part::new(
+            "side-only ball",
+            Arc::new(SideOnlyBall { radius: 8.0 }),
+            Isometry3::translation(0.0, 0.0, 30.0),
+            0.0,
+        )
+        .unwrap(),
+    );
+    scene.object = Object::new(parts).unwrap();
+    let set = &scene.placement_sets[0];
+    let e = set
+        .enumerate(0, &scene.hand.palm().point, &scene.object)
+        .unwrap();
+    assert!(e.dropped_placements > 0, "nothing dropped");
+    assert_eq!(e.dropped_placements % 8, 0, "whole directions (8 θ each)");
+    assert_eq!(
+        e.placements.len() + e.dropped_placements,
+        800 - 8 * e.missed_rays
+    );
+    // Every dropped direction points at the side-only ball, every kept palm on the surface.
+    let r = scene.object.bounding_radius();
+    for pl in &e.placements {
+        let d = scene.object.ball_contact(&pl.palm_point, 0.0).contact.dist;
+        assert!(d.abs() <= 1e-9 * r, "{:?}: {d}", pl.params);
+    }
+    // The search runs on the rest, and the report counts the dropped ones.
+    let search = search_scene(&scene, &|_, _, _| {}).unwrap();
+    assert_eq!(search.stats.dropped_placements, e.dropped_placements);
+    assert_eq!(search.stats.placements, e.placements.len());
+    let result = plan(&scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
+    let report = Report::new(&scene, &result);
+    assert_eq!(report.search.dropped_placements, e.dropped_placements);
+}

@@ -117,6 +117,14 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
         "placements {} ({} distinct hand poses); coupling tolerance {} rad",
         s.placements, s.distinct_poses, report.settings.coupling_tolerance
     );
+    if s.dropped_placements > 0 {
+        let _ = writeln!(
+            out,
+            "dropped    {} approach placement{} (palm point not on the object's surface)",
+            s.dropped_placements,
+            if s.dropped_placements == 1 { "" } else { "s" }
+        );
+    }
     let _ = writeln!(
         out,
         "feasible   {} grasps ({} on distinct poses)",

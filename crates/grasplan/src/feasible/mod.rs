@@ -184,6 +184,10 @@ pub struct SearchStats {
     pub placements_all_fingers_touch: usize,
     /// Evaluations of ρ over the whole search.
     pub distance_evaluations: u64,
+    /// Approach placements left out before the search because their palm point is not on
+    /// the object's surface ([`crate::hand::placement::Enumeration::dropped_placements`]);
+    /// [`search`] itself leaves it 0, the caller that enumerated the sets fills it in.
+    pub dropped_placements: usize,
 }
 
 /// The result of Algorithm 1.

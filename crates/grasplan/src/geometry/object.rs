@@ -248,44 +248,127 @@ impl Object {
     /// The first point where the ray `origin + t · dir`, 0 ≤ t ≤ `t_max`, meets the object,
     /// or `None` if it misses. `dir` must be a unit vector and `origin` outside the object.
     ///
-    /// Exact, part by part: the signed distance f(t) of the ray point to a convex part is a
-    /// convex function of t, so Newton's method from t = 0, t ← t + f / (−f′) with
-    /// f′ = nᵀdir (n the part's outward normal at the closest point), never passes the first
-    /// root and converges to it (quadratically where the ray crosses the surface); when
-    /// f′ ≥ 0 the distance can only grow and the ray misses the part. The hit is the nearest
-    /// over the parts (ties to the lower index); it is on the part within
-    /// [`RAY_HIT_TOLERANCE`] × the bounding radius.
+    /// Part by part: the signed distance f(t) of the ray point to a convex part is a convex
+    /// function of t, so Newton's method from t = 0, t ← t + f / (−f′) with f′ = nᵀdir (n the
+    /// part's outward normal at the closest point), never passes the first root and converges
+    /// to it (quadratically where the ray crosses the surface); when f′ ≥ 0 the distance can
+    /// only grow and the ray misses the part. That holds for exact distances; a part whose
+    /// reported outside distance or normal is off (a closest-point search that stops short of
+    /// the minimum) can make a step land inside the part, so a step that lands deeper than
+    /// the tolerance is taken back by bisection between the last point outside and it (f
+    /// changes sign there once, being convex). The hit is the nearest over the parts (ties to
+    /// the lower index); then, as a second guard, if the hit lies inside another part (whose
+    /// descent stopped early), the first root of that part before it is found by bisection
+    /// the same way, until the hit lies inside no part. The hit is on the union's surface
+    /// within [`RAY_HIT_TOLERANCE`] × the bounding radius.
     pub fn first_hit(&self, origin: &Point3, dir: &UnitVector3, t_max: f64) -> Option<RayHit> {
         let tol = RAY_HIT_TOLERANCE * self.bounding_radius();
         let mut best: Option<RayHit> = None;
         for i in 0..self.parts.len() {
-            let mut t = 0.0;
-            for _ in 0..RAY_MAX_ITERATIONS {
-                let x = origin + dir.into_inner() * t;
-                let c = self.part_ball_contact(i, &x, 0.0);
-                if c.dist <= tol {
-                    if best.is_none_or(|b| t < b.t) {
-                        best = Some(RayHit {
-                            t,
-                            point: x,
-                            part: i,
-                            normal: c.normal,
-                        });
-                    }
-                    break;
-                }
-                let slope = c.normal.dot(dir);
-                // Not descending (or NaN): the distance cannot reach zero ahead.
-                if slope >= 0.0 || slope.is_nan() {
-                    break;
-                }
-                t += c.dist / -slope;
-                if t > t_max || t.is_nan() || best.is_some_and(|b| t > b.t) {
-                    break;
+            let limit = best.map_or(t_max, |b| b.t);
+            if let Some(hit) = self.part_first_hit(i, origin, dir, limit, tol) {
+                if best.is_none_or(|b| hit.t < b.t) {
+                    best = Some(hit);
                 }
             }
         }
+        // Every part's first root lies at or after the hit: none contains the hit point.
+        for _ in 0..self.parts.len() {
+            let b = best?;
+            let inside = (0..self.parts.len())
+                .filter(|&j| j != b.part)
+                .map(|j| (j, self.part_ball_contact(j, &b.point, 0.0)))
+                .find(|(_, c)| c.dist < -tol);
+            let Some((j, _)) = inside else { break };
+            best = Some(self.bisect_hit(j, origin, dir, 0.0, b.t, tol));
+        }
         best
+    }
+
+    /// The first root of part `i` along the ray before `t_limit` (see [`Self::first_hit`]).
+    fn part_first_hit(
+        &self,
+        i: usize,
+        origin: &Point3,
+        dir: &UnitVector3,
+        t_limit: f64,
+        tol: f64,
+    ) -> Option<RayHit> {
+        let mut t = 0.0;
+        let mut t_prev = 0.0;
+        for _ in 0..RAY_MAX_ITERATIONS {
+            let x = origin + dir.into_inner() * t;
+            let c = self.part_ball_contact(i, &x, 0.0);
+            if c.dist < -tol && t > 0.0 {
+                // The step went past the surface: the root is in (t_prev, t).
+                return Some(self.bisect_hit(i, origin, dir, t_prev, t, tol));
+            }
+            if c.dist <= tol {
+                return Some(RayHit {
+                    t,
+                    point: x,
+                    part: i,
+                    normal: c.normal,
+                });
+            }
+            let slope = c.normal.dot(dir);
+            // Not descending (or NaN): the distance cannot reach zero ahead.
+            if slope >= 0.0 || slope.is_nan() {
+                return None;
+            }
+            t_prev = t;
+            t += c.dist / -slope;
+            if t > t_limit || t.is_nan() {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// The root of part `i`'s signed distance along the ray in (`lo`, `hi`), where it is
+    /// positive at `lo` and below −`tol` at `hi`, by bisection to within `tol` (or, if the
+    /// bracket shrinks to one ulp first, its inner end `hi`).
+    fn bisect_hit(
+        &self,
+        i: usize,
+        origin: &Point3,
+        dir: &UnitVector3,
+        mut lo: f64,
+        mut hi: f64,
+        tol: f64,
+    ) -> RayHit {
+        let at = |t: f64| {
+            let x = origin + dir.into_inner() * t;
+            (x, self.part_ball_contact(i, &x, 0.0))
+        };
+        // 200 halvings take any bracket below one ulp of its ends.
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            let (x, c) = at(mid);
+            if c.dist.abs() <= tol {
+                return RayHit {
+                    t: mid,
+                    point: x,
+                    part: i,
+                    normal: c.normal,
+                };
+            }
+            if c.dist > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (x, c) = at(hi);
+        RayHit {
+            t: hi,
+            point: x,
+            part: i,
+            normal: c.normal,
+        }
     }
 
     /// ρ(S1, O) for any convex shape S1 placed at `pose` (object frame), by eq. (12) on the

@@ -21,7 +21,11 @@
 //! there), o_p the projection of the object's z axis on the tangent plane (of its x axis when
 //! n_p is within [`POLE_TOLERANCE`] of ±z), normalised, and t_p = n_p × o_p. On a sphere this
 //! is exactly the sphere patch's frame at the same latitude and longitude (away from the
-//! poles). A ray that misses the object is skipped and counted.
+//! poles). A ray that misses the object is skipped and counted. A hit whose palm point is
+//! not on the object's surface (farther than [`APPROACH_SURFACE_TOLERANCE`] × the object's
+//! bounding radius from it, which a part whose distance query is off could cause) is
+//! dropped with its θ values and counted ([`Enumeration::dropped_placements`]): one
+//! placement that cannot be made does not sink the set.
 
 use crate::geometry::{Isometry3, Object, Point3, UnitVector3, Vector3};
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
@@ -90,14 +94,25 @@ pub enum Directions {
     },
 }
 
-/// The placements of a set, with the approach rays that missed the object.
+/// The placements of a set, with the approach rays that missed the object and the
+/// placements dropped because their palm point is not on the object's surface.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Enumeration {
     /// The placements, in the set's order.
     pub placements: Vec<Placement>,
     /// Approach directions whose ray missed the object (0 for the other patches).
     pub missed_rays: usize,
+    /// Approach placements (directions × θ) left out because the hit's palm point is
+    /// farther than [`APPROACH_SURFACE_TOLERANCE`] × the bounding radius from the object's
+    /// surface (0 for the other patches).
+    pub dropped_placements: usize,
 }
+
+/// An approach hit whose palm point is farther than this × the object's bounding radius from
+/// the object's surface is dropped. A thousandth of the search's default
+/// `palm_on_surface_tolerance` (1e-6), so that every placement kept passes the search's
+/// check; a thousand times the ray cast's own tolerance (1e-12).
+pub const APPROACH_SURFACE_TOLERANCE: f64 = 1e-9;
 
 /// The largest number of values one grid may produce.
 pub const MAX_GRID_VALUES: usize = 1_000_000;
@@ -376,14 +391,14 @@ fn approach_directions(
 /// A patch point before the roll: (first parameter, second parameter, r_p, o_p, t_p, n_p).
 type PatchPoint = (f64, f64, Point3, Vector3, Vector3, Vector3);
 
-/// The frames (elevation, azimuth, r_p, o_p, t_p, n_p) of an approach patch, and the number
-/// of rays that missed.
+/// The frames (elevation, azimuth, r_p, o_p, t_p, n_p) of an approach patch, the number of
+/// rays that missed and the number of hits dropped as not on the surface.
 fn approach_frames(
     name: &str,
     center: &Option<Point3>,
     directions: &Directions,
     object: &Object,
-) -> Result<(Vec<PatchPoint>, usize), PlacementError> {
+) -> Result<(Vec<PatchPoint>, usize, usize), PlacementError> {
     let (box_centre, half) = object.bounding_box();
     let c = match center {
         Some(c) => {
@@ -418,11 +433,19 @@ fn approach_frames(
     let dirs = approach_directions(name, directions)?;
     let mut frames = Vec::with_capacity(dirs.len());
     let mut missed = 0;
+    let mut dropped = 0;
+    let on_surface = APPROACH_SURFACE_TOLERANCE * object.bounding_radius();
     for (e, a, u) in &dirs {
         let origin = c + u * start_radius;
         let down = UnitVector3::new_unchecked(-u);
         match object.first_hit(&origin, &down, 2.0 * start_radius) {
             Some(hit) => {
+                let d = object.ball_contact(&hit.point, 0.0).contact.dist;
+                // NaN counts as off the surface.
+                if !(d.abs() <= on_surface) {
+                    dropped += 1;
+                    continue;
+                }
                 let n = -hit.normal.into_inner();
                 let (o, t) = approach_tangents(&n);
                 frames.push((*e, *a, hit.point, o, t, n));
@@ -431,12 +454,13 @@ fn approach_frames(
         }
     }
     if frames.is_empty() {
+        // Every ray missed, or hit off the surface.
         return Err(PlacementError::NoHit {
             patch: name.into(),
             rays: dirs.len(),
         });
     }
-    Ok((frames, missed))
+    Ok((frames, missed, dropped))
 }
 
 fn check_frame(name: &str, vecs: &[(&str, &Vector3)]) -> Result<(), PlacementError> {
@@ -473,6 +497,7 @@ impl PlacementSet {
     ) -> Result<Enumeration, PlacementError> {
         let name = self.name.as_str();
         let mut missed_rays = 0;
+        let mut dropped_directions = 0;
         let (frames, names): (Vec<PatchPoint>, _) = match &self.patch {
             Patch::Sphere {
                 center,
@@ -520,8 +545,9 @@ impl PlacementSet {
                 (self.grid_frames(phi, psi)?, ["phi", "psi", "theta"])
             }
             Patch::Approach { center, directions } => {
-                let (frames, missed) = approach_frames(name, center, directions, object)?;
+                let (frames, missed, dropped) = approach_frames(name, center, directions, object)?;
                 missed_rays = missed;
+                dropped_directions = dropped;
                 (frames, ["elevation", "azimuth", "theta"])
             }
         };
@@ -555,6 +581,7 @@ impl PlacementSet {
         Ok(Enumeration {
             placements: out,
             missed_rays,
+            dropped_placements: dropped_directions * theta.len(),
         })
     }
 

@@ -292,17 +292,22 @@ pub fn search_sets(
     progress: &(dyn Fn(Phase, usize, usize) + Sync),
 ) -> Result<SearchResult, PlanError> {
     let mut placements = Vec::new();
+    let mut dropped = 0;
     for (i, set) in sets.iter().enumerate() {
-        placements.extend(set.placements(i, &scene.hand.palm().point, &scene.object)?);
+        let e = set.enumerate(i, &scene.hand.palm().point, &scene.object)?;
+        placements.extend(e.placements);
+        dropped += e.dropped_placements;
     }
     let total = placements.len();
     let names: Vec<String> = sets.iter().map(|s| s.name.clone()).collect();
-    Ok(search(
+    let mut result = search(
         &scene.object,
         &scene.hand,
         placements,
         &names,
         &scene.feasible,
         &|done| progress(Phase::Feasible, done, total),
-    )?)
+    )?;
+    result.stats.dropped_placements = dropped;
+    Ok(result)
 }

@@ -61,6 +61,10 @@ pub struct SearchReport {
     pub placements_all_fingers_touch: usize,
     /// Evaluations of ρ.
     pub distance_evaluations: u64,
+    /// Approach placements left out because their palm point is not on the object's surface
+    /// (absent from reports of earlier versions: read as 0).
+    #[serde(default)]
+    pub dropped_placements: usize,
 }
 
 /// A contact of a grasp.
@@ -406,6 +410,7 @@ impl Report {
                 grasps_on_distinct_poses: s.grasps_on_distinct_poses,
                 placements_all_fingers_touch: s.placements_all_fingers_touch,
                 distance_evaluations: s.distance_evaluations,
+                dropped_placements: s.dropped_placements,
             },
             grasps: result
                 .search
