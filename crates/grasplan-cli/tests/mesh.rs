@@ -115,29 +115,137 @@ fn mesh_in_the_wrong_units_warns_on_stderr() {
 }
 
 #[test]
-fn broken_mesh_is_an_input_error_naming_scene_field_and_mesh() {
+fn open_mug_plans_with_a_warning_and_an_empty_mesh_is_an_input_error() {
     let (dir, scene) = mug_copy(|t| t);
     // Cut the mesh: drop its last face line, leaving an open surface.
     let mesh = dir.path().join("meshes/mug.obj");
     let text = std::fs::read_to_string(&mesh).unwrap();
     let cut: Vec<&str> = text.lines().collect();
     std::fs::write(&mesh, cut[..cut.len() - 1].join("\n")).unwrap();
-    let out = grasplan().arg("plan").arg(&scene).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    for needle in [
-        "mug.toml",
-        "object.mesh[0] (`mug`).file",
-        "mug.obj",
-        "open",
-        "boundary edge",
-    ] {
-        assert!(err.contains(needle), "`{needle}` not in: {err}");
+    let (report, err) = run_json(&scene);
+    for text in [err.as_str(), &report["warnings"].to_string()] {
+        assert!(
+            text.contains("mesh `mug`") && text.contains("not closed: 3 boundary edges"),
+            "{text}"
+        );
     }
+    assert_eq!(report["meshes"][0]["volume_error"], Value::Null);
+    assert!(!report["grasps"].as_array().unwrap().is_empty());
     // An empty mesh file.
     std::fs::write(&mesh, "").unwrap();
     let out = grasplan().arg("plan").arg(&scene).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("mug.obj") && err.contains("empty"), "{err}");
+}
+
+/// OBJ text of vertices and 0-based triangles.
+fn obj(v: &[[f64; 3]], t: &[[usize; 3]]) -> String {
+    let mut s = String::new();
+    for p in v {
+        s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for x in t {
+        s += &format!("f {} {} {}\n", x[0] + 1, x[1] + 1, x[2] + 1);
+    }
+    s
+}
+
+/// The box [x0, x0 + a] × [y0, y0 + b] × [0, c] with outward triangles.
+fn boxed(x0: f64, y0: f64, a: f64, b: f64, c: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let v = (0..8)
+        .map(|i| {
+            [
+                x0 + a * (i & 1) as f64,
+                y0 + b * ((i >> 1) & 1) as f64,
+                c * ((i >> 2) & 1) as f64,
+            ]
+        })
+        .collect();
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let t = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    (v, t)
+}
+
+fn joined(
+    a: (Vec<[f64; 3]>, Vec<[usize; 3]>),
+    b: (Vec<[f64; 3]>, Vec<[usize; 3]>),
+) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let (mut v, mut t) = a;
+    let base = v.len();
+    v.extend(b.0);
+    t.extend(b.1.iter().map(|x| x.map(|i| i + base)));
+    (v, t)
+}
+
+#[test]
+fn meshes_that_are_not_closed_or_not_manifold_plan_with_the_approach_placements_and_a_warning() {
+    // An open box (its top missing), two boxes sharing one edge, two overlapping closed
+    // boxes, and a soup (every third triangle flipped, two duplicated, one face missing).
+    let (v, mut t) = boxed(-20.0, -20.0, 40.0, 40.0, 50.0);
+    t.retain(|x| !x.iter().all(|&i| v[i][2] == 50.0));
+    let open = obj(&v, &t);
+    let edge = {
+        let (v, t) = joined(
+            boxed(-30.0, -30.0, 30.0, 30.0, 50.0),
+            boxed(0.0, 0.0, 30.0, 30.0, 50.0),
+        );
+        obj(&v, &t)
+    };
+    let two = {
+        let (v, t) = joined(
+            boxed(-25.0, -20.0, 40.0, 40.0, 40.0),
+            boxed(-10.0, -15.0, 35.0, 30.0, 55.0),
+        );
+        obj(&v, &t)
+    };
+    let soup = {
+        let (v, t) = boxed(-20.0, -15.0, 40.0, 30.0, 50.0);
+        let mut t: Vec<[usize; 3]> = t
+            .iter()
+            .enumerate()
+            .map(|(i, x)| if i % 3 == 0 { [x[0], x[2], x[1]] } else { *x })
+            .collect();
+        t.pop();
+        t.extend([t[0], t[1]]);
+        obj(&v, &t)
+    };
+    for (name, text, needle) in [
+        ("open_box", open, "not closed: 4 boundary edges"),
+        ("shared_edge", edge, "not manifold: 1 edge"),
+        ("two_boxes", two, "2 separate components"),
+        ("soup", soup, "not manifold"),
+    ] {
+        let (dir, scene) = mug_copy(|t| t.replace("meshes/mug.obj", &format!("meshes/{name}.obj")));
+        std::fs::write(dir.path().join(format!("meshes/{name}.obj")), text).unwrap();
+        let (report, err) = run_json(&scene);
+        let warnings = report["warnings"].to_string();
+        for text in [err.as_str(), warnings.as_str()] {
+            assert!(
+                text.contains("mesh `mug`") && text.contains(needle),
+                "{name}: `{needle}` not in {text}"
+            );
+        }
+        assert!(
+            report["search"]["placements"].as_u64().unwrap() > 0,
+            "{name}"
+        );
+        assert_eq!(report["search"]["dropped_placements"], 0, "{name}");
+        let closed = name == "two_boxes";
+        assert_eq!(
+            report["meshes"][0]["volume_error"].is_null(),
+            !closed,
+            "{name}"
+        );
+    }
 }

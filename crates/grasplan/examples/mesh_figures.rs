@@ -47,7 +47,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let warm = load_decomposed(path, 1.0, &settings, Some(&cache))?;
         let warm_s = t1.elapsed().as_secs_f64();
         assert!(matches!(warm.cache, CacheOutcome::Hit(_)));
-        let e = &uncached.volume_error;
+        let e = &uncached
+            .volume_error
+            .expect("the bundled meshes are closed");
         println!(
             "{}: {} triangles, {} parts{}, decomposition {:.3} s; volume error {:.2} % \
              (covered {:.2} %, excess {:.2} %, grid check {:.3} %); load cold {:.3} s, warm {:.4} s",

@@ -53,7 +53,9 @@ fn check_against_monte_carlo(
     n: usize,
 ) {
     let loaded = load_decomposed(mesh_path, 1.0, &settings, None).unwrap();
-    let e = loaded.volume_error;
+    let e = loaded
+        .volume_error
+        .expect("a closed mesh has a volume error");
     let parts = &loaded.decomposition.parts;
     assert!(!loaded.decomposition.convex, "{name}");
     assert!(parts.len() > 1, "{name}: {} parts", parts.len());
@@ -87,7 +89,9 @@ fn l_block_parts_cover_it_within_the_reported_volume_error() {
     let path = write_obj(dir.path(), "l.obj", &mesh);
     let loaded = load_decomposed(&path, 1.0, &DecompositionSettings::default(), None).unwrap();
     // An L is two boxes: the decomposition must nearly fill it and add little.
-    let e = loaded.volume_error;
+    let e = loaded
+        .volume_error
+        .expect("a closed mesh has a volume error");
     assert!(
         e.covered_fraction > 0.97 && e.excess_fraction < 0.03,
         "{e:?}"

@@ -1,5 +1,5 @@
-//! Bad meshes give clear errors naming the file; repaired meshes and unit mistakes give
-//! warnings.
+//! Bad meshes give clear errors naming the file; repaired meshes, meshes that are not closed
+//! (counted in their notes) and unit mistakes give warnings.
 
 mod mesh_support;
 
@@ -72,32 +72,21 @@ fn non_finite_coordinate_is_an_error_naming_the_vertex() {
 }
 
 #[test]
-fn open_mesh_is_an_error_with_the_boundary_count_and_an_edge() {
+fn open_mesh_loads_with_its_boundary_edges_counted() {
     let dir = tempfile::tempdir().unwrap();
     let (v, mut t) = cube();
     t.pop();
     let p = write_text(dir.path(), "open.obj", &obj_text(&v, &t));
-    let e = load(&p).unwrap_err();
-    match &e {
-        MeshError::Open { count, edge, .. } => {
-            assert_eq!(*count, 3);
-            // The edge is one of the removed triangle's.
-            let removed = [1, 7, 5].map(|i| v[i]);
-            assert!(
-                removed.contains(&edge[0]) && removed.contains(&edge[1]),
-                "{edge:?}"
-            );
-        }
-        other => panic!("{other:?}"),
-    }
-    assert!(
-        e.to_string().contains("open.obj") && e.to_string().contains("boundary"),
-        "{e}"
-    );
+    let (m, notes) = load(&p).unwrap();
+    assert_eq!(m.triangles.len(), 11);
+    assert_eq!(notes.boundary_edges, 3);
+    assert!(!notes.is_closed());
+    let what = notes.defects().unwrap();
+    assert!(what.contains("not closed: 3 boundary edges"), "{what}");
 }
 
 #[test]
-fn non_manifold_mesh_is_an_error() {
+fn non_manifold_mesh_loads_with_its_non_manifold_edge_counted() {
     // Two closed tetrahedra sharing one edge: that edge has four triangles.
     let dir = tempfile::tempdir().unwrap();
     let v = [
@@ -111,20 +100,12 @@ fn non_manifold_mesh_is_an_error() {
     let tet = |a, b, c, d| [[a, b, c], [a, c, d], [a, d, b], [b, d, c]];
     let t: Vec<[usize; 3]> = tet(0, 1, 2, 3).into_iter().chain(tet(0, 1, 4, 5)).collect();
     let p = write_text(dir.path(), "bowtie.obj", &obj_text(&v, &t));
-    let e = load(&p).unwrap_err();
-    match &e {
-        MeshError::NonManifold {
-            count,
-            triangles,
-            edge,
-            ..
-        } => {
-            assert_eq!((*count, *triangles), (1, 4));
-            assert!(edge.contains(&v[0]) && edge.contains(&v[1]));
-        }
-        other => panic!("{other:?}"),
-    }
-    assert!(e.to_string().contains("bowtie.obj") && e.to_string().contains("manifold"));
+    let (_, notes) = load(&p).unwrap();
+    assert_eq!(notes.non_manifold_edges, 1);
+    assert_eq!((notes.boundary_edges, notes.components), (0, 1));
+    assert!(!notes.is_closed());
+    let what = notes.defects().unwrap();
+    assert!(what.contains("not manifold: 1 edge"), "{what}");
 }
 
 #[test]
@@ -212,16 +193,20 @@ vertices = [[0, 0, -1, 0, 0, 0]]
 #[test]
 fn scene_errors_name_the_scene_the_field_and_the_mesh_file() {
     let dir = tempfile::tempdir().unwrap();
-    let (v, mut t) = cube();
-    t.pop();
-    write_text(dir.path(), "open.obj", &obj_text(&v, &t));
-    let p = scene(dir.path(), "mm", "name = \"cup\"\nfile = \"open.obj\"");
+    // Every triangle of zero area: nothing to make parts of.
+    let (v, t) = cube();
+    let t: Vec<[usize; 3]> = t.iter().map(|x| [x[0], x[1], x[1]]).collect();
+    write_text(dir.path(), "flat.obj", &obj_text(&v, &t));
+    let p = scene(dir.path(), "mm", "name = \"cup\"\nfile = \"flat.obj\"");
     let e = load_scene(&p, &SceneOverrides::default()).unwrap_err();
     let msg = e.to_string();
     assert!(msg.contains("scene.toml"), "{msg}");
     assert_eq!(e.field.as_deref(), Some("object.mesh[0] (`cup`).file"));
     assert!(e.line.is_some());
-    assert!(msg.contains("open.obj") && msg.contains("open"), "{msg}");
+    assert!(
+        msg.contains("flat.obj") && msg.contains("zero area"),
+        "{msg}"
+    );
     // A missing file, a bad scale, a bad setting, an unknown field.
     let p = scene(dir.path(), "mm", "name = \"cup\"\nfile = \"nowhere.stl\"");
     let msg = load_scene(&p, &SceneOverrides::default())
@@ -349,7 +334,7 @@ fn repaired_mesh_in_a_scene_gives_a_warning() {
 }
 
 #[test]
-fn non_orientable_closed_surface_is_an_error() {
+fn non_orientable_closed_surface_loads_with_its_conflicts_counted() {
     // The six-vertex projective plane: closed, every edge in two triangles, not orientable.
     let dir = tempfile::tempdir().unwrap();
     let v = [
@@ -376,9 +361,11 @@ fn non_orientable_closed_surface_is_an_error() {
     .map(|x| x.map(|i| i - 1))
     .collect();
     let p = write_text(dir.path(), "rp2.obj", &obj_text(&v, &t));
-    let e = load(&p).unwrap_err();
-    assert!(matches!(e, MeshError::NotOrientable { .. }), "{e:?}");
-    assert!(e.to_string().contains("rp2.obj") && e.to_string().contains("oriented"));
+    let (_, notes) = load(&p).unwrap();
+    assert!(notes.orientation_conflicts > 0, "{notes:?}");
+    assert_eq!((notes.boundary_edges, notes.non_manifold_edges), (0, 0));
+    assert!(!notes.is_closed());
+    assert!(notes.defects().unwrap().contains("not orientable"));
 }
 
 #[test]

@@ -79,7 +79,7 @@ fn box_mesh_is_one_part_with_the_signed_distances_of_the_cuboid() {
     assert_eq!(loaded.decomposition.parts.len(), 1);
     assert!((loaded.mesh.volume() - 8.0 * h.x * h.y * h.z).abs() < 1e-9 * 48000.0);
     assert!(
-        loaded.volume_error.error < 1e-12,
+        loaded.volume_error.is_some_and(|e| e.error < 1e-12),
         "{:?}",
         loaded.volume_error
     );

@@ -95,20 +95,29 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
         scene.object.parts().len()
     );
     for m in &report.meshes {
+        let volume = match (m.volume_error, m.covered_fraction, m.excess_fraction) {
+            (Some(e), Some(c), Some(x)) => format!(
+                "volume error {:.2} % (covered {:.2} %, excess {:.2} %)",
+                100.0 * e,
+                100.0 * c,
+                100.0 * x
+            ),
+            _ => "no volume error (not closed)".to_string(),
+        };
         let _ = writeln!(
             out,
-            "mesh       {} ({}): {} triangles, {} part{}{}, volume error {:.2} % (covered {:.2} %, \
-             excess {:.2} %), {} {:.3} s",
+            "mesh       {} ({}): {} triangles, {} part{}{}, {volume}, {} {:.3} s",
             m.name,
             m.file,
             m.triangles,
             m.parts,
             if m.parts == 1 { "" } else { "s" },
             if m.convex { " (convex)" } else { "" },
-            100.0 * m.volume_error,
-            100.0 * m.covered_fraction,
-            100.0 * m.excess_fraction,
-            if m.cached { "from the cache in" } else { "decomposed in" },
+            if m.cached {
+                "from the cache in"
+            } else {
+                "decomposed in"
+            },
             m.decomposition_s
         );
     }

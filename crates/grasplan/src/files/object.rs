@@ -35,9 +35,10 @@
 //! 32), `max_hull_vertices` (default 64) and `volume_grid` (columns per side of the
 //! volume-error estimate, default 128); see [`DecompositionSettings`]. The parts are cached
 //! in `.grasplan-cache/` beside the scene file (see [`crate::mesh::cache`]). A mesh that is
-//! empty, corrupt, open or not manifold is an error naming this file, the field and the mesh
-//! file; a repaired mesh (degenerate triangles dropped, orientation fixed) and a mesh of a
-//! size far from the hand's (a unit mistake) give warnings.
+//! empty or corrupt is an error naming this file, the field and the mesh file; a mesh that is not closed or not manifold is decomposed as a triangle soup with a
+//! warning naming what is wrong (see [`crate::mesh::decompose`]); a repaired mesh
+//! (degenerate triangles dropped, orientation fixed) and a mesh of a size far from the
+//! hand's (a unit mistake) give warnings.
 
 use super::{read, FileError, LengthUnit, Units};
 use crate::geometry::object::{Object, Part};
@@ -264,10 +265,11 @@ pub struct MeshStats {
     pub convex: bool,
     /// Number of convex parts.
     pub parts: usize,
-    /// The mesh's volume (length unit³, after scale).
-    pub volume: f64,
-    /// The decomposition's volume error (see [`crate::mesh::VolumeError`]).
-    pub volume_error: crate::mesh::VolumeError,
+    /// The mesh's volume (length unit³, after scale); `None` if the mesh is not closed.
+    pub volume: Option<f64>,
+    /// The decomposition's volume error (see [`crate::mesh::VolumeError`]); `None` if the
+    /// mesh is not closed (it has no inside to compare with).
+    pub volume_error: Option<crate::mesh::VolumeError>,
     /// Seconds spent on the parts in this load (decomposition, or reading the cache).
     pub decomposition_s: f64,
     /// Whether the parts came from the cache.
@@ -434,7 +436,7 @@ pub fn build_object(
             triangles: loaded.mesh.triangles.len(),
             convex: loaded.decomposition.convex,
             parts: loaded.decomposition.parts.len(),
-            volume: loaded.volume_error.mesh_volume,
+            volume: loaded.volume_error.map(|e| e.mesh_volume),
             volume_error: loaded.volume_error,
             decomposition_s: loaded.decomposition_s,
             cached: matches!(loaded.cache, CacheOutcome::Hit(_)),

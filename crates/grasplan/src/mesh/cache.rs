@@ -12,7 +12,8 @@
 //! version   u32                 FORMAT_VERSION
 //! key       [u8; 32]            the full key (a mismatch is treated as a miss)
 //! convex    u8                  1 if the mesh was convex
-//! error     7 × f64, u32        the VolumeError fields, grid last
+//! error     7 × f64, u32        the VolumeError fields, then 1.0 if there is none (a mesh
+//!                               that is not closed; the fields are then NaN) or 0.0, grid last
 //! parts     u32, then per part: u32 vertex count, 3 × f64 per vertex
 //! checksum  [u8; 32]            BLAKE3 of everything before it
 //! ```
@@ -45,8 +46,8 @@ pub struct Entry {
     pub parts: Vec<Vec<Point3>>,
     /// Whether the mesh was convex.
     pub convex: bool,
-    /// The volume error computed with the parts.
-    pub volume_error: VolumeError,
+    /// The volume error computed with the parts (`None` for a mesh that is not closed).
+    pub volume_error: Option<VolumeError>,
 }
 
 /// The key of a mesh file's decomposition.
@@ -81,7 +82,16 @@ fn encode(key: &Key, e: &Entry) -> Vec<u8> {
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(key);
     out.push(u8::from(e.convex));
-    let v = &e.volume_error;
+    let none = VolumeError {
+        mesh_volume: f64::NAN,
+        union_volume: f64::NAN,
+        covered_fraction: f64::NAN,
+        excess_fraction: f64::NAN,
+        error: f64::NAN,
+        grid: 0,
+        grid_volume_check: f64::NAN,
+    };
+    let v = e.volume_error.as_ref().unwrap_or(&none);
     for x in [
         v.mesh_volume,
         v.union_volume,
@@ -89,7 +99,7 @@ fn encode(key: &Key, e: &Entry) -> Vec<u8> {
         v.excess_fraction,
         v.error,
         v.grid_volume_check,
-        0.0,
+        if e.volume_error.is_none() { 1.0 } else { 0.0 },
     ] {
         out.extend_from_slice(&x.to_le_bytes());
     }
@@ -183,7 +193,7 @@ fn decode(bytes: &[u8], key: &Key) -> Result<Entry, String> {
     Ok(Entry {
         parts,
         convex,
-        volume_error: VolumeError {
+        volume_error: (f[6] == 0.0).then_some(VolumeError {
             mesh_volume: f[0],
             union_volume: f[1],
             covered_fraction: f[2],
@@ -191,7 +201,7 @@ fn decode(bytes: &[u8], key: &Key) -> Result<Entry, String> {
             error: f[4],
             grid_volume_check: f[5],
             grid,
-        },
+        }),
     })
 }
 

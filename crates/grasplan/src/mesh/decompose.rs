@@ -100,7 +100,17 @@ pub struct Decomposition {
 
 /// Decomposes `mesh` (`path` names it in errors) into convex parts.
 ///
-/// A convex mesh ([`TriMesh::is_convex`] with [`CONVEX_RELATIVE_TOLERANCE`]) gives one part,
+/// A mesh that does not bound a solid ([`TriMesh::is_closed_solid`] false: holes,
+/// non-manifold or conflicting edges, a triangle soup) is decomposed as a soup: if its
+/// vertices are in convex position (every vertex on one side of every triangle's plane,
+/// whichever way the triangle faces, within [`CONVEX_RELATIVE_TOLERANCE`]) the one part is
+/// their hull; otherwise V-HACD runs on the triangles as they are. V-HACD needs no
+/// orientation: it marks the voxels the triangles cross, then fills from outside every voxel
+/// reachable without crossing one; what the fill does not reach is inside. A hole wider than
+/// a voxel lets the fill in, so such a mesh gives parts that hug its surface (about a voxel
+/// thick) rather than its enclosed volume.
+///
+/// A convex closed mesh ([`TriMesh::is_convex`] with [`CONVEX_RELATIVE_TOLERANCE`]) gives one part,
 /// the hull of its vertices. Otherwise V-HACD runs with the `settings`, and each part is the
 /// hull of the mesh's surface pieces inside that part's voxels (parry's "exact" hulls),
 /// falling back to the hull of the part's voxels when those pieces are flat (a part with
@@ -124,9 +134,15 @@ pub fn decompose(
     // clearly more volume than the mesh is not convex (a mesh passing the plane test differs
     // from its hull by about its area × the tolerance, far below this margin).
     let all: Vec<PVector> = mesh.vertices.iter().map(to_pv).collect();
-    let clearly_concave = hull_vertices(&all)
-        .is_some_and(|(_, hull_volume)| hull_volume > (1.0 + CONVEX_VOLUME_MARGIN) * mesh.volume());
-    if !clearly_concave && mesh.is_convex(CONVEX_RELATIVE_TOLERANCE) {
+    let convex = if mesh.is_closed_solid() {
+        let clearly_concave = hull_vertices(&all).is_some_and(|(_, hull_volume)| {
+            hull_volume > (1.0 + CONVEX_VOLUME_MARGIN) * mesh.volume()
+        });
+        !clearly_concave && mesh.is_convex(CONVEX_RELATIVE_TOLERANCE)
+    } else {
+        mesh.in_convex_position(CONVEX_RELATIVE_TOLERANCE)
+    };
+    if convex {
         let pts: Vec<PVector> = mesh.vertices.iter().map(to_pv).collect();
         // The mesh's own hull, never reduced: it is the mesh.
         let (part, input) = build_part(&pts, usize::MAX)

@@ -7,17 +7,23 @@
 //! 1. [`TriMesh::parse`] reads the file (format from the extension: `.stl` or `.obj`),
 //!    multiplies every coordinate by `scale` (the caller's length unit per mesh unit) and
 //!    validates it ([`TriMesh::from_raw`]): vertices with identical coordinates are welded,
-//!    zero-area triangles are dropped and counted, then the mesh must be closed (every edge
-//!    used by exactly two triangles) and consistently oriented; an inconsistently oriented
-//!    but orientable mesh is made consistent, and a mesh of negative signed volume (normals
-//!    inward) is flipped. What was repaired is in [`MeshNotes`].
-//! 2. [`decompose`] turns the mesh into convex parts: a convex mesh (every vertex on the
-//!    inner side of every triangle's plane within [`CONVEX_RELATIVE_TOLERANCE`]) is one part,
-//!    the hull of its vertices; any other mesh goes through V-HACD (parry's port of Mamou's
-//!    volumetric hierarchical approximate convex decomposition), with the
-//!    [`DecompositionSettings`].
+//!    zero-area triangles are dropped and counted, boundary edges (used by one triangle),
+//!    non-manifold edges (used by more than two) and connected pieces are counted, the
+//!    triangles are oriented consistently across every edge of two triangles, and a closed
+//!    mesh (no boundary or non-manifold edge, no orientation conflict) of negative signed
+//!    volume (normals inward) is flipped. What was repaired and what is wrong is in
+//!    [`MeshNotes`]. Only an empty mesh, a non-finite coordinate, a bad index, all triangles
+//!    degenerate or a closed mesh of zero volume are errors.
+//! 2. [`decompose`] turns the mesh into convex parts: a convex closed mesh (every vertex on
+//!    the inner side of every triangle's plane within [`CONVEX_RELATIVE_TOLERANCE`]), or a
+//!    mesh that is not closed whose vertices are in convex position, is one part, the hull of
+//!    its vertices; any other mesh goes through V-HACD (parry's port of Mamou's volumetric
+//!    hierarchical approximate convex decomposition), with the [`DecompositionSettings`];
+//!    V-HACD works on a triangle soup as well (its inside is what a flood fill of the voxels
+//!    from outside does not reach). A mesh that gives no part with a volume (a flat sheet)
+//!    is an error.
 //! 3. [`volume_error`] measures how well the union of the parts matches the mesh (see
-//!    [`VolumeError`] for the estimator).
+//!    [`VolumeError`] for the estimator); only for a closed mesh, whose inside it needs.
 //! 4. [`load_decomposed`] does all three with a cache ([`cache`]): the parts are stored in a
 //!    directory keyed by a hash of the mesh file's bytes, the scale and every setting, so a
 //!    second load skips V-HACD.
@@ -97,37 +103,7 @@ pub enum MeshError {
         /// The number of vertices.
         vertices: usize,
     },
-    /// Edges used by a single triangle: the mesh does not bound a solid.
-    #[error("{}: the mesh is open: {count} boundary edge(s) (used by one triangle), e.g. the edge {:?} – {:?}", path.display(), edge[0], edge[1])]
-    Open {
-        /// The mesh file.
-        path: PathBuf,
-        /// Number of boundary edges.
-        count: usize,
-        /// One boundary edge (its end points, caller's unit).
-        edge: [[f64; 3]; 2],
-    },
-    /// Edges used by more than two triangles.
-    #[error("{}: the mesh is not manifold: {count} edge(s) used by more than two triangles, e.g. the edge {:?} – {:?} used by {triangles}", path.display(), edge[0], edge[1])]
-    NonManifold {
-        /// The mesh file.
-        path: PathBuf,
-        /// Number of such edges.
-        count: usize,
-        /// One such edge.
-        edge: [[f64; 3]; 2],
-        /// How many triangles use it.
-        triangles: usize,
-    },
-    /// The triangles cannot be oriented consistently (a Möbius-like surface).
-    #[error("{}: the mesh cannot be oriented consistently (near the edge {:?} – {:?})", path.display(), edge[0], edge[1])]
-    NotOrientable {
-        /// The mesh file.
-        path: PathBuf,
-        /// An edge where the orientation conflicts.
-        edge: [[f64; 3]; 2],
-    },
-    /// The mesh encloses no volume.
+    /// A closed mesh that encloses no volume (a flat, doubled surface).
     #[error("{}: the mesh encloses no volume (signed volume {volume:e})", path.display())]
     ZeroVolume {
         /// The mesh file.
@@ -153,25 +129,77 @@ pub enum MeshError {
     },
 }
 
-/// What validation repaired in a mesh.
+/// What validation repaired in a mesh, and what is wrong with it that no repair fixes.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct MeshNotes {
     /// Vertices of the file merged into another with identical coordinates.
     pub welded_vertices: usize,
     /// Zero-area triangles dropped.
     pub dropped_degenerate: usize,
-    /// Triangles flipped to agree with their neighbours' orientation.
+    /// Triangles flipped to agree with their neighbours' orientation (across edges of two
+    /// triangles).
     pub flipped_for_consistency: usize,
-    /// Whether the whole mesh was flipped because its normals pointed inward.
+    /// Whether the whole mesh was flipped because its normals pointed inward (closed meshes
+    /// only: an open one has no signed volume to tell).
     pub reversed_inward: bool,
+    /// Edges used by a single triangle (a hole's rim): the mesh is not closed.
+    pub boundary_edges: usize,
+    /// Edges used by more than two triangles: the mesh is not manifold.
+    pub non_manifold_edges: usize,
+    /// Edges of two triangles whose orientations conflict after the repair (a Möbius-like
+    /// surface, or pieces glued across non-manifold edges): the mesh cannot be oriented.
+    pub orientation_conflicts: usize,
+    /// Connected pieces (triangles joined through shared edges).
+    pub components: usize,
 }
 
-/// A closed, manifold, outward-oriented triangle mesh (caller's length unit).
+impl MeshNotes {
+    /// Whether the mesh bounds a solid: closed (no boundary edge), manifold and consistently
+    /// oriented. Only then does it have an inside, a volume and a volume error.
+    pub fn is_closed(&self) -> bool {
+        self.boundary_edges == 0 && self.non_manifold_edges == 0 && self.orientation_conflicts == 0
+    }
+
+    /// What is wrong with a mesh that is not closed, e.g. "not closed: 3 boundary edges (used
+    /// by one triangle)"; `None` for a closed mesh.
+    pub fn defects(&self) -> Option<String> {
+        let mut what = Vec::new();
+        let s = |n: usize| if n == 1 { "" } else { "s" };
+        if self.boundary_edges > 0 {
+            what.push(format!(
+                "not closed: {} boundary edge{} (used by one triangle)",
+                self.boundary_edges,
+                s(self.boundary_edges)
+            ));
+        }
+        if self.non_manifold_edges > 0 {
+            what.push(format!(
+                "not manifold: {} edge{} used by more than two triangles",
+                self.non_manifold_edges,
+                s(self.non_manifold_edges)
+            ));
+        }
+        if self.orientation_conflicts > 0 {
+            what.push(format!(
+                "not orientable: {} edge{} where the triangles' orientations conflict",
+                self.orientation_conflicts,
+                s(self.orientation_conflicts)
+            ));
+        }
+        (!what.is_empty()).then(|| what.join("; "))
+    }
+}
+
+/// A validated triangle mesh (caller's length unit): welded, without degenerate triangles,
+/// oriented consistently where its edges allow. A closed one ([`MeshNotes::is_closed`]) is
+/// oriented outward; an open, non-manifold or non-orientable one is a triangle soup whose
+/// orientation means nothing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TriMesh {
     /// The vertices, each used by at least one triangle.
     pub vertices: Vec<Point3>,
-    /// The triangles as vertex indices, counter-clockwise seen from outside.
+    /// The triangles as vertex indices, counter-clockwise seen from outside (for a closed
+    /// mesh).
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -196,10 +224,14 @@ impl TriMesh {
     }
 
     /// Validates a triangle soup (`path` names it in errors): welds vertices with identical
-    /// coordinates, drops zero-area triangles ([`DEGENERATE_RELATIVE_TOLERANCE`]), requires
-    /// a closed manifold (errors [`MeshError::Open`], [`MeshError::NonManifold`]), orients the
-    /// triangles consistently ([`MeshError::NotOrientable`] if impossible) and outward
-    /// (flipping all if the signed volume is negative).
+    /// coordinates, drops zero-area triangles ([`DEGENERATE_RELATIVE_TOLERANCE`]), counts
+    /// boundary and non-manifold edges and connected pieces, orients the triangles
+    /// consistently across every edge of two triangles (counting the edges where that
+    /// conflicts) and, if the mesh is closed ([`MeshNotes::is_closed`]), outward (flipping all
+    /// if the signed volume is negative; a closed mesh of zero volume is
+    /// [`MeshError::ZeroVolume`]). A mesh that is not closed is kept, with its defects in the
+    /// notes: only an empty mesh, a non-finite coordinate, a bad index or all triangles
+    /// degenerate are errors here.
     pub fn from_raw(
         path: &Path,
         vertices: Vec<Point3>,
@@ -282,7 +314,10 @@ impl TriMesh {
             vertices: used,
             triangles: tris,
         };
-        notes.flipped_for_consistency = mesh.orient_consistently(path)?;
+        mesh.orient_consistently(&mut notes);
+        if !notes.is_closed() {
+            return Ok((mesh, notes));
+        }
         let volume = mesh.volume();
         let (lo, hi) = mesh.bounds();
         let scale3 = (hi - lo).iter().fold(0.0_f64, |m, &x| m.max(x)).powi(3);
@@ -301,10 +336,11 @@ impl TriMesh {
         Ok((mesh, notes))
     }
 
-    /// Checks closedness and manifoldness, then flips triangles (breadth-first from the first
-    /// triangle of each connected piece) so that every edge is traversed once in each
-    /// direction. Returns the number of triangles flipped.
-    fn orient_consistently(&mut self, path: &Path) -> Result<usize, MeshError> {
+    /// Counts boundary and non-manifold edges and connected pieces, then flips triangles
+    /// (breadth-first from the first triangle of each piece, across edges of exactly two
+    /// triangles) so that every such edge is traversed once in each direction, counting the
+    /// edges where that conflicts. Fills those fields of `notes`.
+    fn orient_consistently(&mut self, notes: &mut MeshNotes) {
         let mut edges: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
         for (ti, t) in self.triangles.iter().enumerate() {
             for k in 0..3 {
@@ -312,39 +348,37 @@ impl TriMesh {
                 edges.entry((a.min(b), a.max(b))).or_default().push(ti);
             }
         }
-        let edge_coords = |e: (u32, u32)| {
-            [
-                coords(&self.vertices[e.0 as usize]),
-                coords(&self.vertices[e.1 as usize]),
-            ]
-        };
-        let mut keys: Vec<&(u32, u32)> = edges.keys().collect();
-        keys.sort();
-        let open: Vec<_> = keys.iter().filter(|e| edges[e].len() == 1).collect();
-        if let Some(e) = open.first() {
-            return Err(MeshError::Open {
-                path: path.to_path_buf(),
-                count: open.len(),
-                edge: edge_coords(***e),
-            });
-        }
-        let over: Vec<_> = keys.iter().filter(|e| edges[e].len() > 2).collect();
-        if let Some(e) = over.first() {
-            return Err(MeshError::NonManifold {
-                path: path.to_path_buf(),
-                count: over.len(),
-                edge: edge_coords(***e),
-                triangles: edges[e].len(),
-            });
-        }
+        notes.boundary_edges = edges.values().filter(|t| t.len() == 1).count();
+        notes.non_manifold_edges = edges.values().filter(|t| t.len() > 2).count();
         // Whether triangle t traverses a → b (as opposed to b → a).
         let forward =
             |t: &[u32; 3], a: u32, b: u32| (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b);
         let n = self.triangles.len();
         let mut state: Vec<Option<bool>> = vec![None; n]; // Some(flipped)
+        let mut piece: Vec<bool> = vec![false; n];
         let mut flips = 0;
+        let mut conflicts = std::collections::BTreeSet::new();
+        let mut components = 0;
         let mut queue = std::collections::VecDeque::new();
         for seed in 0..n {
+            if !piece[seed] {
+                // A new connected piece (through any shared edge).
+                components += 1;
+                piece[seed] = true;
+                queue.push_back(seed);
+                while let Some(ti) = queue.pop_front() {
+                    let t = self.triangles[ti];
+                    for k in 0..3 {
+                        let (a, b) = (t[k], t[(k + 1) % 3]);
+                        for &nb in &edges[&(a.min(b), a.max(b))] {
+                            if !piece[nb] {
+                                piece[nb] = true;
+                                queue.push_back(nb);
+                            }
+                        }
+                    }
+                }
+            }
             if state[seed].is_some() {
                 continue;
             }
@@ -358,28 +392,25 @@ impl TriMesh {
                 for k in 0..3 {
                     let (a, b) = (t[k], t[(k + 1) % 3]);
                     let key = (a.min(b), a.max(b));
-                    for &nb in &edges[&key] {
-                        if nb == ti {
-                            continue;
-                        }
-                        // The neighbour must traverse b → a; as stored, does it go a → b?
-                        let same_dir = forward(&self.triangles[nb], a, b);
-                        match state[nb] {
-                            None => {
-                                state[nb] = Some(same_dir);
-                                if same_dir {
-                                    flips += 1;
-                                }
-                                queue.push_back(nb);
+                    let users = &edges[&key];
+                    if users.len() != 2 {
+                        continue; // a boundary or non-manifold edge orients nothing
+                    }
+                    let nb = if users[0] == ti { users[1] } else { users[0] };
+                    // The neighbour must traverse b → a; as stored, does it go a → b?
+                    let same_dir = forward(&self.triangles[nb], a, b);
+                    match state[nb] {
+                        None => {
+                            state[nb] = Some(same_dir);
+                            if same_dir {
+                                flips += 1;
                             }
-                            Some(f) if f != same_dir => {
-                                return Err(MeshError::NotOrientable {
-                                    path: path.to_path_buf(),
-                                    edge: edge_coords(key),
-                                })
-                            }
-                            Some(_) => {}
+                            queue.push_back(nb);
                         }
+                        Some(f) if f != same_dir => {
+                            conflicts.insert(key);
+                        }
+                        Some(_) => {}
                     }
                 }
             }
@@ -389,7 +420,9 @@ impl TriMesh {
                 t.swap(1, 2);
             }
         }
-        Ok(flips)
+        notes.flipped_for_consistency = flips;
+        notes.orientation_conflicts = conflicts.len();
+        notes.components = components;
     }
 
     /// The signed volume by the divergence theorem, Σ a·(b × c) / 6 over the triangles
@@ -420,6 +453,50 @@ impl TriMesh {
     pub fn diagonal(&self) -> f64 {
         let (lo, hi) = self.bounds();
         (hi - lo).norm()
+    }
+
+    /// Whether the mesh bounds a solid as it stands: every edge used by two triangles, once
+    /// in each direction, and a positive signed volume. [`TriMesh::from_raw`] gives such a
+    /// mesh exactly when its notes say [`MeshNotes::is_closed`].
+    pub fn is_closed_solid(&self) -> bool {
+        let mut directed: HashMap<(u32, u32), i32> = HashMap::new();
+        for t in &self.triangles {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let e = directed.entry((a.min(b), a.max(b))).or_insert(0);
+                // +1 for a → b with a < b, +16 for the other direction.
+                *e += if a < b { 1 } else { 16 };
+            }
+        }
+        directed.values().all(|&c| c == 17) && self.volume() > 0.0
+    }
+
+    /// Whether every vertex lies on one side of every triangle's plane (either side, so the
+    /// triangles' orientation does not matter), within `relative_tolerance` × the
+    /// bounding-box diagonal: the vertices are in convex position and the triangles lie on
+    /// their hull's surface.
+    pub fn in_convex_position(&self, relative_tolerance: f64) -> bool {
+        let tol = relative_tolerance * self.diagonal();
+        self.triangles.iter().all(|t| {
+            let [a, b, c] = self.corners(t);
+            let n = (b - a).cross(&(c - a));
+            let len = n.norm();
+            if len == 0.0 {
+                return true;
+            }
+            let n: Vector3 = n / len;
+            let off = n.dot(&a.coords);
+            let (mut lo, mut hi) = (0.0_f64, 0.0_f64);
+            for v in &self.vertices {
+                let d = n.dot(&v.coords) - off;
+                lo = lo.min(d);
+                hi = hi.max(d);
+                if lo < -tol && hi > tol {
+                    return false;
+                }
+            }
+            true
+        })
     }
 
     /// Whether every vertex lies on the inner side of every triangle's plane, within
@@ -536,15 +613,43 @@ pub struct DecomposedMesh {
     pub notes: MeshNotes,
     /// The parts (and whether the mesh was convex).
     pub decomposition: Decomposition,
-    /// How well the union of the parts matches the mesh.
-    pub volume_error: VolumeError,
+    /// How well the union of the parts matches the mesh; `None` for a mesh that is not
+    /// closed ([`MeshNotes::is_closed`]): the estimate compares the parts with the mesh's
+    /// inside, which an open surface or a soup does not have (a warning says so).
+    pub volume_error: Option<VolumeError>,
     /// Wall-clock seconds spent getting the parts in this load: V-HACD, hulls and volume
     /// error when computed, reading the cache file on a hit.
     pub decomposition_s: f64,
     /// Where the parts came from.
     pub cache: CacheOutcome,
-    /// Non-fatal problems (a corrupt or unwritable cache), for the caller to show.
+    /// Non-fatal problems, for the caller to show: what is wrong with a mesh that is not
+    /// closed and how it was decomposed, several components, a corrupt or unwritable cache.
     pub warnings: Vec<String>,
+}
+
+/// The warnings of a mesh's defects ([`MeshNotes::defects`], several components), with how
+/// it was decomposed (`convex`: its vertices' hull).
+fn defect_warnings(notes: &MeshNotes, convex: bool) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Some(what) = notes.defects() {
+        out.push(format!(
+            "{what}; decomposed as a triangle soup ({}); no volume error (the mesh has no inside \
+             to compare the parts with)",
+            if convex {
+                "its vertices are in convex position: one part, their hull"
+            } else {
+                "V-HACD: inside is what a flood fill of the voxels from outside does not reach"
+            }
+        ));
+    }
+    if notes.components > 1 {
+        out.push(format!(
+            "{} separate components (triangles joined by no edge); decomposed together, the \
+             parts cover their union",
+            notes.components
+        ));
+    }
+    out
 }
 
 /// Loads the mesh file `path` (coordinates × `scale`) and its convex parts, from the cache
@@ -561,6 +666,7 @@ pub fn load_decomposed(
     settings.validate()?;
     let bytes = read_bytes(path)?;
     let (mesh, notes) = TriMesh::parse(path, &bytes, scale)?;
+    let closed = notes.is_closed();
     let mut warnings = Vec::new();
     let key = cache::key(&bytes, scale, settings);
     let entry = cache_dir.map(|d| cache::entry_path(d, path, &key));
@@ -575,6 +681,7 @@ pub fn load_decomposed(
                     .collect::<Result<Vec<_>, _>>();
                 match parts {
                     Ok(parts) => {
+                        warnings.extend(defect_warnings(&notes, hit.convex));
                         return Ok(DecomposedMesh {
                             mesh,
                             notes,
@@ -587,7 +694,7 @@ pub fn load_decomposed(
                             decomposition_s: start.elapsed().as_secs_f64(),
                             cache: CacheOutcome::Hit(file.clone()),
                             warnings,
-                        })
+                        });
                     }
                     Err(e) => warnings.push(format!(
                         "cache file {} holds a degenerate part ({e}); recomputing",
@@ -604,7 +711,8 @@ pub fn load_decomposed(
     }
     let start = Instant::now();
     let decomposition = decompose(path, &mesh, settings)?;
-    let error = volume_error(&mesh, &decomposition.parts, settings.volume_grid);
+    let error = closed.then(|| volume_error(&mesh, &decomposition.parts, settings.volume_grid));
+    warnings.extend(defect_warnings(&notes, decomposition.convex));
     let decomposition_s = start.elapsed().as_secs_f64();
     let mut outcome = CacheOutcome::NotCached;
     if let Some(file) = entry {

@@ -256,16 +256,17 @@ pub struct MeshReport {
     pub convex: bool,
     /// Number of convex parts.
     pub parts: usize,
-    /// The mesh's volume (length unit³).
-    pub volume: f64,
+    /// The mesh's volume (length unit³); `null` for a mesh that is not closed (as are the
+    /// four fields below: an open surface has no inside to compare the parts with).
+    pub volume: Option<f64>,
     /// |M △ U| / |M|: the volume error of the parts' union U against the mesh M.
-    pub volume_error: f64,
+    pub volume_error: Option<f64>,
     /// |M ∩ U| / |M|.
-    pub covered_fraction: f64,
+    pub covered_fraction: Option<f64>,
     /// |U ∖ M| / |M|.
-    pub excess_fraction: f64,
+    pub excess_fraction: Option<f64>,
     /// The estimate's own quadrature error (grid volume of M vs its exact volume).
-    pub grid_volume_check: f64,
+    pub grid_volume_check: Option<f64>,
     /// Seconds spent on the parts in this run (decomposition, or reading the cache); varies.
     pub decomposition_s: f64,
     /// Whether the parts came from the cache; varies.
@@ -472,10 +473,10 @@ impl Report {
                     convex: m.convex,
                     parts: m.parts,
                     volume: m.volume,
-                    volume_error: m.volume_error.error,
-                    covered_fraction: m.volume_error.covered_fraction,
-                    excess_fraction: m.volume_error.excess_fraction,
-                    grid_volume_check: m.volume_error.grid_volume_check,
+                    volume_error: m.volume_error.map(|e| e.error),
+                    covered_fraction: m.volume_error.map(|e| e.covered_fraction),
+                    excess_fraction: m.volume_error.map(|e| e.excess_fraction),
+                    grid_volume_check: m.volume_error.map(|e| e.grid_volume_check),
                     decomposition_s: m.decomposition_s,
                     cached: m.cached,
                 })
