@@ -442,7 +442,7 @@ fn approach_frames(
             Some(hit) => {
                 let d = object.ball_contact(&hit.point, 0.0).contact.dist;
                 // NaN counts as off the surface.
-                if !(d.abs() <= on_surface) {
+                if d.is_nan() || d.abs() > on_surface {
                     dropped += 1;
                     continue;
                 }
