@@ -7,8 +7,8 @@ mod quality_fixtures;
 use grasplan::contact::GraspContact;
 use grasplan::contact::{ContactModel, TangentBasis};
 use grasplan::quality::{
-    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, Quality, QualityError,
-    QualitySettings, TaskScan,
+    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, OptimumReport, Quality,
+    QualityError, QualitySettings, TaskScan,
 };
 use grasplan::task::Task;
 use quality_fixtures::*;
@@ -32,6 +32,14 @@ fn exhaustive(
         }
     }
     best
+}
+
+/// A report without its solve counts (the replay's are the scans' and its own).
+fn without_solves(r: &OptimumReport) -> OptimumReport {
+    OptimumReport {
+        solves: Default::default(),
+        ..r.clone()
+    }
 }
 
 fn scans(grasps: &[Vec<GraspContact>], s: &QualitySettings, task: &Task) -> Vec<TaskScan> {
@@ -75,9 +83,11 @@ fn algorithm_3_returns_the_exhaustive_optimum_on_random_candidate_sets() {
             "set {set}: parallel differs"
         );
         assert_eq!(
-            report,
-            optimal_grasp_from_scans(&grasps, &serial, &task, &scans(&grasps, &serial, &task))
-                .unwrap(),
+            without_solves(&report),
+            without_solves(
+                &optimal_grasp_from_scans(&grasps, &serial, &task, &scans(&grasps, &serial, &task))
+                    .unwrap()
+            ),
             "set {set}: the replay on scans differs"
         );
         let want = exhaustive(&grasps, &serial, &task);
@@ -163,7 +173,11 @@ fn the_replay_on_scans_reports_what_algorithm_3_reports_along_trajectories() {
             let report = optimal_grasp(&grasps, &s, &task).unwrap();
             let replay =
                 optimal_grasp_from_scans(&grasps, &s, &task, &scans(&grasps, &s, &task)).unwrap();
-            assert_eq!(replay, report, "{model:?}, task {sign}");
+            assert_eq!(
+                without_solves(&replay),
+                without_solves(&report),
+                "{model:?}, task {sign}"
+            );
             assert!(report.pruned > 0, "{report:?}");
         }
     }

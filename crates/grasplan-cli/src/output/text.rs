@@ -169,12 +169,22 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
                         o.grasp, o.q, o.critical.index
                     );
                     grasp_block(&mut out, scene, &report.grasps[o.grasp]);
+                    let pruned_by = match report.settings.search_order.as_str() {
+                        "best-first" => "on their bounds",
+                        _ => "at k̂",
+                    };
+                    let cone = if t.cone_solves > 0 {
+                        format!(", {} interior-point solves", t.cone_solves)
+                    } else {
+                        String::new()
+                    };
                     let _ = writeln!(
                         out,
-                        "  search     {} of {} grasps evaluated along the task, {} pruned at k̂",
+                        "  search     {} of {} grasps evaluated along the task, {} pruned {pruned_by}; {} LP solves{cone}",
                         t.full_evaluations,
                         report.grasps.len(),
-                        t.pruned
+                        t.pruned,
+                        t.lp_solves
                     );
                 }
             }

@@ -20,6 +20,7 @@
 //!
 //! [search]
 //! coupling_tolerance = 1e-3                  # radians, on max |β_i − β_j| (not converted)
+//! order = "best-first"                       # Algorithm 3's order: best-first | paper
 //!
 //! [contact]
 //! model = "linearized"                       # linearized | exact | frictionless | soft_finger
@@ -54,6 +55,7 @@ use crate::feasible::FeasibleSettings;
 use crate::geometry::object::Object;
 use crate::hand::placement::PlacementSet;
 use crate::hand::HandModel;
+use crate::quality::SearchOrder;
 use crate::task::Task;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -91,6 +93,8 @@ struct ObjectSection {
 #[serde(deny_unknown_fields)]
 struct SearchSection {
     coupling_tolerance: Option<f64>,
+    #[serde(default)]
+    order: SearchOrder,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
@@ -206,6 +210,9 @@ pub struct Scene {
     pub feasible: FeasibleSettings,
     /// The contact model.
     pub contact: ContactSettings,
+    /// The order in which Algorithm 3 takes the candidates (`search.order`; the optimum is
+    /// the same in both).
+    pub order: SearchOrder,
     /// The tasks, in file order.
     pub tasks: Vec<Task>,
     /// What each mesh of the object gave (empty without meshes).
@@ -447,6 +454,7 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         placement_sets,
         feasible,
         contact,
+        order: file.search.order,
         tasks,
         meshes,
         warnings,

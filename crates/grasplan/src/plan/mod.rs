@@ -1,4 +1,5 @@
-//! The planner: Algorithm 1 over a scene's placements, then Algorithm 3 for every task, and
+//! The planner: Algorithm 1 over a scene's placements, then Algorithm 3 for every task (in
+//! the scene's [`crate::quality::SearchOrder`]), and
 //! the cross table (each task's optimum evaluated under every task, as at the end of
 //! Section 5).
 
@@ -9,7 +10,7 @@ use crate::feasible::{search, FeasibleError, FeasibleGrasp, SearchResult};
 use crate::files::scene::{ContactSettings, Scene};
 use crate::hand::placement::PlacementError;
 use crate::quality::{
-    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, OptimumReport, Quality,
+    optimal_grasp_from_scans_with, optimal_grasp_with, q, GraspEvaluator, OptimumReport, Quality,
     QualityError, QualitySettings, TaskScan,
 };
 use crate::task::Task;
@@ -178,8 +179,14 @@ pub fn plan(
     for (i, task) in scene.tasks.iter().enumerate() {
         progress(Phase::Optimum, i, scene.tasks.len());
         let report = match &scans {
-            Some(by_task) => optimal_grasp_from_scans(&candidates, &settings, task, &by_task[i])?,
-            None => optimal_grasp(&candidates, &settings, task)?,
+            Some(by_task) => optimal_grasp_from_scans_with(
+                &candidates,
+                &settings,
+                task,
+                &by_task[i],
+                scene.order,
+            )?,
+            None => optimal_grasp_with(&candidates, &settings, task, scene.order)?,
         };
         let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
             grasp: o.index,

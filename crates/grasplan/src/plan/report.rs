@@ -44,6 +44,9 @@ pub struct SettingsReport {
     pub f_max: f64,
     /// Whether the palm is a contact.
     pub palm_contact: bool,
+    /// Algorithm 3's order, "paper" or "best-first" (empty in older reports).
+    #[serde(default)]
+    pub search_order: String,
 }
 
 /// Counts of Algorithm 1.
@@ -170,6 +173,13 @@ pub struct TaskReport {
     pub full_evaluations: usize,
     /// Algorithm 3: candidates discarded from one solve at the incumbent's k̂.
     pub pruned: usize,
+    /// Algorithm 3: the LP solves it made (for the exact cone, those of its pyramids; with
+    /// `--all-q`, the scans' of this task and the replay's). Absent from older reports.
+    #[serde(default)]
+    pub lp_solves: usize,
+    /// Algorithm 3: the exact cone's interior-point solves (0 for the LP models).
+    #[serde(default)]
+    pub cone_solves: usize,
     /// Q of every grasp by id (`null`: cannot hold the task), with `--all-q`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub q_by_grasp: Option<Vec<Option<f64>>>,
@@ -397,6 +407,11 @@ impl Report {
                 mu: scene.contact.mu,
                 f_max: scene.contact.f_max,
                 palm_contact: scene.contact.palm,
+                search_order: match scene.order {
+                    crate::quality::SearchOrder::Paper => "paper",
+                    crate::quality::SearchOrder::BestFirst => "best-first",
+                }
+                .to_string(),
             },
             feasible_count: result.search.grasps.len(),
             search: SearchReport {
@@ -429,6 +444,8 @@ impl Report {
                     }),
                     full_evaluations: tr.report.full_evaluations,
                     pruned: tr.report.pruned,
+                    lp_solves: tr.report.solves.lp_solves(&scene.contact.model),
+                    cone_solves: tr.report.solves.cone_solves(&scene.contact.model),
                     q_by_grasp: tr
                         .q_by_grasp
                         .as_ref()

@@ -250,6 +250,137 @@ impl SigmaBound {
     }
 }
 
+/// The right-hand sides b_k = −w_k of a task's samples, by component (for the dual bounds
+/// of [`BoundWorkspace::q_lower_bound`], which take bᵀz at every sample).
+pub(crate) struct TaskRhs {
+    /// `b[k]` of every sample.
+    b: Vec<Wrench>,
+    /// `by_row[i][k]` = b_k[i].
+    by_row: [Vec<f64>; 6],
+}
+
+impl TaskRhs {
+    pub(crate) fn new(samples: &[TaskSample]) -> Self {
+        let b: Vec<Wrench> = samples.iter().map(|s| -s.wrench).collect();
+        let by_row = std::array::from_fn(|i| b.iter().map(|w| w[i]).collect());
+        TaskRhs { b, by_row }
+    }
+
+    /// max_k b_kᵀz (−∞ for a task without samples).
+    fn max_dot(&self, z: &Wrench) -> f64 {
+        const LANES: usize = 4;
+        let n = self.b.len();
+        let mut best = [f64::NEG_INFINITY; LANES];
+        let r = &self.by_row;
+        let full = n - n % LANES;
+        for k0 in (0..full).step_by(LANES) {
+            for (l, m) in best.iter_mut().enumerate() {
+                let k = k0 + l;
+                let v = z[0] * r[0][k]
+                    + z[1] * r[1][k]
+                    + z[2] * r[2][k]
+                    + z[3] * r[3][k]
+                    + z[4] * r[4][k]
+                    + z[5] * r[5][k];
+                *m = if v > *m { v } else { *m };
+            }
+        }
+        let mut m = best.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        for b in &self.b[full..] {
+            m = m.max(b.dot(z));
+        }
+        m
+    }
+}
+
+/// A reusable LP workspace for lower bounds of Q of many grasps (one per thread): the
+/// solver's buffers are kept from one grasp to the next.
+#[derive(Default)]
+pub(crate) struct BoundWorkspace {
+    solver: Option<SigmaSolver>,
+}
+
+impl BoundWorkspace {
+    /// A lower bound of Q of `contacts` along a task (`rhs`) from one LP solve at each of
+    /// its samples `ks`, in order, each warm-started from the one before (the first cold):
+    /// `None` when some w_k cannot be equilibrated (so neither can the task), else the
+    /// largest over the solves of max(σ, max_i b_iᵀz), z the solve's optimal dual. Any dual
+    /// feasible z has b_iᵀz ≤ σ_min(b_i) ≤ Q at every sample i (weak duality, see
+    /// [`crate::lp`]), so one solve bounds Q along the whole task. The LP models solve
+    /// their own LP; the exact cone the pyramid of [`CONE_BOUND_EDGES`] edges around its
+    /// cone (σ_outer ≤ σ_exact, and a wrench that pyramid cannot equilibrate the cone
+    /// cannot either). The bound holds to the LP's tolerances (about 1e-11 relative): it
+    /// prunes only beyond a margin ([`GraspEvaluator::bound_proves_at_least`]). The solves
+    /// are added to `counts` (the exact cone's as `bound_solves`).
+    pub(crate) fn q_lower_bound(
+        &mut self,
+        contacts: &[GraspContact],
+        settings: &QualitySettings,
+        rhs: &TaskRhs,
+        ks: &[usize],
+        counts: &mut SolveCounts,
+    ) -> Result<Option<f64>, QualityError> {
+        let (gen, cone) = match settings.model {
+            ContactModel::ExactCone => {
+                let edges = CONE_BOUND_EDGES;
+                let widen = 1.0 / (std::f64::consts::PI / edges as f64).cos();
+                let outer: Vec<GraspContact> = contacts
+                    .iter()
+                    .map(|c| GraspContact {
+                        mu: c.mu * widen,
+                        ..c.clone()
+                    })
+                    .collect();
+                let model = ContactModel::LinearizedFriction { edges };
+                (
+                    wrench_generators(&outer, &model, settings.tangent_basis)?,
+                    true,
+                )
+            }
+            model => (
+                wrench_generators(contacts, &model, settings.tangent_basis)?,
+                false,
+            ),
+        };
+        let problem = SigmaProblem::new(gen.columns, gen.group, gen.weight, gen.contacts)
+            .map_err(lp_error)?;
+        let solver = match &mut self.solver {
+            Some(s) => {
+                s.set_problem(&problem);
+                s
+            }
+            slot => slot
+                .insert(SigmaSolver::new(&problem, SimplexSettings::default()).map_err(lp_error)?),
+        };
+        let mut bound = f64::NEG_INFINITY;
+        for (i, &k) in ks.iter().enumerate() {
+            let out = if i == 0 {
+                solver.solve_cold(&rhs.b[k])
+            } else {
+                solver.solve_warm(&rhs.b[k])
+            }
+            .map_err(lp_error)?;
+            if cone {
+                counts.bound_solves += 1;
+            } else {
+                let st = solver.stats();
+                counts.solves += 1;
+                counts.pivots += st.pivots;
+                counts.cold += usize::from(!st.warm_start || st.restarted);
+                counts.warm_zero_pivot += usize::from(st.warm_zero_pivot);
+            }
+            let SigmaMin::Equilibrated { sigma } = LinearSolver::convert(out)? else {
+                return Ok(None);
+            };
+            bound = bound.max(sigma);
+            if let Some(d) = solver.dual() {
+                bound = bound.max(rhs.max_dot(&d.z));
+            }
+        }
+        Ok(Some(bound))
+    }
+}
+
 /// One grasp's Q along a task with σ_min of every sample it solved
 /// ([`GraspEvaluator::scan`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -260,6 +391,8 @@ pub struct TaskScan {
     /// exact cone's bound proved it below Q), at the first sample that cannot be
     /// equilibrated and after it.
     pub sigmas: Vec<f64>,
+    /// The solves the scan made.
+    pub solves: SolveCounts,
 }
 
 /// Result of a quality evaluation that may stop early once σ_min reaches a bound.
@@ -305,6 +438,68 @@ pub struct SolveCounts {
     /// [`GraspEvaluator::sigma_below`], and wrenches the pyramid around the cone cannot
     /// equilibrate), not counted in `solves`.
     pub decided_by_bounds: usize,
+}
+
+impl std::ops::Add for SolveCounts {
+    type Output = SolveCounts;
+    fn add(self, o: SolveCounts) -> SolveCounts {
+        SolveCounts {
+            solves: self.solves + o.solves,
+            cold: self.cold + o.cold,
+            warm_zero_pivot: self.warm_zero_pivot + o.warm_zero_pivot,
+            pivots: self.pivots + o.pivots,
+            skipped: self.skipped + o.skipped,
+            bound_solves: self.bound_solves + o.bound_solves,
+            decided_by_bounds: self.decided_by_bounds + o.decided_by_bounds,
+        }
+    }
+}
+
+impl std::ops::AddAssign for SolveCounts {
+    fn add_assign(&mut self, o: SolveCounts) {
+        *self = *self + o;
+    }
+}
+
+impl std::ops::Sub for SolveCounts {
+    type Output = SolveCounts;
+    /// The solves made between two readings of one evaluator's counts (`later − earlier`).
+    fn sub(self, o: SolveCounts) -> SolveCounts {
+        SolveCounts {
+            solves: self.solves - o.solves,
+            cold: self.cold - o.cold,
+            warm_zero_pivot: self.warm_zero_pivot - o.warm_zero_pivot,
+            pivots: self.pivots - o.pivots,
+            skipped: self.skipped - o.skipped,
+            bound_solves: self.bound_solves - o.bound_solves,
+            decided_by_bounds: self.decided_by_bounds - o.decided_by_bounds,
+        }
+    }
+}
+
+impl std::iter::Sum for SolveCounts {
+    fn sum<I: Iterator<Item = SolveCounts>>(iter: I) -> SolveCounts {
+        iter.fold(SolveCounts::default(), |a, b| a + b)
+    }
+}
+
+impl SolveCounts {
+    /// The linear programmes solved: every solve of the LP models, the exact cone's LP bounds
+    /// (its pyramids).
+    pub fn lp_solves(&self, model: &ContactModel) -> usize {
+        match model {
+            ContactModel::ExactCone => self.bound_solves,
+            _ => self.solves + self.bound_solves,
+        }
+    }
+
+    /// The exact cone's interior-point solves (0 for the LP models).
+    pub fn cone_solves(&self, model: &ContactModel) -> usize {
+        match model {
+            ContactModel::ExactCone => self.solves,
+            _ => 0,
+        }
+    }
 }
 
 impl GraspEvaluator {
@@ -412,6 +607,13 @@ impl GraspEvaluator {
         let upper = cone.coarse.inner.cold(&b)?;
         self.counts.bound_solves += 2;
         Ok(Some((lower, upper)))
+    }
+
+    /// Whether a lower bound of Q from [`BoundWorkspace::q_lower_bound`] proves Q ≥ `q`,
+    /// beyond a relative margin of 1e-9 and an absolute one of 1e-9 (far above the LP's
+    /// tolerance, so that a grasp of Q = `q` is never pruned on its bound).
+    pub(crate) fn bound_proves_at_least(lower: f64, q: f64) -> bool {
+        proves_at_least(lower, q)
     }
 
     /// Whether σ_min(`w_ext`) < `q` (false when `w_ext` cannot be equilibrated): Step 4 of
@@ -782,10 +984,15 @@ impl GraspEvaluator {
     /// that [`super::optimal_grasp_from_scans`] replays Algorithm 3 on.
     pub fn scan(&mut self, task: &Task) -> Result<TaskScan, QualityError> {
         let mut sigmas = Vec::with_capacity(task.samples().len());
+        let before = self.counts;
         match self.run(task, f64::INFINITY, Some(&mut sigmas), true)? {
             Bounded::Done(quality) => {
                 sigmas.resize(task.samples().len(), f64::NAN);
-                Ok(TaskScan { quality, sigmas })
+                Ok(TaskScan {
+                    quality,
+                    sigmas,
+                    solves: self.counts - before,
+                })
             }
             Bounded::AtLeastBound => unreachable!("no finite σ reaches an infinite bound"),
         }

@@ -27,7 +27,10 @@ pub use evaluator::{
     GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan, CONE_BOUND_EDGES,
     CONE_CURVE_EDGES, CONE_FINE_EDGES,
 };
-pub use optimum::{optimal_grasp, optimal_grasp_from_scans, Optimum, OptimumReport, REPLAY_MARGIN};
+pub use optimum::{
+    optimal_grasp, optimal_grasp_from_scans, optimal_grasp_from_scans_with, optimal_grasp_with,
+    Optimum, OptimumReport, SearchOrder, REPLAY_MARGIN,
+};
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};
 use crate::task::Task;

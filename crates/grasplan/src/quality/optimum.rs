@@ -1,10 +1,33 @@
-//! Algorithm 3: the globally optimal grasp among candidates, with the pruning of Step 4.
+//! Algorithm 3: the globally optimal grasp among candidates, with the pruning of Step 4,
+//! in the paper's order or best-first ([`SearchOrder`]).
 
-use super::evaluator::{Bounded, TaskScan};
+use super::evaluator::{BoundWorkspace, Bounded, SolveCounts, TaskRhs, TaskScan};
 use super::{GraspEvaluator, Quality, QualityError, QualitySettings};
 use crate::contact::{GraspContact, Wrench};
 use crate::task::Task;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// The order in which Algorithm 3 takes its candidates. Both find the same optimum (the
+/// lowest index among the smallest Q), with the same Q and critical sample, bit for bit;
+/// they differ in the work done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchOrder {
+    /// The paper's: candidates in index order, and after each improvement of the incumbent
+    /// a cold solve at its critical sample k̂ for every remaining candidate (Step 4). Its
+    /// cost grows faster than the number of candidates (every improvement re-checks all of
+    /// them); kept for the reproduction of the paper's counts.
+    Paper,
+    /// Best-first (the default): each candidate's Q is bounded from below by LP solves at
+    /// the critical samples found so far (and their duals, which bound σ at every sample),
+    /// candidates are evaluated in increasing order of that bound, and the search stops
+    /// when the smallest bound left proves Q ≥ Q̂. See [`optimal_grasp_with`].
+    #[default]
+    BestFirst,
+}
 
 /// The optimal grasp.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,12 +51,17 @@ pub struct OptimumReport {
     pub full_evaluations: usize,
     /// Of those, evaluations stopped early because some σ_min,k reached the incumbent's Q̂.
     pub stopped_early: usize,
-    /// Candidates discarded by Step 4 from the single solve at the incumbent's k̂
-    /// (σ_min,k̂ ≥ Q̂, or w_k̂ cannot be equilibrated).
+    /// Candidates discarded without a full evaluation: by Step 4 from the single solve at
+    /// the incumbent's k̂ (σ_min,k̂ ≥ Q̂, or w_k̂ cannot be equilibrated), or best-first by
+    /// their lower bound. `full_evaluations + pruned = candidates`.
     pub pruned: usize,
+    /// The σ_min solves the search made, summed over the candidates (deterministic, for any
+    /// number of threads). Replayed on scans: the scans' solves and the replay's own.
+    pub solves: SolveCounts,
 }
 
-/// Algorithm 3 over `grasps` (each a list of contacts) for `task`.
+/// Algorithm 3 over `grasps` (each a list of contacts) for `task`, in the paper's order
+/// ([`SearchOrder::Paper`]; see [`optimal_grasp_with`]).
 ///
 /// The optimum is the candidate with the smallest Q; among equal Q the **lowest index**
 /// wins (candidates are scanned in index order and the incumbent is replaced only by a
@@ -45,30 +73,48 @@ pub fn optimal_grasp(
     settings: &QualitySettings,
     task: &Task,
 ) -> Result<OptimumReport, QualityError> {
-    search(
-        grasps,
-        settings,
-        task,
-        |_, bound, ev| ev.get()?.quality_bounded(task, bound),
-        |_, w, inc, ev| ev.get()?.sigma_below(w, inc.q),
-    )
+    optimal_grasp_with(grasps, settings, task, SearchOrder::Paper)
+}
+
+/// Algorithm 3 over `grasps` for `task`, taking the candidates in `order`: the optimum of
+/// [`optimal_grasp`] (the lowest index among the smallest Q; its Q and critical sample
+/// bit for bit, as both evaluate the optimum with the same solves), the counts of the
+/// order's work.
+///
+/// Best-first keeps, for every candidate, a lower bound of its Q: the largest over the
+/// *critical set* (the critical samples of every incumbent so far, and the first failing
+/// sample of every candidate found unable to hold the task) of one LP solve each,
+/// warm-started from the candidate's previous one, and of its dual bound at every sample
+/// ([`GraspEvaluator`]'s lower bound: bᵀz ≤ σ_min(b) for a dual feasible z). Candidates are
+/// taken from a heap, smallest bound first (ties to the lower index): one whose bound
+/// misses samples of the critical set is checked against all of them at once and put back;
+/// one that is up to date is evaluated along the task (stopped at the first σ_min,k ≥ Q̂,
+/// or > Q̂ for an index below the incumbent's, which wins a tie). The search ends when the
+/// smallest bound left proves Q ≥ Q̂ beyond a margin of 1e-9 (relative and absolute):
+/// every candidate left is pruned. A candidate whose bound solve cannot equilibrate its
+/// sample cannot hold the task and is pruned. The checks of candidates at the top of the
+/// heap are made in blocks, spread over threads with `settings.parallel`; the blocks
+/// depend only on the search's state, so results and counts are the same for any number
+/// of threads.
+pub fn optimal_grasp_with(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    order: SearchOrder,
+) -> Result<OptimumReport, QualityError> {
+    let evaluate = |_: usize, bound: f64, ev: &mut Slot<'_>| ev.get()?.quality_bounded(task, bound);
+    match order {
+        SearchOrder::Paper => search(grasps, settings, task, evaluate, |_, w, inc, ev| {
+            ev.get()?.sigma_below(w, inc.q)
+        }),
+        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate),
+    }
 }
 
 /// Algorithm 3 replayed on scans that every candidate has already had
 /// ([`GraspEvaluator::scan`], `scans[i]` of `grasps[i]` along `task`), as when Q of every
-/// grasp is wanted anyway (`plan --all-q`, the figures' Q maps): the same optimum, and the
-/// same counts, as [`optimal_grasp`], with almost no solve.
-///
-/// - Steps 2 and 5 (a candidate's Q, stopped once some σ_min,k ≥ Q̂): the scan is the same
-///   sequence of solves as the evaluation, so its σ's decide bit for bit: stopped early
-///   when a recorded σ_min,k ≥ Q̂ (before the first sample that cannot be equilibrated),
-///   else the scan's outcome.
-/// - Step 4 (one cold solve at the incumbent's k̂ per remaining candidate): the scan's
-///   σ_min,k̂ is a warm-started solve of the same LP, equal to the cold one to the solver's
-///   tolerance (about 1e-10 relative). It decides when it is farther than
-///   [`REPLAY_MARGIN`] (relative) from Q̂; otherwise, and where the scan has no σ at k̂
-///   (skipped, or at or after a failing sample), the cold solve is made, as Algorithm 3
-///   makes it.
+/// grasp is wanted anyway (`plan --all-q`, the figures' Q maps), in the paper's order: see
+/// [`optimal_grasp_from_scans_with`].
 ///
 /// # Errors
 /// As [`optimal_grasp`]; scans that do not fit the candidates or the task are a
@@ -78,6 +124,37 @@ pub fn optimal_grasp_from_scans(
     settings: &QualitySettings,
     task: &Task,
     scans: &[TaskScan],
+) -> Result<OptimumReport, QualityError> {
+    optimal_grasp_from_scans_with(grasps, settings, task, scans, SearchOrder::Paper)
+}
+
+/// Algorithm 3 in `order` replayed on scans of every candidate: the same optimum, and the
+/// same `full_evaluations`, `stopped_early` and `pruned`, as [`optimal_grasp_with`], with
+/// few solves (`solves` counts the scans' and the replay's own).
+///
+/// - Steps 2 and 5 (a candidate's Q, stopped once some σ_min,k ≥ Q̂): the scan is the same
+///   sequence of solves as the evaluation, so its σ's decide bit for bit: stopped early
+///   when a recorded σ_min,k ≥ Q̂ (> Q̂ where the candidate would win a tie, best-first;
+///   before the first sample that cannot be equilibrated), else the scan's outcome.
+/// - Step 4 of the paper's order (one cold solve at the incumbent's k̂ per remaining
+///   candidate): the scan's σ_min,k̂ is a warm-started solve of the same LP, equal to the
+///   cold one to the solver's tolerance (about 1e-10 relative). It decides when it is
+///   farther than [`REPLAY_MARGIN`] (relative) from Q̂; otherwise, and where the scan has
+///   no σ at k̂ (skipped, or at or after a failing sample), the cold solve is made, as
+///   Algorithm 3 makes it.
+/// - Best-first's lower bounds are solved as [`optimal_grasp_with`] solves them (about
+///   one LP solve per candidate): they decide the order, which the scans cannot replay
+///   bit for bit.
+///
+/// # Errors
+/// As [`optimal_grasp`]; scans that do not fit the candidates or the task are a
+/// [`QualityError::ScanMismatch`] naming the candidate.
+pub fn optimal_grasp_from_scans_with(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    scans: &[TaskScan],
+    order: SearchOrder,
 ) -> Result<OptimumReport, QualityError> {
     let k = task.samples().len();
     if scans.len() != grasps.len() {
@@ -93,20 +170,22 @@ pub fn optimal_grasp_from_scans(
             scans[i].sigmas.len()
         )));
     }
-    search(
-        grasps,
-        settings,
-        task,
-        |idx, bound, _| Ok(replay_evaluation(&scans[idx], bound)),
-        |j, w, inc, ev| {
+    let evaluate = |idx: usize, bound: f64, _: &mut Slot<'_>| -> Result<Bounded, QualityError> {
+        Ok(replay_evaluation(&scans[idx], bound))
+    };
+    let mut report = match order {
+        SearchOrder::Paper => search(grasps, settings, task, evaluate, |j, w, inc, ev| {
             let s = scans[j].sigmas[inc.critical_index];
             if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
                 Ok(s < inc.q)
             } else {
                 ev.get()?.sigma_below(w, inc.q)
             }
-        },
-    )
+        })?,
+        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate)?,
+    };
+    report.solves += scans.iter().map(|s| s.solves).sum();
+    Ok(report)
 }
 
 /// Step 4's recorded σ decides only when it is farther than this (relative) from Q̂: four
@@ -173,6 +252,7 @@ where
         full_evaluations: 0,
         stopped_early: 0,
         pruned: 0,
+        solves: SolveCounts::default(),
     };
     // Candidates still in play, in index order, and their evaluators (built on first use and
     // reused: a cold solve ignores the previous basis, so reuse does not change results).
@@ -194,6 +274,8 @@ where
                 settings: quiet,
             },
         )?;
+        // The candidate is done with: its solves are counted now.
+        report.solves += counts_of(&slot);
         let improved = match outcome {
             Bounded::AtLeastBound => {
                 report.stopped_early += 1;
@@ -260,6 +342,214 @@ where
             .filter_map(|(j, k)| k.then_some(j))
             .collect();
         report.pruned += before - remaining.len();
+    }
+    report.solves += evaluators.iter().map(counts_of).sum();
+    report.optimum = incumbent;
+    Ok(report)
+}
+
+/// The solves of a candidate's evaluator (none if it was never built).
+fn counts_of(ev: &Option<GraspEvaluator>) -> SolveCounts {
+    ev.as_ref()
+        .map_or_else(SolveCounts::default, |e| e.solve_counts())
+}
+
+/// The number of candidates checked against the critical set at once (spread over threads
+/// with `settings.parallel`).
+const BOUND_BLOCK: usize = 256;
+
+/// A candidate on best-first's heap: its lower bound of Q, smallest first, ties to the
+/// lower index.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    bound: f64,
+    index: usize,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Entry {}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Entry {
+    /// Reversed, for `BinaryHeap`'s maximum to be the smallest bound (then the lowest index).
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .bound
+            .total_cmp(&self.bound)
+            .then(other.index.cmp(&self.index))
+    }
+}
+
+/// The smallest f64 above `q` (q ≥ 0): an evaluation bound that stops only at σ > q.
+fn just_above(q: f64) -> f64 {
+    if q == 0.0 {
+        f64::from_bits(1)
+    } else if q.is_finite() && q > 0.0 {
+        f64::from_bits(q.to_bits() + 1)
+    } else {
+        q
+    }
+}
+
+/// Best-first Algorithm 3 (see [`optimal_grasp_with`]), with the evaluation of a candidate
+/// along the task (`evaluate(candidate, bound, its evaluator)`) given.
+fn search_best_first<E>(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    mut evaluate: E,
+) -> Result<OptimumReport, QualityError>
+where
+    E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
+{
+    let samples = task.samples();
+    if samples.is_empty() {
+        return Err(QualityError::EmptyTask);
+    }
+    let quiet = &QualitySettings {
+        record_sigmas: false,
+        ..*settings
+    };
+    let n = grasps.len();
+    let mut report = OptimumReport {
+        optimum: None,
+        candidates: n,
+        full_evaluations: 0,
+        stopped_early: 0,
+        pruned: 0,
+        solves: SolveCounts::default(),
+    };
+    // b_k = −w_k of every sample, for the bound solves and their duals.
+    let rhs = TaskRhs::new(samples);
+    // How many samples of the critical set each candidate's bound has seen.
+    let mut seen = vec![0usize; n];
+    let mut critical: Vec<usize> = Vec::new();
+    let mut heap: BinaryHeap<Entry> = (0..n)
+        .map(|index| Entry {
+            bound: f64::NEG_INFINITY,
+            index,
+        })
+        .collect();
+    let mut incumbent: Option<Optimum> = None;
+    let pruned_by = |inc: &Option<Optimum>, bound: f64| {
+        inc.as_ref()
+            .is_some_and(|o| GraspEvaluator::bound_proves_at_least(bound, o.q))
+    };
+    let mut serial_workspace = BoundWorkspace::default();
+    while let Some(&top) = heap.peek() {
+        if pruned_by(&incumbent, top.bound) {
+            // The smallest bound left proves Q ≥ Q̂: so do all the others.
+            report.pruned += heap.len();
+            break;
+        }
+        if seen[top.index] < critical.len() {
+            // A block of the candidates at the top whose bounds miss samples of the
+            // critical set: checked against all of them (warm-started along them), then
+            // put back.
+            let mut block: Vec<Entry> = Vec::new();
+            while let Some(&e) = heap.peek() {
+                if block.len() == BOUND_BLOCK
+                    || seen[e.index] == critical.len()
+                    || pruned_by(&incumbent, e.bound)
+                {
+                    break;
+                }
+                heap.pop();
+                block.push(e);
+            }
+            let check = |ws: &mut BoundWorkspace, e: &Entry| {
+                let mut counts = SolveCounts::default();
+                let b = ws.q_lower_bound(
+                    &grasps[e.index],
+                    quiet,
+                    &rhs,
+                    &critical[seen[e.index]..],
+                    &mut counts,
+                )?;
+                Ok((b, counts))
+            };
+            let bounds: Vec<(Option<f64>, SolveCounts)> = if settings.parallel {
+                block
+                    .par_iter()
+                    .map_init(BoundWorkspace::default, check)
+                    .collect::<Result<_, QualityError>>()?
+            } else {
+                block
+                    .iter()
+                    .map(|e| check(&mut serial_workspace, e))
+                    .collect::<Result<_, QualityError>>()?
+            };
+            for (e, (bound, counts)) in block.into_iter().zip(bounds) {
+                report.solves += counts;
+                match bound {
+                    // Some w_k cannot be equilibrated: neither can the task.
+                    None => report.pruned += 1,
+                    Some(b) => {
+                        seen[e.index] = critical.len();
+                        heap.push(Entry {
+                            bound: e.bound.max(b),
+                            index: e.index,
+                        });
+                    }
+                }
+            }
+            continue;
+        }
+        // Steps 2 / 5: the candidate of the smallest up-to-date bound, along the task.
+        heap.pop();
+        let idx = top.index;
+        let bound = match &incumbent {
+            None => f64::INFINITY,
+            // A lower index wins a tie: stop only above Q̂.
+            Some(o) if idx < o.index => just_above(o.q),
+            Some(o) => o.q,
+        };
+        report.full_evaluations += 1;
+        let mut slot = None;
+        let outcome = evaluate(
+            idx,
+            bound,
+            &mut Slot {
+                ev: &mut slot,
+                contacts: &grasps[idx],
+                settings: quiet,
+            },
+        )?;
+        report.solves += counts_of(&slot);
+        match outcome {
+            Bounded::AtLeastBound => report.stopped_early += 1,
+            Bounded::Done(Quality::CannotHold {
+                first_failing_index,
+            }) => {
+                if !critical.contains(&first_failing_index) {
+                    critical.push(first_failing_index);
+                }
+            }
+            Bounded::Done(Quality::Holds {
+                q, critical_index, ..
+            }) => {
+                if q < bound {
+                    incumbent = Some(Optimum {
+                        index: idx,
+                        q,
+                        critical_index,
+                    });
+                    if !critical.contains(&critical_index) {
+                        critical.push(critical_index);
+                    }
+                }
+            }
+        }
     }
     report.optimum = incumbent;
     Ok(report)

@@ -1,0 +1,178 @@
+//! Algorithm 3 at scale: the bulb with its placement grid refined (the steps of φ, ψ and θ
+//! divided by 1, 2 and 4: 320, 2,304 and 17,408 placements), both tasks, one thread, in
+//! the thread's CPU time (robust to a loaded machine): Algorithm 1 once per grid, then the
+//! optimum phase (Algorithm 3 for tasks a and b) in the paper's order and best-first; then
+//! the largest grid best-first on one and two threads (wall time, results compared).
+//! `OPTIMUM_GRIDS_COUNTS=1` prints each run's counts and the process's CPU time.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use grasplan::contact::GraspContact;
+use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
+use grasplan::hand::placement::{Grid, Patch};
+use grasplan::plan::{grasp_contacts, quality_settings, search_scene};
+use grasplan::quality::{optimal_grasp_with, QualitySettings, SearchOrder};
+use std::path::Path;
+use std::time::Instant;
+
+#[path = "support/thread_cpu.rs"]
+mod thread_cpu;
+use thread_cpu::ThreadCpuTime;
+
+/// The bulb of `examples/bulb.toml` with the steps of its φ, ψ and θ grids divided by
+/// `divisor`.
+pub fn refined_bulb(divisor: f64) -> Scene {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut scene = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let refine = |g: &mut Grid| {
+        if let Grid::Range { step, .. } = g {
+            *step /= divisor;
+        }
+    };
+    for set in &mut scene.placement_sets {
+        refine(&mut set.theta);
+        if let Patch::Sphere { phi, psi, .. } = &mut set.patch {
+            refine(phi);
+            refine(psi);
+        }
+    }
+    scene
+}
+
+fn bench(c: &mut Criterion<ThreadCpuTime>) {
+    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
+    let mut group = c.benchmark_group("optimum_bulb_grids_one_thread");
+    group.sample_size(10);
+    for divisor in [1.0, 2.0, 4.0] {
+        let scene = refined_bulb(divisor);
+        let t = Instant::now();
+        let search = search_scene(&scene, &none).unwrap();
+        let feasible_s = t.elapsed().as_secs_f64();
+        let candidates: Vec<Vec<GraspContact>> = search
+            .grasps
+            .iter()
+            .map(|g| grasp_contacts(g, &scene.contact).unwrap())
+            .collect();
+        let settings = QualitySettings {
+            parallel: false,
+            ..quality_settings(&scene.contact)
+        };
+        let name = format!(
+            "{}_placements_{}_grasps",
+            search.stats.placements,
+            candidates.len()
+        );
+        for order in [SearchOrder::Paper, SearchOrder::BestFirst] {
+            if std::env::var_os("OPTIMUM_GRIDS_COUNTS").is_none() {
+                bench_order(&mut group, &name, &scene, &candidates, &settings, order);
+                continue;
+            }
+            let reports: Vec<_> = scene
+                .tasks
+                .iter()
+                .map(|task| optimal_grasp_with(&candidates, &settings, task, order).unwrap())
+                .collect();
+            eprintln!(
+                "{name} {order:?}: feasible {feasible_s:.3} s (wall), full evaluations {:?}, pruned {:?}, solves {:?}, optima {:?}",
+                reports.iter().map(|r| r.full_evaluations).collect::<Vec<_>>(),
+                reports.iter().map(|r| r.pruned).collect::<Vec<_>>(),
+                reports.iter().map(|r| r.solves).collect::<Vec<_>>(),
+                reports.iter().map(|r| r.optimum.clone()).collect::<Vec<_>>(),
+            );
+            bench_order(&mut group, &name, &scene, &candidates, &settings, order);
+        }
+    }
+    group.finish();
+}
+
+fn bench_order(
+    group: &mut criterion::BenchmarkGroup<'_, ThreadCpuTime>,
+    name: &str,
+    scene: &Scene,
+    candidates: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    order: SearchOrder,
+) {
+    group.bench_function(format!("{name}/{order:?}"), |b| {
+        b.iter(|| {
+            for task in &scene.tasks {
+                optimal_grasp_with(candidates, settings, task, order).unwrap();
+            }
+        })
+    });
+}
+
+/// The largest grid best-first on rayon pools of one and two threads (wall time; the
+/// machine's load shows here, not in the thread CPU time above). With
+/// `OPTIMUM_GRIDS_COUNTS` set, also the process's CPU time per run.
+fn bench_threads(c: &mut Criterion) {
+    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
+    let scene = refined_bulb(4.0);
+    let search = search_scene(&scene, &none).unwrap();
+    let candidates: Vec<Vec<GraspContact>> = search
+        .grasps
+        .iter()
+        .map(|g| grasp_contacts(g, &scene.contact).unwrap())
+        .collect();
+    let settings = quality_settings(&scene.contact);
+    let mut group = c.benchmark_group("optimum_bulb_17408_placements_best_first_wall");
+    group.sample_size(10);
+    let mut reports = Vec::new();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let run = || {
+            pool.install(|| {
+                scene
+                    .tasks
+                    .iter()
+                    .map(|task| {
+                        optimal_grasp_with(&candidates, &settings, task, SearchOrder::BestFirst)
+                            .unwrap()
+                    })
+                    .collect::<Vec<_>>()
+            })
+        };
+        reports.push(run());
+        if std::env::var_os("OPTIMUM_GRIDS_COUNTS").is_some() {
+            let runs = 20;
+            let (cpu0, t0) = (process_cpu_s(), Instant::now());
+            for _ in 0..runs {
+                run();
+            }
+            eprintln!(
+                "{threads} thread(s): {:.1} ms wall, {:.1} ms process CPU per run (mean of {runs})",
+                t0.elapsed().as_secs_f64() * 1e3 / runs as f64,
+                (process_cpu_s() - cpu0) * 1e3 / runs as f64
+            );
+        }
+        group.bench_function(format!("{threads}_threads"), |b| b.iter(run));
+    }
+    assert_eq!(reports[0], reports[1], "one and two threads differ");
+    group.finish();
+}
+
+/// CPU time of the whole process (every thread) \[s\].
+fn process_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec and the clock id a constant Linux supports.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_PROCESS_CPUTIME_ID) failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+fn thread_cpu() -> Criterion<ThreadCpuTime> {
+    Criterion::default().with_measurement(ThreadCpuTime)
+}
+
+criterion_group! {
+    name = benches;
+    config = thread_cpu();
+    targets = bench
+}
+criterion_group!(threads, bench_threads);
+criterion_main!(benches, threads);
