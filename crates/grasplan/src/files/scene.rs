@@ -20,6 +20,7 @@
 //!
 //! [search]
 //! coupling_tolerance = 1e-3                  # radians, on max |β_i − β_j| (not converted)
+//! order = "best-first"                       # Algorithm 3's order: best-first | paper
 //!
 //! [contact]
 //! model = "linearized"                       # linearized | exact | frictionless | soft_finger
@@ -55,6 +56,7 @@ use crate::feasible::FeasibleSettings;
 use crate::geometry::object::Object;
 use crate::hand::placement::PlacementSet;
 use crate::hand::HandModel;
+use crate::quality::SearchOrder;
 use crate::task::{SampleAt, Task, TaskError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -92,6 +94,8 @@ struct ObjectSection {
 #[serde(deny_unknown_fields)]
 struct SearchSection {
     coupling_tolerance: Option<f64>,
+    #[serde(default)]
+    order: SearchOrder,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
@@ -207,6 +211,9 @@ pub struct Scene {
     pub feasible: FeasibleSettings,
     /// The contact model.
     pub contact: ContactSettings,
+    /// The order in which Algorithm 3 takes the candidates (`search.order`; the optimum is
+    /// the same in both).
+    pub order: SearchOrder,
     /// The tasks, in file order.
     pub tasks: Vec<Task>,
     /// What each mesh of the object gave (empty without meshes).
@@ -434,6 +441,7 @@ fn build_scene(
         placement_sets,
         feasible,
         contact,
+        order: file.search.order,
         tasks,
         meshes,
         warnings,
