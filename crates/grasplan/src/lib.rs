@@ -24,6 +24,7 @@ pub mod files;
 pub mod geometry;
 pub mod hand;
 pub mod lp;
+pub mod mass;
 pub mod mesh;
 pub mod plan;
 pub mod quality;

@@ -20,7 +20,7 @@
 //! ...
 //! ```
 
-use super::scene::{build_tasks, TaskFile};
+use super::scene::{build_tasks, TaskContext, TaskFile};
 use super::{read, FileError, LengthUnit, Units};
 use crate::contact::{ContactModel, GraspContact, TangentBasis};
 use crate::geometry::{Point3, Vector3};
@@ -152,7 +152,13 @@ pub fn load_contacts(path: &Path) -> Result<ContactSet, FileError> {
         contacts.push(gc);
     }
     let dir = path.parent().unwrap_or(Path::new("."));
-    let tasks = build_tasks(path, &text, dir, &file.task, None)?;
+    let mut ctx = TaskContext {
+        length_unit: file.units.length,
+        angle: file.units.angle.radians(),
+        solid: None,
+        warnings: Vec::new(),
+    };
+    let tasks = build_tasks(path, &text, dir, &file.task, None, &mut ctx)?;
     Ok(ContactSet {
         length_unit: file.units.length,
         model,

@@ -45,6 +45,7 @@ use crate::geometry::shapes::{
     Ball, CappedEllipsoid, Capsule, ConvexPolytope, Cuboid, Cylinder, Ellipsoid, Frustum,
 };
 use crate::geometry::{ConvexShape, GeometryError, Isometry3, Point3, Vector3};
+use crate::mass::VolumeMoments;
 use crate::mesh::{load_decomposed, CacheOutcome, DecompositionSettings};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
@@ -286,6 +287,37 @@ pub struct BuiltObject {
     pub meshes: Vec<MeshStats>,
     /// Non-fatal problems, each a full sentence naming the file.
     pub warnings: Vec<String>,
+    /// The object as a solid, for mass properties from a density.
+    pub solid: ObjectSolid,
+}
+
+/// The volume moments of an object (F_O, length unit): the sum over its primitive parts
+/// (closed forms) and its meshes (each mesh's own surface, not its convex parts, whose hulls
+/// overlap and exceed it). Parts and meshes that overlap count twice: `overlaps` names the
+/// pairs whose bounding boxes intersect.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectSolid {
+    /// The moments, or why there are none (a rounded part or mesh, a shape without them).
+    pub moments: Result<VolumeMoments, String>,
+    /// Pairs of pieces (part or mesh names) whose bounding boxes intersect.
+    pub overlaps: Vec<(String, String)>,
+}
+
+fn solid_of(pieces: Vec<(String, Result<VolumeMoments, String>, (Point3, Point3))>) -> ObjectSolid {
+    let mut overlaps = Vec::new();
+    for (i, a) in pieces.iter().enumerate() {
+        for b in &pieces[i + 1..] {
+            let (lo_a, hi_a) = a.2;
+            let (lo_b, hi_b) = b.2;
+            if (0..3).all(|k| lo_a[k] < hi_b[k] && lo_b[k] < hi_a[k]) {
+                overlaps.push((a.0.clone(), b.0.clone()));
+            }
+        }
+    }
+    let moments = pieces
+        .into_iter()
+        .try_fold(VolumeMoments::zero(), |sum, (_, m, _)| Ok(sum.sum(&m?)));
+    ObjectSolid { moments, overlaps }
 }
 
 #[derive(Debug, Deserialize)]
@@ -340,6 +372,7 @@ pub fn build_object(
         .with_line_of_key(text, &list));
     }
     let mut out = Vec::with_capacity(parts.len());
+    let mut pieces = Vec::new();
     for (i, p) in parts.iter().enumerate() {
         let field = format!("{}[{i}] (`{}`)", key("part"), p.name);
         let shape = p
@@ -353,6 +386,18 @@ pub fn build_object(
             p.rounding * k,
         )
         .map_err(|e| FileError::field(path, field.clone(), e.to_string()))?;
+        let moments = if part.rounding > 0.0 {
+            Err(format!("part `{}` is rounded (no closed form)", p.name))
+        } else {
+            part.shape
+                .volume_moments()
+                .map(|m| m.transformed(&part.pose))
+                .ok_or_else(|| format!("part `{}` has no volume moments", p.name))
+        };
+        let axis = |k: usize| Vector3::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+        let lo = Point3::from(Vector3::from_fn(|k, _| -part.support_function(&-axis(k))));
+        let hi = Point3::from(Vector3::from_fn(|k, _| part.support_function(&axis(k))));
+        pieces.push((format!("part `{}`", p.name), moments, (lo, hi)));
         out.push(part);
     }
     let mut stats = Vec::with_capacity(meshes.len());
@@ -426,7 +471,28 @@ pub fn build_object(
                 .iter()
                 .map(|w| format!("mesh `{}`: {w}", m.name)),
         );
+        let moments = if m.rounding > 0.0 {
+            Err(format!("mesh `{}` is rounded (no closed form)", m.name))
+        } else {
+            let mesh = &loaded.mesh;
+            Ok(
+                VolumeMoments::of_closed_surface(mesh.triangles.iter().map(|t| mesh.corners(t)))
+                    .transformed(&pose),
+            )
+        };
         let (lo, hi) = loaded.mesh.bounds();
+        let corners = (0..8).map(|c| {
+            pose * Point3::new(
+                if c & 1 == 0 { lo.x } else { hi.x },
+                if c & 2 == 0 { lo.y } else { hi.y },
+                if c & 4 == 0 { lo.z } else { hi.z },
+            )
+        });
+        let box_lo = corners
+            .clone()
+            .fold(Point3::from([f64::INFINITY; 3]), |a, p| a.inf(&p));
+        let box_hi = corners.fold(Point3::from([f64::NEG_INFINITY; 3]), |a, p| a.sup(&p));
+        pieces.push((format!("mesh `{}`", m.name), moments, (box_lo, box_hi)));
         stats.push(MeshStats {
             name: m.name.clone(),
             file,
@@ -447,6 +513,7 @@ pub fn build_object(
         object,
         meshes: stats,
         warnings,
+        solid: solid_of(pieces),
     })
 }
 

@@ -44,7 +44,7 @@
 
 use super::object::{
     build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, MeshStats,
-    PartFile,
+    ObjectSolid, PartFile,
 };
 use super::placement::PlacementFile;
 use super::{read, FileError, LengthUnit, Units};
@@ -52,9 +52,13 @@ use crate::contact::ContactModel;
 use crate::contact::TangentBasis;
 use crate::feasible::FeasibleSettings;
 use crate::geometry::object::Object;
+use crate::geometry::{Point3, Vector3};
 use crate::hand::placement::PlacementSet;
 use crate::hand::HandModel;
-use crate::task::Task;
+use crate::mass::{MassError, MassProperties};
+use crate::task::motion::{FormulaPath, MotionPath, MotionPoint, PointPath, SplineEnds};
+use crate::task::{Motion, Task, TaskError};
+use nalgebra::Matrix3;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -142,6 +146,66 @@ pub(crate) enum TaskFile {
         name: String,
         vertices: Vec<[f64; 6]>,
     },
+    Motion {
+        name: String,
+        period: f64,
+        samples: usize,
+        gravity: [f64; 3],
+        pivot: Option<PivotFile>,
+        position: Option<Vec<String>>,
+        rotation: Option<Vec<String>>,
+        #[serde(default)]
+        point: Vec<MotionPointFile>,
+        ends: Option<EndsFile>,
+        mass: MassFile,
+    },
+}
+
+/// `pivot`: a point of F_O, or the centre of mass.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum PivotFile {
+    Point([f64; 3]),
+    Named(String),
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum EndsFile {
+    Rest,
+    Natural,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MotionPointFile {
+    t: f64,
+    position: [f64; 3],
+    #[serde(default)]
+    rotation: [f64; 3],
+}
+
+/// `mass`: `{ density }` (kg/m³, of the object's solid) or `{ mass, center, inertia }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MassFile {
+    density: Option<f64>,
+    mass: Option<f64>,
+    center: Option<[f64; 3]>,
+    inertia: Option<[[f64; 3]; 3]>,
+}
+
+/// What the tasks of a file need to know besides their entries.
+pub(crate) struct TaskContext<'a> {
+    /// The file's length unit.
+    pub length_unit: LengthUnit,
+    /// Radians per angle unit of the file.
+    pub angle: f64,
+    /// The object's solid (`None` in a file without an object).
+    pub solid: Option<&'a ObjectSolid>,
+    /// Non-fatal problems of the tasks (parts that may overlap under a density), filled by
+    /// [`build_tasks`].
+    pub warnings: Vec<String>,
 }
 
 impl TaskFile {
@@ -150,7 +214,8 @@ impl TaskFile {
             TaskFile::Trajectory { name, .. }
             | TaskFile::Table { name, .. }
             | TaskFile::Box { name, .. }
-            | TaskFile::Vertices { name, .. } => name,
+            | TaskFile::Vertices { name, .. }
+            | TaskFile::Motion { name, .. } => name,
         }
     }
 }
@@ -271,6 +336,7 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
         object,
         meshes,
         mut warnings,
+        solid,
     } = match (&file.object.file, has_inline) {
         (Some(f), false) => {
             let p = dir.join(f);
@@ -434,7 +500,14 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
             "at least one `[[task]]` is needed",
         ));
     }
-    let tasks = build_tasks(path, &text, dir, &file.task, overrides.samples)?;
+    let mut ctx = TaskContext {
+        length_unit: unit,
+        angle: a,
+        solid: Some(&solid),
+        warnings: Vec::new(),
+    };
+    let tasks = build_tasks(path, &text, dir, &file.task, overrides.samples, &mut ctx)?;
+    warnings.extend(ctx.warnings);
 
     Ok(Scene {
         path: path.to_path_buf(),
@@ -460,6 +533,7 @@ pub(crate) fn build_tasks(
     dir: &Path,
     entries: &[TaskFile],
     samples_override: Option<usize>,
+    ctx: &mut TaskContext<'_>,
 ) -> Result<Vec<Task>, FileError> {
     let mut tasks = Vec::with_capacity(entries.len());
     for (i, t) in entries.iter().enumerate() {
@@ -519,9 +593,231 @@ pub(crate) fn build_tasks(
                     .collect(),
             )
             .map_err(|e| err(e.to_string()))?,
+            TaskFile::Motion {
+                period,
+                samples,
+                gravity,
+                pivot,
+                position,
+                rotation,
+                point,
+                ends,
+                mass,
+                ..
+            } => {
+                let sub = |f: &str, msg: String| FileError {
+                    path: path.to_path_buf(),
+                    line,
+                    field: Some(format!("{field}.{f}")),
+                    message: msg,
+                };
+                let motion = build_motion(
+                    MotionEntry {
+                        name,
+                        gravity,
+                        pivot: pivot.as_ref(),
+                        position: position.as_deref(),
+                        rotation: rotation.as_deref(),
+                        points: point,
+                        ends: *ends,
+                        mass,
+                    },
+                    ctx,
+                    &sub,
+                )?;
+                let samples = samples_override.unwrap_or(*samples);
+                Task::from_motion(name, motion, *period, samples).map_err(|e| match e {
+                    crate::task::TaskError::BadPeriod(_) => sub("period", e.to_string()),
+                    crate::task::TaskError::ZeroSamples => sub("samples", e.to_string()),
+                    _ => err(e.to_string()),
+                })?
+            }
         };
         tasks.push(task);
     }
 
     Ok(tasks)
+}
+
+struct MotionEntry<'a> {
+    name: &'a str,
+    gravity: &'a [f64; 3],
+    pivot: Option<&'a PivotFile>,
+    position: Option<&'a [String]>,
+    rotation: Option<&'a [String]>,
+    points: &'a [MotionPointFile],
+    ends: Option<EndsFile>,
+    mass: &'a MassFile,
+}
+
+fn finite3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// A `motion` task's motion: its path, pivot, mass properties and gravity, every field
+/// checked with errors naming it (through `sub(field, message)`).
+fn build_motion(
+    e: MotionEntry<'_>,
+    ctx: &mut TaskContext<'_>,
+    sub: &dyn Fn(&str, String) -> FileError,
+) -> Result<Motion, FileError> {
+    let lambda = ctx.length_unit.metres();
+    let unit = ctx.length_unit.symbol();
+    // Mass properties.
+    let m = e.mass;
+    let mass = match (m.density, m.mass, m.center, m.inertia) {
+        (Some(density), None, None, None) => {
+            if !(density.is_finite() && density > 0.0) {
+                return Err(sub(
+                    "mass.density",
+                    format!("must be finite and > 0 kg/m³, got {density}"),
+                ));
+            }
+            let Some(solid) = ctx.solid else {
+                return Err(sub(
+                    "mass.density",
+                    "this file has no object to compute mass properties from: give `mass`, \
+                     `center` and `inertia`"
+                        .into(),
+                ));
+            };
+            let moments = solid.moments.as_ref().map_err(|why| {
+                sub(
+                    "mass.density",
+                    format!(
+                        "the object's mass properties cannot be computed ({why}): give `mass`, \
+                         `center` and `inertia`"
+                    ),
+                )
+            })?;
+            let props = moments
+                .mass_properties(density * lambda.powi(3))
+                .map_err(|x| sub("mass.density", x.to_string()))?;
+            for (a, b) in &solid.overlaps {
+                ctx.warnings.push(format!(
+                    "task `{}`: the mass properties sum the object's parts, and {a} and {b} \
+                     may overlap (their bounding boxes do): an overlap counts twice",
+                    e.name
+                ));
+            }
+            props
+        }
+        (None, Some(mass), Some(center), Some(inertia)) => {
+            if !finite3(&center) {
+                return Err(sub("mass.center", "a coordinate is not finite".into()));
+            }
+            MassProperties::new(
+                mass,
+                Point3::from(center),
+                Matrix3::from_fn(|i, j| inertia[i][j]),
+            )
+            .map_err(|x| {
+                let f = match x {
+                    MassError::Mass(_) => "mass.mass",
+                    _ => "mass.inertia",
+                };
+                sub(f, x.to_string())
+            })?
+        }
+        _ => {
+            return Err(sub(
+                "mass",
+                format!(
+                    "give either `density` (kg/m³, from the object's geometry) or all of `mass` \
+                     (kg), `center` ({unit}) and `inertia` (kg·{unit}², about the centre)"
+                ),
+            ))
+        }
+    };
+    // Gravity and pivot.
+    if !finite3(e.gravity) {
+        return Err(sub("gravity", "a component is not finite".into()));
+    }
+    let pivot = match e.pivot {
+        None => Point3::origin(),
+        Some(PivotFile::Point(p)) if finite3(p) => Point3::from(*p),
+        Some(PivotFile::Point(_)) => return Err(sub("pivot", "a coordinate is not finite".into())),
+        Some(PivotFile::Named(n)) if n == "center_of_mass" => mass.center(),
+        Some(PivotFile::Named(n)) => {
+            return Err(sub(
+                "pivot",
+                format!("expected [x, y, z] or \"center_of_mass\", found \"{n}\""),
+            ))
+        }
+    };
+    // The path.
+    let path = match (e.position, e.rotation, e.points.is_empty()) {
+        (Some(p), Some(r), true) => {
+            if e.ends.is_some() {
+                return Err(sub(
+                    "ends",
+                    "only for a motion through `[[task.point]]`s".into(),
+                ));
+            }
+            let three = |f: &str, v: &'_ [String]| -> Result<[String; 3], FileError> {
+                match v.len() {
+                    3 => Ok([v[0].clone(), v[1].clone(), v[2].clone()]),
+                    n => Err(sub(
+                        f,
+                        format!("needs 3 formulas (x, y, z components), got {n}"),
+                    )),
+                }
+            };
+            let (p, r) = (three("position", p)?, three("rotation", r)?);
+            let f = FormulaPath::new(
+                [&p[0], &p[1], &p[2]].map(String::as_str),
+                [&r[0], &r[1], &r[2]].map(String::as_str),
+                ctx.angle,
+            )
+            .map_err(|x| {
+                let f = match &x {
+                    TaskError::Parse { component, .. }
+                    | TaskError::UnknownVariable { component, .. }
+                    | TaskError::NoDerivative { component, .. } => {
+                        if component.starts_with('r') {
+                            "rotation"
+                        } else {
+                            "position"
+                        }
+                    }
+                    _ => "position",
+                };
+                sub(f, x.to_string())
+            })?;
+            MotionPath::Formulas(f)
+        }
+        (None, None, false) => {
+            let points = e
+                .points
+                .iter()
+                .map(|p| MotionPoint {
+                    t: p.t,
+                    position: Vector3::from(p.position),
+                    rotation: Vector3::from(p.rotation) * ctx.angle,
+                })
+                .collect();
+            let ends = match e.ends {
+                None | Some(EndsFile::Rest) => SplineEnds::Rest,
+                Some(EndsFile::Natural) => SplineEnds::Natural,
+            };
+            let path = PointPath::new(points, ends).map_err(|x| sub("point", x.to_string()))?;
+            if path.span().0 != 0.0 {
+                return Err(sub(
+                    "point",
+                    format!("the first point's time must be 0, got {}", path.span().0),
+                ));
+            }
+            MotionPath::Points(path)
+        }
+        _ => {
+            return Err(sub(
+                "position",
+                "give either `position` and `rotation` (three formulas in t each) or \
+                 `[[task.point]]` entries, not both"
+                    .into(),
+            ))
+        }
+    };
+    Motion::new(path, pivot, mass, Vector3::from(*e.gravity), lambda)
+        .map_err(|x| sub("gravity", x.to_string()))
 }

@@ -1,6 +1,7 @@
 //! The support-map trait that every convex shape implements.
 
 use super::{Isometry3, Point3, PointProjection, Vector3};
+use crate::mass::VolumeMoments;
 
 /// A compact convex set described by its support point.
 ///
@@ -54,4 +55,11 @@ pub trait ConvexShape: SupportMap + Send + Sync + std::fmt::Debug {
     /// Radius of a ball centred at the local origin that contains the shape (used for scale
     /// and for bounding tests).
     fn bounding_radius(&self) -> f64;
+
+    /// The volume moments of the solid in its local frame (closed forms for the primitives,
+    /// the faces for a polytope; see [`crate::mass`]). `None` if the shape has none (a
+    /// user's shape without them): its mass properties must then be given.
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        None
+    }
 }

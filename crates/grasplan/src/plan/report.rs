@@ -294,6 +294,7 @@ pub fn task_kind(task: &Task) -> &'static str {
         TaskKind::Table => "table",
         TaskKind::Box { .. } => "box",
         TaskKind::Vertices => "vertices",
+        TaskKind::Motion { .. } => "motion",
     }
 }
 

@@ -64,4 +64,19 @@ pub enum TaskError {
         /// What is wrong.
         message: String,
     },
+    /// A formula uses a function without a derivative (a motion's formulas are
+    /// differentiated twice).
+    #[error("formula for `{component}` (`{formula}`) cannot be differentiated: {message}")]
+    NoDerivative {
+        /// The component, e.g. "z".
+        component: &'static str,
+        /// The formula as given.
+        formula: String,
+        /// exmex's message.
+        message: String,
+    },
+    /// A motion task is inconsistent (too few points, times out of order, a sample time
+    /// outside the points' times, a non-finite pivot or gravity).
+    #[error("{0}")]
+    Motion(String),
 }

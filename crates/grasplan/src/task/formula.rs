@@ -4,6 +4,29 @@ use super::{TaskError, COMPONENTS};
 use crate::contact::Wrench;
 use exmex::prelude::*;
 
+/// Parses one formula, naming `component` in the error.
+pub(crate) fn parse_formula(component: &'static str, text: &str) -> Result<FlatEx<f64>, TaskError> {
+    exmex::parse::<f64>(text).map_err(|e| TaskError::Parse {
+        component,
+        formula: text.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Checks that a formula uses no variable but `t` and `pi`.
+pub(crate) fn check_variables(
+    component: &'static str,
+    expr: &FlatEx<f64>,
+) -> Result<(), TaskError> {
+    match expr.var_names().iter().find(|v| *v != "t" && *v != "pi") {
+        Some(v) => Err(TaskError::UnknownVariable {
+            component,
+            variable: v.clone(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// A wrench trajectory w_ext(t) given by six formulas, parsed once.
 #[derive(Debug, Clone)]
 pub struct FormulaTrajectory {
@@ -24,17 +47,8 @@ impl FormulaTrajectory {
         }
         let mut parsed = Vec::with_capacity(6);
         for (c, text) in formulas.iter().enumerate() {
-            let expr = exmex::parse::<f64>(text).map_err(|e| TaskError::Parse {
-                component: COMPONENTS[c],
-                formula: text.to_string(),
-                message: e.to_string(),
-            })?;
-            if let Some(v) = expr.var_names().iter().find(|v| *v != "t" && *v != "pi") {
-                return Err(TaskError::UnknownVariable {
-                    component: COMPONENTS[c],
-                    variable: v.clone(),
-                });
-            }
+            let expr = parse_formula(COMPONENTS[c], text)?;
+            check_variables(COMPONENTS[c], &expr)?;
             parsed.push(expr);
         }
         Ok(FormulaTrajectory {

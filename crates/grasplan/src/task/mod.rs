@@ -3,6 +3,8 @@
 //! A task is either
 //! - a **trajectory** w_ext(t), given as six formulas in `t` or as a CSV table, sampled at K
 //!   times; Q is the maximum of σ_min over the samples (eq. 23); or
+//! - a **motion** of the object (its pose over time, gravity, its mass properties), whose
+//!   external wrench follows by Newton–Euler ([`motion`]), sampled like a trajectory; or
 //! - a **wrench polytope**, given as a box of limits per component (2⁶ vertices) or as
 //!   explicit vertices; Q is the maximum of σ_min over the vertices (eq. 24).
 //!
@@ -18,9 +20,11 @@
 
 mod error;
 mod formula;
+pub mod motion;
 
 pub use error::TaskError;
 pub use formula::FormulaTrajectory;
+pub use motion::Motion;
 
 use crate::contact::Wrench;
 use std::io::Read;
@@ -53,6 +57,13 @@ pub enum TaskKind {
     Formulas(FormulaTrajectory),
     /// A table of (t, w) rows.
     Table,
+    /// An object's motion, sampled at t_k = k·period/samples like a formula trajectory.
+    Motion {
+        /// The motion.
+        motion: Box<Motion>,
+        /// The period T (s).
+        period: f64,
+    },
     /// A box of limits [lo, hi] per component; vertex v takes hi for component c when bit c
     /// of v is set (bit 0 = f_x, …, bit 5 = m_z), lo otherwise.
     Box {
@@ -100,6 +111,43 @@ impl Task {
         Ok(Task {
             name: name.into(),
             kind: TaskKind::Formulas(trajectory),
+            samples,
+        })
+    }
+
+    /// The external wrenches of an object's motion ([`Motion::wrench_at`]) at
+    /// t_k = k·`period`/`samples`, k = 0..samples−1 (as [`Task::from_formulas`]).
+    ///
+    /// # Errors
+    /// `samples` = 0; a period that is not finite and positive; a formula that is not finite
+    /// at a sample, or a sample time outside a point path's times.
+    pub fn from_motion(
+        name: impl Into<String>,
+        motion: Motion,
+        period: f64,
+        samples: usize,
+    ) -> Result<Task, TaskError> {
+        if samples == 0 {
+            return Err(TaskError::ZeroSamples);
+        }
+        if !(period.is_finite() && period > 0.0) {
+            return Err(TaskError::BadPeriod(period));
+        }
+        let samples = (0..samples)
+            .map(|k| {
+                let t = k as f64 * period / samples as f64;
+                motion.wrench_at(t).map(|wrench| TaskSample {
+                    wrench,
+                    at: SampleAt::Time(t),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Task {
+            name: name.into(),
+            kind: TaskKind::Motion {
+                motion: Box::new(motion),
+                period,
+            },
             samples,
         })
     }

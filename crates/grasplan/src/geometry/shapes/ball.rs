@@ -4,6 +4,7 @@ use super::{check_positive, unit_or};
 use crate::geometry::{
     ConvexShape, GeometryError, Point3, PointProjection, SupportMap, UnitVector3, Vector3,
 };
+use crate::mass::VolumeMoments;
 
 /// A ball of radius `radius` (caller's length unit) centred at the local origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +39,12 @@ impl SupportMap for Ball {
 }
 
 impl ConvexShape for Ball {
+    /// V = 4πr³/3, S = V r²/5 𝟙 (a sphere as a solid of revolution).
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let r = self.radius;
+        Some(VolumeMoments::of_revolution(&[(-r, r)], |z| r * r - z * z))
+    }
+
     /// Exact: `‖p‖ − r`, closest point `r p/‖p‖`; at the centre the +x pole is reported.
     #[inline]
     fn local_point_signed_distance(&self, point: &Point3) -> Option<PointProjection> {

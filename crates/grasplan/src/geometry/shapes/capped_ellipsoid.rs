@@ -5,6 +5,7 @@ use super::{
     revolve, Meridian, MeridianProjection,
 };
 use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::mass::VolumeMoments;
 
 /// The spheroid (x² + y²)/a² + z²/b² ≤ 1 intersected with the slab z_lo ≤ z ≤ z_hi, i.e. the
 /// convex hull of the spheroid's band between the two planes (caller's length unit).
@@ -246,6 +247,15 @@ impl SupportMap for CappedEllipsoid {
 }
 
 impl ConvexShape for CappedEllipsoid {
+    /// The spheroid's band as a solid of revolution, ρ² = a²(1 − z²/b²).
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let (a, b) = (self.a, self.b);
+        Some(VolumeMoments::of_revolution(
+            &[(self.z_lo, self.z_hi)],
+            |z| a * a * (1.0 - (z / b) * (z / b)),
+        ))
+    }
+
     /// Exact, in the meridian plane: nearest of the elliptic arc, the cap discs and the rims.
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {
         Some(revolve(p, |q| self.section_distance(q)))

@@ -2,6 +2,7 @@
 
 use super::{check_positive, unit_or};
 use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::mass::VolumeMoments;
 
 /// A capsule along the local z axis: all points within `radius` of the segment
 /// [(0, 0, −`half_height`), (0, 0, `half_height`)] (caller's length unit).
@@ -44,6 +45,19 @@ impl SupportMap for Capsule {
 }
 
 impl ConvexShape for Capsule {
+    /// The cylinder and its two hemispherical caps, as one solid of revolution.
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let (r, h) = (self.radius, self.half_height);
+        let rho2 = |z: f64| {
+            let d = (z.abs() - h).max(0.0);
+            r * r - d * d
+        };
+        Some(VolumeMoments::of_revolution(
+            &[(-h - r, -h), (-h, h), (h, h + r)],
+            rho2,
+        ))
+    }
+
     /// Exact: distance to the core segment minus the radius (on the segment itself the +x
     /// direction is reported).
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {

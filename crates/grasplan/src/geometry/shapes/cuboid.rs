@@ -4,6 +4,7 @@ use super::check_positive;
 use crate::geometry::{
     ConvexShape, GeometryError, Point3, PointProjection, SupportMap, UnitVector3, Vector3,
 };
+use crate::mass::VolumeMoments;
 
 /// A box centred at the local origin with half extents `half_extents` along local x, y, z
 /// (caller's length unit).
@@ -37,6 +38,11 @@ impl SupportMap for Cuboid {
 }
 
 impl ConvexShape for Cuboid {
+    /// V = 8h₁h₂h₃, S = V diag(hᵢ²)/3.
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        Some(VolumeMoments::cuboid(&self.half_extents))
+    }
+
     /// Exact. Outside: the clamped point (face, edge or corner). Inside: the nearest face.
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {
         let h = &self.half_extents;

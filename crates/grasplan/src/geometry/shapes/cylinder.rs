@@ -2,6 +2,7 @@
 
 use super::{check_positive, half_polygon_distance, radial_dir, revolve};
 use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::mass::VolumeMoments;
 
 /// A solid cylinder of radius `radius` along the local z axis, from z = −`half_height` to
 /// z = +`half_height` (caller's length unit).
@@ -47,6 +48,12 @@ impl SupportMap for Cylinder {
 }
 
 impl ConvexShape for Cylinder {
+    /// V = 2πr²h, S = V diag(r²/4, r²/4, h²/3).
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let (r, h) = (self.radius, self.half_height);
+        Some(VolumeMoments::of_revolution(&[(-h, h)], |_| r * r))
+    }
+
     /// Exact: the rectangle [0, r] × [−h, h] of the meridian plane (side, caps and rims).
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {
         let (r, h) = (self.radius, self.half_height);

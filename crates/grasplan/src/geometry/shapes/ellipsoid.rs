@@ -15,6 +15,7 @@
 
 use super::{check_positive, unit_or};
 use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::mass::VolumeMoments;
 
 /// Newton iterations before the root finder falls back to bisection (never reached in
 /// practice: Newton converges in under 10 steps from the bound it starts at).
@@ -206,6 +207,11 @@ impl SupportMap for Ellipsoid {
 }
 
 impl ConvexShape for Ellipsoid {
+    /// V = 4πa₁a₂a₃/3, S = V diag(aᵢ²)/5.
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        Some(VolumeMoments::ellipsoid(&self.semi_axes))
+    }
+
     /// Exact (Eberly's root, to machine precision), inside and outside.
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {
         let e = [self.semi_axes.x, self.semi_axes.y, self.semi_axes.z];

@@ -2,6 +2,7 @@
 
 use super::{check_finite, check_non_negative, half_polygon_distance, radial_dir, revolve};
 use crate::geometry::{ConvexShape, GeometryError, Point3, PointProjection, SupportMap, Vector3};
+use crate::mass::VolumeMoments;
 
 /// conv{circle of radius `radius_bottom` at z = `z_bottom`, circle of radius `radius_top` at
 /// z = `z_top`}, both centred on the local z axis, z_bottom < z_top (caller's length unit).
@@ -104,6 +105,20 @@ impl SupportMap for Frustum {
 }
 
 impl ConvexShape for Frustum {
+    /// A truncated cone as a solid of revolution, ρ linear in z.
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let (r0, z0, r1, z1) = (
+            self.radius_bottom,
+            self.z_bottom,
+            self.radius_top,
+            self.z_top,
+        );
+        Some(VolumeMoments::of_revolution(&[(z0, z1)], |z| {
+            let r = r0 + (r1 - r0) * (z - z0) / (z1 - z0);
+            r * r
+        }))
+    }
+
     /// Exact: the trapezoid of the meridian plane (side, caps, rims, apex).
     fn local_point_signed_distance(&self, p: &Point3) -> Option<PointProjection> {
         Some(revolve(p, |q| {

@@ -11,6 +11,7 @@ use super::check_finite;
 use crate::geometry::{
     ConvexShape, GeometryError, Point3, PointProjection, SupportMap, UnitVector3, Vector3,
 };
+use crate::mass::VolumeMoments;
 
 /// Hull tolerance, relative to the diagonal of the points' bounding box: a point closer than
 /// this to a face plane is taken to lie on it (not beyond it), and a point set whose hull is
@@ -1083,6 +1084,16 @@ impl SupportMap for ConvexPolytope {
 }
 
 impl ConvexShape for ConvexPolytope {
+    /// By the divergence theorem over its faces (each fanned from its first corner).
+    fn volume_moments(&self) -> Option<VolumeMoments> {
+        let triangles = (0..self.faces.len()).flat_map(|f| {
+            let ids = self.face_vertices(f);
+            (1..ids.len().saturating_sub(1))
+                .map(move |k| [ids[0], ids[k], ids[k + 1]].map(|i| self.vertices[i]))
+        });
+        Some(VolumeMoments::of_closed_surface(triangles))
+    }
+
     /// Exact. Outside: a descent over the faces that see the query point, from one near the
     /// closest vertex; a few faces are visited whatever the vertex count. Inside (or when no
     /// face near the closest vertex sees the point): the nearest face plane, scanning only the
