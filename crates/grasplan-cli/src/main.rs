@@ -166,7 +166,7 @@ struct Common {
     /// Number of edges of the linearised cone.
     #[arg(long, value_name = "L")]
     edges: Option<usize>,
-    /// Number of samples K of every trajectory task given by formulas.
+    /// Number of samples K of every trajectory task given by formulas and every motion task.
     #[arg(long, value_name = "K")]
     samples: Option<usize>,
     /// Number of threads (default: all cores).

@@ -4,6 +4,7 @@
 //! planning" (the paper). The crate is layered; a module only uses the modules above it in
 //! this list (see `ARCHITECTURE.md`):
 //!
+//! 0. [`mass`]: volume moments of solids (closed meshes, primitives) and mass properties.
 //! 1. [`geometry`]: convex shapes through support functions, objects as unions of (rounded)
 //!    convex parts, and the signed L2 distance ρ of Section 3.1.
 //! 2. [`mesh`]: triangle meshes (STL, OBJ) validated and decomposed into convex parts, with
@@ -11,7 +12,8 @@
 //! 3. [`lp`]: a small dense simplex for the σ_min linear programme; it knows only matrices.
 //! 4. [`hand`]: hands as data (kinematic chains, fingertips, coupling) and palm placements.
 //! 5. [`contact`]: contact models, tangent bases and wrench generators (grasp matrix, eq. 21).
-//! 6. [`task`]: external wrench tasks: trajectories in time and wrench polytopes.
+//! 6. [`task`]: external wrench tasks: trajectories in time, wrench polytopes, and an
+//!    object's motion with its mass properties (Newton–Euler).
 //! 7. [`feasible`]: Algorithm 1, every grasp the hand can reach.
 //! 8. [`quality`]: σ_min, Q(G) (Algorithm 2) and the global optimum (Algorithm 3).
 //!

@@ -501,3 +501,151 @@ fn the_mugs_motion_gives_its_formulas_wrench_plus_the_rotational_inertia() {
     let volume = scene.meshes[0].volume;
     assert!((props.mass() - 2400e-9 * volume).abs() < 1e-12 * props.mass());
 }
+
+/// The bulb's scene (sphere and cone parts) with `tasks` in place of its own, in a temporary
+/// directory beside a copy of the hand.
+fn bulb_with(tasks: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+    let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("hands")).unwrap();
+    std::fs::copy(
+        examples.join("hands/paper_hand.toml"),
+        dir.path().join("hands/paper_hand.toml"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(examples.join("bulb.toml")).unwrap();
+    let head = &text[..text.find("[[task]]").unwrap()];
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, format!("{head}{tasks}")).unwrap();
+    (dir, path)
+}
+
+fn load(path: &std::path::Path) -> Result<grasplan::files::scene::Scene, String> {
+    grasplan::files::scene::load_scene(path, &Default::default()).map_err(|e| e.to_string())
+}
+
+const REST: &str = r#"
+[[task]]
+name = "held"
+kind = "motion"
+period = 1
+samples = 4
+gravity = [0, 0, -9810]
+position = ["0", "0", "0"]
+rotation = ["0", "0", "0"]
+"#;
+
+#[test]
+fn a_density_takes_the_parts_closed_forms_and_warns_of_their_overlap() {
+    let (_dir, path) = bulb_with(&format!("{REST}mass = {{ density = 1000 }}\n"));
+    let scene = load(&path).unwrap();
+    let grasplan::task::TaskKind::Motion { motion, .. } = scene.tasks[0].kind() else {
+        panic!()
+    };
+    // The parts' moments summed, each the closed form of its shape at its pose (mm³).
+    let volume: f64 = scene
+        .object
+        .parts()
+        .iter()
+        .map(|p| p.shape.volume_moments().unwrap().volume)
+        .sum();
+    assert!((motion.mass().mass() - 1000.0 * 1e-9 * volume).abs() < 1e-15);
+    let weight = scene.tasks[0].samples()[0].wrench[2];
+    assert!((weight + motion.mass().mass() * 9.81).abs() < 1e-12);
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("held") && w.contains("part `sphere S`") && w.contains("overlap")),
+        "{:?}",
+        scene.warnings
+    );
+}
+
+#[test]
+fn motion_fields_are_checked_with_errors_naming_them() {
+    let given = "mass = { mass = 0.3, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 60, 0], [0, 0, 40]] }\n";
+    let (_dir, path) = bulb_with(&format!("{REST}{given}"));
+    let scene = load(&path).unwrap();
+    assert_eq!(scene.tasks[0].samples().len(), 4);
+    let cases: Vec<(String, &str)> = vec![
+        (format!("{REST}mass = {{ density = 1000, mass = 2 }}\n"), "`task[0] (`held`).mass`"),
+        (format!("{REST}mass = {{ density = -1 }}\n"), "mass.density"),
+        (
+            format!("{REST}mass = {{ mass = 0.3, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 10, 0], [0, 0, 100]] }}\n"),
+            "mass.inertia",
+        ),
+        (
+            format!("{REST}mass = {{ mass = 0, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 60, 0], [0, 0, 40]] }}\n"),
+            "mass.mass",
+        ),
+        (format!("{REST}{given}pivot = \"centre\"\n"), "pivot"),
+        (
+            REST.replace("rotation = [\"0\", \"0\", \"0\"]", "rotation = [\"0\", \"abs(t)\", \"0\"]")
+                + given,
+            "rotation",
+        ),
+        (REST.replace("[\"0\", \"0\", \"0\"]\nrot", "[\"0\", \"0\"]\nrot") + given, "position"),
+        (REST.replace("period = 1", "period = 0") + given, "period"),
+        (
+            format!("{REST}{given}[[task.point]]\nt = 0\nposition = [0, 0, 0]\n"),
+            "position",
+        ),
+        (
+            REST.replace("position = [\"0\", \"0\", \"0\"]\nrotation = [\"0\", \"0\", \"0\"]\n", "")
+                + given
+                + "[[task.point]]\nt = 0.5\nposition = [0, 0, 0]\n[[task.point]]\nt = 2\nposition = [0, 0, 1]\n",
+            "point",
+        ),
+    ];
+    for (tasks, field) in cases {
+        let (_dir, path) = bulb_with(&tasks);
+        let e = load(&path).expect_err(&tasks);
+        assert!(
+            e.contains(field) && e.contains("scene.toml"),
+            "`{field}` not in: {e}\n{tasks}"
+        );
+    }
+}
+
+#[test]
+fn a_motion_through_points_loads_from_a_scene() {
+    let tasks = r#"
+[[task]]
+name = "lift"
+kind = "motion"
+period = 2
+samples = 20
+gravity = [0, 0, -9810]
+mass = { mass = 0.3, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 60, 0], [0, 0, 40]] }
+ends = "natural"
+pivot = "center_of_mass"
+[[task.point]]
+t = 0
+position = [0, 0, 0]
+[[task.point]]
+t = 1
+position = [0, 0, 50]
+rotation = [0, 45, 0]
+[[task.point]]
+t = 2
+position = [0, 0, 100]
+rotation = [0, 90, 0]
+"#;
+    let (_dir, path) = bulb_with(tasks);
+    let scene = load(&path).unwrap();
+    let task = &scene.tasks[0];
+    assert_eq!(task.samples().len(), 20);
+    // At t = 0, natural ends: no acceleration, no angular acceleration, and the spin about
+    // y (a principal axis) needs no moment: the weight alone, through the pivot at the centre
+    // on the axis (no moment).
+    let w = task.samples()[0].wrench;
+    assert!((w[2] + 0.3 * 9.81).abs() < 1e-12 && w.fixed_rows::<2>(0).norm() < 1e-12);
+    // At t = 1 the rotation is 45° about y (degrees in the file).
+    let grasplan::task::TaskKind::Motion { motion, .. } = task.kind() else {
+        panic!()
+    };
+    let k = motion.path().kinematics_at(1.0).unwrap();
+    let r = Rotation3::from_scaled_axis(Vector3::new(0.0, std::f64::consts::FRAC_PI_4, 0.0));
+    assert!((k.rotation - r.matrix()).norm() < 1e-12);
+}

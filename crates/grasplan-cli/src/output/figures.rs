@@ -105,13 +105,14 @@ pub fn render(
     };
     let mut overrides = overrides_of(&report);
     let mut scene = load_scene(&scene_path, &overrides)?;
-    // `--samples K` of the plan: formula trajectories sampled K times.
+    // `--samples K` of the plan: formula trajectories and motions sampled K times.
     let resampled: Vec<usize> = scene
         .tasks
         .iter()
         .zip(&report.tasks)
         .filter(|(t, r)| {
-            matches!(t.kind(), TaskKind::Formulas(_)) && t.samples().len() != r.samples
+            matches!(t.kind(), TaskKind::Formulas(_) | TaskKind::Motion { .. })
+                && t.samples().len() != r.samples
         })
         .map(|(_, r)| r.samples)
         .collect();

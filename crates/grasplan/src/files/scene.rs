@@ -32,7 +32,7 @@
 //!
 //! [[task]]
 //! name = "a"
-//! kind = "trajectory"                        # trajectory | table | box | vertices
+//! kind = "trajectory"                        # trajectory | table | box | vertices | motion
 //! period = 5                                 # s
 //! samples = 500
 //! wrench = ["0.5*cos(2.4*pi*t) + 10", "...", "...", "...", "...", "..."]  # N, N·length
@@ -41,6 +41,46 @@
 //! Tasks: `trajectory` {period, samples, wrench = six formulas in t}; `table` {file = CSV with
 //! header `t,fx,fy,fz,mx,my,mz`}; `box` {lower, upper: six limits each}; `vertices`
 //! {vertices: list of six-component wrenches}. Forces in N, moments in N·(length unit).
+//!
+//! A `motion` task gives the object's motion instead of its wrench; the wrench follows by
+//! Newton–Euler ([`crate::task::motion`]), sampled at t_k = k·period/samples:
+//!
+//! ```toml
+//! [[task]]
+//! name = "lift and pour"
+//! kind = "motion"
+//! period = 4                                 # s
+//! samples = 400
+//! gravity = [0, 0, -9810]                    # world frame, length unit/s² (9.81 m/s² in mm)
+//! mass = { density = 2400 }                  # kg/m³, of the object's solid
+//! # mass = { mass = 0.3, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 60, 0], [0, 0, 40]] }
+//! #                                          # kg, length unit, kg·length² about the centre
+//! pivot = "center_of_mass"                   # or [x, y, z] in F_O (default the origin)
+//! position = ["0", "0", "750*t^2"]           # the pivot in the world frame (length unit)
+//! rotation = ["0", "45*(1 - cos(0.25*pi*t))", "0"]  # rotation vector (angle unit)
+//! ```
+//!
+//! or, instead of `position` and `rotation`, points interpolated by cubic splines (position,
+//! and rotation vector relative to the first point):
+//!
+//! ```toml
+//! ends = "rest"                              # rest (zero velocity) | natural (zero acceleration)
+//! [[task.point]]
+//! t = 0                                      # s; the first point at 0, the last ≥ period
+//! position = [0, 0, 0]                       # the pivot in the world frame (length unit)
+//! rotation = [0, 0, 0]                       # world_from_object, rotation vector (angle unit)
+//! ```
+//!
+//! The pose is world_from_object: R(t) = exp([r(t)]×), the pivot (a point fixed in F_O) at
+//! `position`. Formulas are in `t` (s) like a trajectory's; their values are lengths in the
+//! scene's unit and angles in its angle unit (trigonometric functions still take radians);
+//! they are differentiated twice symbolically, so functions without a derivative (`abs`,
+//! `signum`, `round`, ...) are errors. `mass.density` takes the object's solid: each mesh's
+//! own closed surface (not its convex parts) and each primitive part's closed form, summed;
+//! parts that overlap count twice (a warning names the pairs whose bounding boxes meet); a
+//! rounded part or mesh has no closed form (give the values instead). Given values are
+//! checked: mass > 0, inertia symmetric with principal moments ≥ 0 satisfying the triangle
+//! inequality.
 
 use super::object::{
     build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, MeshStats,
@@ -244,7 +284,7 @@ pub struct SceneOverrides {
     pub tangent_basis: Option<TangentBasis>,
     /// `contact.model` (with its edges).
     pub model: Option<ContactModel>,
-    /// `samples` of every trajectory task given by formulas.
+    /// `samples` of every trajectory task given by formulas and every motion task.
     pub samples: Option<usize>,
 }
 
