@@ -150,6 +150,18 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
         );
         for t in &report.tasks {
             let _ = writeln!(out, "\ntask {} ({}, {} samples)", t.name, t.kind, t.samples);
+            if let Some(m) = &t.mass_properties {
+                let [x, y, z] = m.center;
+                let i = m.inertia;
+                let unit = scene.length_unit.symbol();
+                let _ = writeln!(
+                    out,
+                    "  body       m = {:.6} kg, centre [{x:.4}, {y:.4}, {z:.4}] {unit}; about it \
+                     I_xx, I_yy, I_zz = {:.4}, {:.4}, {:.4} and I_xy, I_xz, I_yz = {:.4}, \
+                     {:.4}, {:.4} kg·{unit}²",
+                    m.mass, i[0][0], i[1][1], i[2][2], i[0][1], i[0][2], i[1][2]
+                );
+            }
             match &t.optimum {
                 None if report.grasps.is_empty() => {
                     let _ = writeln!(out, "  no optimum: there is no feasible grasp");

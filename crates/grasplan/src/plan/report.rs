@@ -160,7 +160,7 @@ pub struct OptimumReport {
 pub struct TaskReport {
     /// Name.
     pub name: String,
-    /// "trajectory", "table", "box" or "vertices".
+    /// "trajectory", "table", "box", "vertices" or "motion".
     pub kind: String,
     /// Number of samples or vertices.
     pub samples: usize,
@@ -173,6 +173,33 @@ pub struct TaskReport {
     /// Q of every grasp by id (`null`: cannot hold the task), with `--all-q`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub q_by_grasp: Option<Vec<Option<f64>>>,
+    /// A motion task's mass properties, as given or computed (absent for other kinds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_properties: Option<MassReport>,
+}
+
+/// The mass properties a motion task used, in F_O.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MassReport {
+    /// Mass \[kg\].
+    pub mass: f64,
+    /// Centre of mass (length unit).
+    pub center: [f64; 3],
+    /// Inertia tensor about the centre, row by row \[kg·(length unit)²\].
+    pub inertia: [[f64; 3]; 3],
+}
+
+fn mass_report(task: &Task) -> Option<MassReport> {
+    let TaskKind::Motion { motion, .. } = task.kind() else {
+        return None;
+    };
+    let m = motion.mass();
+    let (c, i) = (m.center(), m.inertia());
+    Some(MassReport {
+        mass: m.mass(),
+        center: [c.x, c.y, c.z],
+        inertia: [0, 1, 2].map(|r| [0, 1, 2].map(|k| i[(r, k)])),
+    })
 }
 
 /// Each task's optimum under every task.
@@ -434,6 +461,7 @@ impl Report {
                         .q_by_grasp
                         .as_ref()
                         .map(|v| v.iter().map(Quality::value).collect()),
+                    mass_properties: mass_report(task),
                 })
                 .collect(),
             cross: result
