@@ -259,7 +259,8 @@ pub const MOTION_COMPONENTS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// How the end of a spline is fixed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SplineEnds {
-    /// Zero first derivative at both ends (clamped): the object starts and ends at rest.
+    /// Zero first derivative at both ends (clamped): the object starts and ends at rest
+    /// (its acceleration there is not zero in general: a cubic cannot fix both).
     #[default]
     Rest,
     /// Zero second derivative at both ends (natural): points on a line at uniform times
