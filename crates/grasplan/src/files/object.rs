@@ -303,7 +303,10 @@ pub struct ObjectSolid {
     pub overlaps: Vec<(String, String)>,
 }
 
-fn solid_of(pieces: Vec<(String, Result<VolumeMoments, String>, (Point3, Point3))>) -> ObjectSolid {
+/// One piece of an object's solid: its name, its moments (or why none), its bounding box.
+type SolidPiece = (String, Result<VolumeMoments, String>, (Point3, Point3));
+
+fn solid_of(pieces: Vec<SolidPiece>) -> ObjectSolid {
     let mut overlaps = Vec::new();
     for (i, a) in pieces.iter().enumerate() {
         for b in &pieces[i + 1..] {

@@ -813,12 +813,10 @@ fn build_motion(
                 let f = match &x {
                     TaskError::Parse { component, .. }
                     | TaskError::UnknownVariable { component, .. }
-                    | TaskError::NoDerivative { component, .. } => {
-                        if component.starts_with('r') {
-                            "rotation"
-                        } else {
-                            "position"
-                        }
+                    | TaskError::NoDerivative { component, .. }
+                        if component.starts_with('r') =>
+                    {
+                        "rotation"
                     }
                     _ => "position",
                 };

@@ -7,19 +7,19 @@
 //! F_O, by default its origin; see [`Motion::new`]) in that frame. Two forms
 //! ([`MotionPath`]):
 //! - **formulas** in `t` for the three coordinates of the pivot and the three components of
-//!   the rotation vector r(t) (R = exp([r]×), Rodrigues), differentiated symbolically by
+//!   the rotation vector r(t) (R = exp(\[r\]×), Rodrigues), differentiated symbolically by
 //!   exmex; the derivatives of R follow by second-order forward differentiation (jets)
 //!   through Rodrigues' formula, so ω and α are exact to rounding;
 //! - **points** (t_i, p_i, R_i) interpolated by cubic splines ([`PointPath`]): each
 //!   coordinate of p, and each component of the rotation vector relative to the first point,
-//!   ρ_i = log(R_0ᵀ R_i), with R(t) = R_0 exp([ρ(t)]×). A cubic spline is C² (the
+//!   ρ_i = log(R_0ᵀ R_i), with R(t) = R_0 exp(\[ρ(t)\]×). A cubic spline is C² (the
 //!   acceleration, hence the wrench, is continuous) and the lowest degree that is; ρ_i is
 //!   unwrapped (the representative nearest ρ_{i−1}), so the rotation between successive
 //!   points is taken the short way and whole turns are allowed.
 //!
 //! # Newton–Euler, in F_O
 //! With ω and α the angular velocity and acceleration in F_O (ω = vee(RᵀṘ),
-//! α = vee(RᵀR̈ − [ω]ײ)), d = c − pivot (F_O), the acceleration of the centre of mass in F_O
+//! α = vee(RᵀR̈ − \[ω\]ײ)), d = c − pivot (F_O), the acceleration of the centre of mass in F_O
 //! is a_c = Rᵀp̈ + α × d + ω × (ω × d), gravity g_O = Rᵀg. The wrench the grasp must apply is
 //! m(a_c − g_O) and I·α + ω × I·ω about c. A task wrench in this crate is the *external*
 //! wrench the contacts must resist (they apply −w_ext, eq. 20), so
@@ -125,7 +125,7 @@ fn rodrigues_coefficients(s: Jet) -> (Jet, Jet) {
     }
 }
 
-/// R = exp([r]×) = 𝟙 + A [r]× + B (r rᵀ − s 𝟙) and its first two derivatives, from the jets
+/// R = exp(\[r\]×) = 𝟙 + A \[r\]× + B (r rᵀ − s 𝟙) and its first two derivatives, from the jets
 /// of the rotation vector r (rad).
 fn rotation_jets(r: [Jet; 3]) -> [Matrix3<f64>; 3] {
     let s = r[0].mul(r[0]).add(r[1].mul(r[1])).add(r[2].mul(r[2]));
@@ -173,7 +173,7 @@ pub struct Kinematics {
     pub acceleration: Vector3<f64>,
     /// The angular velocity in F_O (rad/s): ω = vee(RᵀṘ).
     pub angular_velocity: Vector3<f64>,
-    /// The angular acceleration in F_O (rad/s²): α = dω/dt = vee(RᵀR̈ − [ω]ײ).
+    /// The angular acceleration in F_O (rad/s²): α = dω/dt = vee(RᵀR̈ − \[ω\]ײ).
     pub angular_acceleration: Vector3<f64>,
 }
 
