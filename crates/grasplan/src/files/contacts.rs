@@ -20,7 +20,7 @@
 //! ...
 //! ```
 
-use super::scene::{build_tasks, TaskFile};
+use super::scene::{build_tasks, TaskContext, TaskFile};
 use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis};
 use crate::geometry::{Point3, Vector3};
@@ -157,7 +157,13 @@ fn build_contacts(path: &Path, file: ContactsFile) -> Result<ContactSet, FileErr
         contacts.push(gc);
     }
     let dir = path.parent().unwrap_or(Path::new("."));
-    let tasks = build_tasks(path, dir, &file.task, None)?;
+    let mut ctx = TaskContext {
+        length_unit: file.units.length,
+        angle: file.units.angle.radians(),
+        solid: None,
+        warnings: Vec::new(),
+    };
+    let tasks = build_tasks(path, dir, &file.task, None, &mut ctx)?;
     Ok(ContactSet {
         length_unit: file.units.length,
         model,
