@@ -19,6 +19,7 @@
 //! ([`GraspEvaluator::cone_bounds`]), or failing them [`SigmaBound`], cannot decide, with the
 //! results of solving every sample.
 
+pub mod classical;
 mod evaluator;
 mod optimum;
 pub mod reference;
