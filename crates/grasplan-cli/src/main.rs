@@ -44,6 +44,12 @@ enum Command {
         figures: Option<PathBuf>,
         #[command(flatten)]
         drawing: FigureArgs,
+        /// Also rank every feasible grasp by a classical metric (`eps` = `eps-l1`): the
+        /// report's `classical.rank_by` gives the ε-optimal grasp and its Q under each task.
+        #[arg(long, value_enum, value_name = "METRIC")]
+        rank_by: Option<RankArg>,
+        #[command(flatten)]
+        classical: ClassicalArgs,
     },
     /// Draw the figures of a saved JSON report (`plan --out`), as `plan --figures` does.
     Render {
@@ -86,6 +92,8 @@ enum Command {
         contacts: Option<PathBuf>,
         #[command(flatten)]
         common: Common,
+        #[command(flatten)]
+        classical: ClassicalArgs,
     },
 }
 
@@ -136,6 +144,39 @@ impl PngArg {
             PngArg::High => grasplan_figures::PngCompression::High,
         }
     }
+}
+
+/// The classical metrics' settings (`plan`, `quality`).
+#[derive(Args, Clone, Debug)]
+struct ClassicalArgs {
+    /// The torque scale ρ of the classical metrics (ε, GWS volume), in the scene's (or the
+    /// contacts file's) length unit: moments are divided by it. Default: the largest
+    /// distance from the object's centroid of volume to its surface (for a contacts file
+    /// without a scene: from the contacts' centroid to the farthest contact).
+    #[arg(long, value_name = "LENGTH")]
+    torque_scale: Option<f64>,
+}
+
+impl ClassicalArgs {
+    fn torque_scale(&self) -> Result<Option<f64>, Failure> {
+        match self.torque_scale {
+            Some(r) if !(r.is_finite() && r > 0.0) => Err(Failure::Input(anyhow::anyhow!(
+                "--torque-scale: must be a positive finite length, got {r}"
+            ))),
+            r => Ok(r),
+        }
+    }
+}
+
+/// A classical metric to rank by.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
+enum RankArg {
+    /// ε in its L1 form (as `eps-l1`).
+    Eps,
+    /// ε₁: the hull of the union of the primitive wrenches.
+    EpsL1,
+    /// ε∞: the hull of their Minkowski sum.
+    EpsLinf,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -326,7 +367,19 @@ fn run_plan(
     all_q: bool,
     feasible_only: bool,
     figures: Option<(&Path, grasplan_figures::RenderOptions)>,
+    classical: Option<(&ClassicalArgs, Option<RankArg>)>,
 ) -> Result<Outcome, Failure> {
+    let classical = match classical {
+        Some((args, rank)) => Some(grasplan::plan::report::ClassicalOptions {
+            torque_scale: args.torque_scale()?,
+            all_grasps: all_q,
+            rank_by: rank.map(|r| match r {
+                RankArg::Eps | RankArg::EpsL1 => grasplan::plan::report::RankBy::EpsL1,
+                RankArg::EpsLinf => grasplan::plan::report::RankBy::EpsLinf,
+            }),
+        }),
+        None => None,
+    };
     let scene = load(scene_path, common)?;
     let pool = thread_pool(common)?;
     let pb = progress_bar(0);
@@ -357,7 +410,15 @@ fn run_plan(
     let result = result
         .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
     pb.finish_and_clear();
-    let report = grasplan::plan::report::Report::new(&scene, &result);
+    let mut report = grasplan::plan::report::Report::new(&scene, &result);
+    if let Some(options) = &classical {
+        let c = pool
+            .install(|| grasplan::plan::report::classical_report(&scene, &result, options))
+            .map_err(|e| {
+                classify(anyhow::Error::from(e).context(scene_path.display().to_string()))
+            })?;
+        report.classical = Some(c);
+    }
     if common.json || common.out.is_some() {
         emit_json(common, &output::json::shown_report(&report, all_q))?;
     }
@@ -368,6 +429,9 @@ fn run_plan(
             &report,
             feasible_only,
         ))?;
+        if let Some(c) = &report.classical {
+            print_out(&output::text::classical(&scene, &report, c))?;
+        }
     }
     if let Some((dir, options)) = figures {
         let meshes = meshes.transpose().map_err(|e| {
@@ -409,14 +473,17 @@ fn run() -> Result<Outcome, Failure> {
             all_q,
             figures,
             drawing,
+            rank_by,
+            classical,
         } => run_plan(
             scene,
             common,
             *all_q,
             false,
             figures.as_deref().map(|d| (d, drawing.options())),
+            Some((classical, *rank_by)),
         ),
-        Command::Feasible { scene, common } => run_plan(scene, common, false, true, None),
+        Command::Feasible { scene, common } => run_plan(scene, common, false, true, None, None),
         Command::Render {
             report,
             figures,
@@ -433,12 +500,14 @@ fn run() -> Result<Outcome, Failure> {
             placement,
             contacts,
             common,
+            classical,
         } => output::quality::run(
             scene.as_deref(),
             *grasp,
             placement.as_deref(),
             contacts.as_deref(),
             common,
+            classical.torque_scale()?,
         ),
     }
 }

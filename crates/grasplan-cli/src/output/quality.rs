@@ -7,6 +7,9 @@ use grasplan::files::contacts::load_contacts;
 use grasplan::hand::placement::{Directions, Grid, Patch, PlacementSet};
 use grasplan::plan::report::{critical, grasp_report};
 use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
+use grasplan::quality::classical::{
+    classical_metrics, default_torque_scale, ClassicalMetrics, ClassicalSettings,
+};
 use grasplan::quality::{q, Quality, QualitySettings};
 use grasplan::task::Task;
 use serde_json::json;
@@ -60,6 +63,65 @@ fn evaluate(
         .collect()
 }
 
+fn classical(
+    contacts: &[GraspContact],
+    settings: &QualitySettings,
+    rho: f64,
+) -> Result<ClassicalMetrics, Failure> {
+    classical_metrics(
+        contacts,
+        &settings.model,
+        settings.tangent_basis,
+        &ClassicalSettings::with_torque_scale(rho),
+    )
+    .map_err(|e| Failure::Other(e.into()))
+}
+
+/// A contact set's torque scale without an object: the largest distance from the contacts'
+/// centroid to a contact.
+fn contacts_torque_scale(contacts: &[GraspContact]) -> f64 {
+    let n = contacts.len().max(1) as f64;
+    let c = contacts
+        .iter()
+        .map(|c| c.position.coords)
+        .sum::<grasplan::geometry::Vector3>()
+        / n;
+    let r = contacts
+        .iter()
+        .map(|p| (p.position.coords - c).norm())
+        .fold(0.0, f64::max);
+    if r > 0.0 {
+        r
+    } else {
+        1.0
+    }
+}
+
+fn classical_json(m: &ClassicalMetrics, from: &str) -> serde_json::Value {
+    json!({
+        "force_closure": m.force_closure,
+        "force_closure_margin": m.force_closure_margin,
+        "eps_l1": m.eps_l1,
+        "eps_linf": m.eps_linf,
+        "gws_volume": m.gws_volume,
+        "torque_scale": m.torque_scale,
+        "torque_scale_from": from,
+        "edges": m.edges,
+    })
+}
+
+fn classical_text(m: &ClassicalMetrics, unit: &str) -> String {
+    let line = super::text::classical_line(&grasplan::plan::report::ClassicalGraspReport {
+        grasp: 0,
+        force_closure: m.force_closure,
+        force_closure_margin: m.force_closure_margin,
+        eps_l1: m.eps_l1,
+        eps_linf: m.eps_linf,
+        gws_volume: m.gws_volume,
+    });
+    format!("  classical  {line} (ρ = {:.4} {unit})", m.torque_scale)
+}
+
 /// A parsed `--placement`: the set name and the three parameters by name.
 type PlacementArg = (Option<String>, Vec<(String, f64)>);
 
@@ -98,6 +160,7 @@ pub fn run(
     placement: Option<&str>,
     contacts: Option<&Path>,
     common: &Common,
+    torque_scale: Option<f64>,
 ) -> Result<Outcome, Failure> {
     let pool = thread_pool(common)?;
     let mut text = String::new();
@@ -105,11 +168,24 @@ pub fn run(
     let value = if let Some(cpath) = contacts {
         let set = load_contacts(cpath)?;
         let mut tasks = set.tasks.clone();
+        let mut rho = (torque_scale, "given");
         if let Some(sp) = scene {
             let sc = load(sp, common)?;
             let k = sc.length_unit.to(set.length_unit);
             tasks.extend(sc.tasks.iter().map(|t| t.scaled_lengths(k)));
+            if rho.0.is_none() {
+                rho = (
+                    Some(
+                        default_torque_scale(&sc.object).map_err(|e| Failure::Other(e.into()))? * k,
+                    ),
+                    "centroid_to_surface",
+                );
+            }
         }
+        let (rho, rho_from) = match rho {
+            (Some(r), from) => (r, from),
+            (None, _) => (contacts_torque_scale(&set.contacts), "contacts_centroid"),
+        };
         if tasks.is_empty() {
             return Err(input(format!(
                 "{}: no task: add `[[task]]` entries or give a scene",
@@ -123,11 +199,17 @@ pub fn run(
             parallel: false,
         };
         let qs = pool.install(|| evaluate(&set.contacts, &settings, &tasks))?;
+        let metrics = classical(&set.contacts, &settings, rho)?;
         let _ = writeln!(
             text,
             "contacts   {} ({} contacts)",
             cpath.display(),
             set.contacts.len()
+        );
+        let _ = writeln!(
+            text,
+            "{}",
+            classical_text(&metrics, set.length_unit.symbol())
         );
         for (t, qv) in tasks.iter().zip(&qs) {
             any_cannot_hold |= qv.value().is_none();
@@ -138,12 +220,20 @@ pub fn run(
             "contacts": cpath.display().to_string(),
             "units": {"length": set.length_unit.symbol(), "force": "N"},
             "tasks": tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
+            "classical": classical_json(&metrics, rho_from),
         })
     } else {
         let sp = scene.ok_or_else(|| {
             input("give a scene (with --grasp or --placement) or --contacts FILE")
         })?;
         let sc = load(sp, common)?;
+        let (rho, rho_from) = match torque_scale {
+            Some(r) => (r, "given"),
+            None => (
+                default_torque_scale(&sc.object).map_err(|e| Failure::Other(e.into()))?,
+                "centroid_to_surface",
+            ),
+        };
         let no_progress = |_: grasplan::plan::Phase, _: usize, _: usize| {};
         let search = match (grasp, placement) {
             (Some(_), None) => pool
@@ -257,14 +347,21 @@ pub fn run(
             let gr = grasp_report(&sc, &search, id, g);
             let contacts = grasp_contacts(g, &sc.contact).map_err(|e| Failure::Other(e.into()))?;
             let qs = pool.install(|| evaluate(&contacts, &settings, &sc.tasks))?;
+            let metrics = classical(&contacts, &settings, rho)?;
             let _ = writeln!(text, "grasp {id}   {}", placement_text(&sc, &gr));
             for (t, qv) in sc.tasks.iter().zip(&qs) {
                 any_cannot_hold |= qv.value().is_none();
                 let _ = writeln!(text, "{}", quality_line(t, qv));
             }
+            let _ = writeln!(
+                text,
+                "{}",
+                classical_text(&metrics, sc.length_unit.symbol())
+            );
             grasps.push(json!({
                 "grasp": gr,
                 "tasks": sc.tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
+                "classical": classical_json(&metrics, rho_from),
             }));
         }
         let empty = grasps.is_empty();

@@ -213,3 +213,77 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
     );
     out
 }
+
+/// The classical metrics beside Q: each reported grasp's line (the tasks' optima, or with
+/// `--all-q` those optima only, to keep the summary short) and the ranking by ε.
+pub fn classical(
+    scene: &Scene,
+    report: &Report,
+    c: &grasplan::plan::report::ClassicalReport,
+) -> String {
+    let unit = scene.length_unit.symbol();
+    let mut out = String::new();
+    let edges = c
+        .edges
+        .map(|l| format!(", cones of {l} edges"))
+        .unwrap_or_default();
+    let _ = writeln!(
+        out,
+        "classical metrics (unit normal forces, torque scale ρ = {:.4} {unit}{edges}):",
+        c.torque_scale
+    );
+    let mut shown: Vec<usize> = report
+        .tasks
+        .iter()
+        .filter_map(|t| t.optimum.as_ref().map(|o| o.grasp))
+        .collect();
+    if let Some(r) = c.rank_by.as_ref().and_then(|r| r.grasp) {
+        shown.push(r);
+    }
+    shown.sort_unstable();
+    shown.dedup();
+    for id in shown {
+        if let Some(g) = c.grasps.iter().find(|g| g.grasp == id) {
+            let _ = writeln!(out, "  grasp {id:<5} {}", classical_line(g));
+        }
+    }
+    if let Some(r) = &c.rank_by {
+        match (r.grasp, r.value) {
+            (Some(g), Some(v)) => {
+                let qs: Vec<String> =
+                    r.q.iter()
+                        .map(|(t, q)| match q {
+                            Some(q) => format!("{t} Q = {q:.4}"),
+                            None => format!("{t} cannot hold"),
+                        })
+                        .collect();
+                let _ = writeln!(
+                    out,
+                    "ranked by {}: grasp {g} is best ({} = {v:.6}); under the tasks: {}",
+                    r.metric,
+                    r.metric,
+                    qs.join(", ")
+                );
+            }
+            _ => {
+                let _ = writeln!(out, "ranked by {}: no grasp has it", r.metric);
+            }
+        }
+    }
+    out
+}
+
+/// One grasp's classical metrics on a line.
+pub fn classical_line(g: &grasplan::plan::report::ClassicalGraspReport) -> String {
+    let linf = g
+        .eps_linf
+        .map(|e| format!("{e:.6}"))
+        .unwrap_or_else(|| "not computed".into());
+    format!(
+        "force closure {} (margin {:.3e}), ε₁ = {:.6}, ε∞ = {linf}, GWS volume = {:.4e}",
+        if g.force_closure { "yes" } else { "no" },
+        g.force_closure_margin,
+        g.eps_l1,
+        g.gws_volume
+    )
+}

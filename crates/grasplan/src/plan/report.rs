@@ -6,6 +6,9 @@ use super::{PlanResult, Timing};
 use crate::contact::ContactModel;
 use crate::feasible::{FeasibleGrasp, SearchResult};
 use crate::files::scene::Scene;
+use crate::quality::classical::{
+    classical_metrics, default_torque_scale, ClassicalError, ClassicalMetrics, ClassicalSettings,
+};
 use crate::quality::Quality;
 use crate::task::{SampleAt, Task, TaskKind};
 use serde::{Deserialize, Serialize};
@@ -235,6 +238,208 @@ pub struct Report {
     /// Warnings from loading the scene (absent when there are none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The classical metrics beside Q (absent from reports without them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub classical: Option<ClassicalReport>,
+}
+
+/// The classical metrics of one grasp ([`crate::quality::classical`]).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ClassicalGraspReport {
+    /// The grasp id.
+    pub grasp: usize,
+    /// Whether the grasp is force closure.
+    pub force_closure: bool,
+    /// The force-closure test's signed margin (ε₁ when positive).
+    pub force_closure_margin: f64,
+    /// Ferrari–Canny ε, L1 (hull of the union of the primitive wrenches).
+    pub eps_l1: f64,
+    /// Ferrari–Canny ε, L∞ (hull of their Minkowski sum); `null` when not computed.
+    pub eps_linf: Option<f64>,
+    /// The 6-volume of the L1 grasp wrench space.
+    pub gws_volume: f64,
+}
+
+/// A ranking of the feasible grasps by a classical metric (`plan --rank-by`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RankReport {
+    /// "eps_l1" or "eps_linf".
+    pub metric: String,
+    /// The ε-optimal grasp (the lowest id among equals), `null` when no grasp has the metric.
+    pub grasp: Option<usize>,
+    /// Its ε.
+    pub value: Option<f64>,
+    /// Its Q under each task by name (`null`: cannot hold).
+    pub q: BTreeMap<String, Option<f64>>,
+    /// Every grasp id, best ε first (grasps without the metric last).
+    pub order: Vec<usize>,
+}
+
+/// The classical metrics of the evaluated grasps: each task's optimum, or every feasible
+/// grasp (`--all-q`, `--rank-by`).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ClassicalReport {
+    /// The torque scale ρ (length unit): moments are divided by it before the hulls.
+    pub torque_scale: f64,
+    /// Where ρ came from: "centroid_to_surface" (the default) or "given".
+    pub torque_scale_from: String,
+    /// Cone edges per frictional contact (`null`: frictionless).
+    pub edges: Option<usize>,
+    /// The grasps, by id.
+    pub grasps: Vec<ClassicalGraspReport>,
+    /// The ranking by ε, with `--rank-by`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rank_by: Option<RankReport>,
+}
+
+/// The classical metric a plan's grasps are ranked by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RankBy {
+    /// ε₁.
+    EpsL1,
+    /// ε∞.
+    EpsLinf,
+}
+
+impl RankBy {
+    /// The report's name of the metric.
+    pub fn name(self) -> &'static str {
+        match self {
+            RankBy::EpsL1 => "eps_l1",
+            RankBy::EpsLinf => "eps_linf",
+        }
+    }
+}
+
+/// What [`classical_report`] evaluates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ClassicalOptions {
+    /// ρ; `None`: [`default_torque_scale`] of the scene's object.
+    pub torque_scale: Option<f64>,
+    /// Every feasible grasp, not only the tasks' optima.
+    pub all_grasps: bool,
+    /// Rank every feasible grasp by this metric.
+    pub rank_by: Option<RankBy>,
+}
+
+/// The classical metrics of `result`'s grasps: each task's optimum by default, every
+/// feasible grasp with `all_grasps` or `rank_by` (in parallel on rayon's pool; the result
+/// does not depend on the number of threads).
+pub fn classical_report(
+    scene: &Scene,
+    result: &PlanResult,
+    options: &ClassicalOptions,
+) -> Result<ClassicalReport, super::PlanError> {
+    use rayon::prelude::*;
+    let (rho, from) = match options.torque_scale {
+        Some(r) => (r, "given"),
+        None => (
+            default_torque_scale(&scene.object).map_err(classical_error)?,
+            "centroid_to_surface",
+        ),
+    };
+    let settings = ClassicalSettings::with_torque_scale(rho);
+    let ids: Vec<usize> = if options.all_grasps || options.rank_by.is_some() {
+        (0..result.search.grasps.len()).collect()
+    } else {
+        let mut v: Vec<usize> = result
+            .tasks
+            .iter()
+            .filter_map(|t| t.optimum.as_ref().map(|o| o.grasp))
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let metrics = ids
+        .par_iter()
+        .map(|&id| {
+            let contacts = super::grasp_contacts(&result.search.grasps[id], &scene.contact)?;
+            classical_metrics(
+                &contacts,
+                &scene.contact.model,
+                scene.contact.tangent_basis,
+                &settings,
+            )
+            .map_err(classical_error)
+        })
+        .collect::<Result<Vec<ClassicalMetrics>, super::PlanError>>()?;
+    let edges = match scene.contact.model {
+        ContactModel::Frictionless => None,
+        ContactModel::ExactCone => Some(settings.exact_cone_edges),
+        ContactModel::LinearizedFriction { edges } | ContactModel::SoftFinger { edges, .. } => {
+            Some(edges)
+        }
+    };
+    let grasps: Vec<ClassicalGraspReport> = ids
+        .iter()
+        .zip(&metrics)
+        .map(|(&grasp, m)| ClassicalGraspReport {
+            grasp,
+            force_closure: m.force_closure,
+            force_closure_margin: m.force_closure_margin,
+            eps_l1: m.eps_l1,
+            eps_linf: m.eps_linf,
+            gws_volume: m.gws_volume,
+        })
+        .collect();
+    let rank_by = match options.rank_by {
+        None => None,
+        Some(by) => {
+            let value = |g: &ClassicalGraspReport| match by {
+                RankBy::EpsL1 => Some(g.eps_l1),
+                RankBy::EpsLinf => g.eps_linf,
+            };
+            let mut order: Vec<&ClassicalGraspReport> = grasps.iter().collect();
+            // Best ε first, grasps without it last, ties by id (a stable sort of ids).
+            order.sort_by(|a, b| match (value(a), value(b)) {
+                (Some(x), Some(y)) => y.total_cmp(&x),
+                (Some(_), None) => std::cmp::Ordering::Less,
+                (None, Some(_)) => std::cmp::Ordering::Greater,
+                (None, None) => std::cmp::Ordering::Equal,
+            });
+            let best = order.first().filter(|g| value(g).is_some());
+            let q = match best {
+                Some(g) => {
+                    let contacts =
+                        super::grasp_contacts(&result.search.grasps[g.grasp], &scene.contact)?;
+                    let qs = super::quality_settings(&scene.contact);
+                    scene
+                        .tasks
+                        .iter()
+                        .map(|t| {
+                            Ok((
+                                t.name().to_string(),
+                                crate::quality::q(&contacts, &qs, t)?.value(),
+                            ))
+                        })
+                        .collect::<Result<BTreeMap<_, _>, crate::quality::QualityError>>()?
+                }
+                None => BTreeMap::new(),
+            };
+            Some(RankReport {
+                metric: by.name().to_string(),
+                grasp: best.map(|g| g.grasp),
+                value: best.and_then(|g| value(g)),
+                q,
+                order: order.iter().map(|g| g.grasp).collect(),
+            })
+        }
+    };
+    Ok(ClassicalReport {
+        torque_scale: rho,
+        torque_scale_from: from.to_string(),
+        edges,
+        grasps,
+        rank_by,
+    })
+}
+
+fn classical_error(e: ClassicalError) -> super::PlanError {
+    match e {
+        ClassicalError::Contact(c) => super::PlanError::Contact(c),
+        e => super::PlanError::Quality(crate::quality::QualityError::Solver(e.to_string())),
+    }
 }
 
 /// One mesh of the object: what was loaded and how well its convex parts match it.
@@ -476,6 +681,7 @@ impl Report {
                 })
                 .collect(),
             warnings: scene.warnings.clone(),
+            classical: None,
         }
     }
 }
