@@ -3,12 +3,14 @@
 # every PNG, the σ and Q-map SVGs, one grasp picture as SVG, and the interactive view.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-cargo build --release -q
+cargo build --release --locked -q
+# The release binary just built (CARGO_TARGET_DIR if set, as cargo itself places it).
+bin="${CARGO_TARGET_DIR:-target}/release/grasplan"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for ex in bulb bottle mug; do
   # Exit code 3 (a task no grasp holds) still writes every figure.
-  ./target/release/grasplan plan "examples/$ex.toml" --figures "$tmp/$ex" --png-compression high >/dev/null || [ $? -eq 3 ]
+  "$bin" plan "examples/$ex.toml" --figures "$tmp/$ex" --png-compression high >/dev/null || [ $? -eq 3 ]
   rm -rf "docs/figures/$ex"
   mkdir -p "docs/figures/$ex"
   cp "$tmp/$ex"/*.png "$tmp/$ex"/sigma-*.svg "$tmp/$ex"/qmap-*.svg "$tmp/$ex/view.html" "docs/figures/$ex/"

@@ -1,14 +1,15 @@
 //! The figures of the bulb, one thread, by stage: checking the report and Q of every grasp
 //! (`PlanData::new`), the meshes (`view_data`), the drawings, their SVG text, their PNG
-//! (rasterised, then encoded), view.json, writing the PNGs, and all of it (`render_all`).
-//! Wall time: the stages run on a one-thread pool.
+//! (rendered from the SVG by resvg, then encoded), view.json, writing the PNGs, and all of it
+//! (`render_all`); then the whole figures job as `grasplan plan examples/bulb.toml --figures`
+//! runs it, on every thread of the machine: the plan and all its files.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::report::Report;
 use grasplan::plan::{plan, PlanOptions};
-use grasplan_figures::model::{view_data, PlanData};
-use grasplan_figures::{drawings, render_all, PngCompression, RenderOptions};
+use grasplan_figures::model::{scene_meshes, view_data, PlanData};
+use grasplan_figures::{drawings, render_all, render_all_with, PngCompression, RenderOptions};
 use std::path::Path;
 
 fn bench(c: &mut Criterion) {
@@ -41,11 +42,11 @@ fn bench(c: &mut Criterion) {
                 .sum::<usize>()
         })
     });
-    g.bench_function("rasterise_all", |b| {
+    g.bench_function("render_svg_to_pixels_all", |b| {
         b.iter(|| {
             canvases
                 .iter()
-                .map(|(_, c)| c.to_rgb().len())
+                .map(|(_, c)| c.to_rgb().unwrap().len())
                 .sum::<usize>()
         })
     });
@@ -53,7 +54,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             canvases
                 .iter()
-                .map(|(_, c)| c.to_png(PngCompression::Fast).len())
+                .map(|(_, c)| c.to_png(PngCompression::Fast).unwrap().len())
                 .sum::<usize>()
         })
     });
@@ -62,7 +63,7 @@ fn bench(c: &mut Criterion) {
     });
     let pngs: Vec<Vec<u8>> = canvases
         .iter()
-        .map(|(_, c)| c.to_png(PngCompression::Fast))
+        .map(|(_, c)| c.to_png(PngCompression::Fast).unwrap())
         .collect();
     g.bench_function("write_png_files", |b| {
         b.iter(|| {
@@ -77,6 +78,32 @@ fn bench(c: &mut Criterion) {
             pool.install(|| {
                 render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap()
             })
+        })
+    });
+    g.finish();
+
+    // The whole job of `grasplan plan examples/bulb.toml --figures DIR` as the CLI runs it
+    // (default settings, the global pool: every thread): the scene loaded, the plan with Q of
+    // every grasp while the meshes are tessellated, then every file written. The figure the
+    // 0.25 s budget is about (the process's start and the summary aside).
+    let mut g = c.benchmark_group("figures_bulb_all_threads");
+    g.bench_function("plan_figures_job", |b| {
+        b.iter(|| {
+            let scene =
+                load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
+            let (result, meshes) = rayon::join(
+                || plan(&scene, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap(),
+                || scene_meshes(&scene).unwrap(),
+            );
+            let report = Report::new(&scene, &result);
+            render_all_with(
+                &scene,
+                &report,
+                Some(meshes),
+                dir.path(),
+                &RenderOptions::default(),
+            )
+            .unwrap()
         })
     });
     g.finish();

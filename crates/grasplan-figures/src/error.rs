@@ -39,6 +39,14 @@ pub enum Error {
         /// Why.
         source: GeometryError,
     },
+    /// A picture's PNG could not be rendered from its SVG document.
+    #[error("cannot render {}: {source}", path.display())]
+    Png {
+        /// The PNG file.
+        path: PathBuf,
+        /// Why.
+        source: crate::canvas::PngError,
+    },
     /// A file could not be written.
     #[error("cannot write {}: {source}", path.display())]
     Io {

@@ -11,8 +11,8 @@
 //! - [`union`]: the object's parts cut to the surface of their union (what the painters
 //!   draw).
 //! - [`camera`]: the orthographic camera (object frame to pixels), shared by SVG and PNG.
-//! - [`canvas`]: 2-D shapes with two outputs, SVG and PNG (its own rasteriser into RGB rows,
-//!   the bundled DejaVu Sans).
+//! - [`canvas`]: 2-D shapes with two outputs, an SVG document and a PNG rendered from it by
+//!   resvg (the bundled DejaVu Sans its only font).
 //! - [`grasp`]: pictures of a grasp from three viewpoints; [`sigma`]: σ_min along each task,
 //!   with the cross comparison; [`qmap`]: Q over the placement grid.
 //! - [`html`]: the interactive 3-D view, one self-contained HTML file (inline viewer, data
@@ -312,7 +312,13 @@ pub fn render_all_with(
                         paths.push(write(svg, canvas.to_svg().as_bytes())?);
                     }
                     if options.png {
-                        paths.push(write(png, &canvas.to_png(options.png_compression))?);
+                        let bytes = canvas.to_png(options.png_compression).map_err(|source| {
+                            Error::Png {
+                                path: dir.join(&png),
+                                source,
+                            }
+                        })?;
+                        paths.push(write(png, &bytes)?);
                     }
                     Ok(paths)
                 })

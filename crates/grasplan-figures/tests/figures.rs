@@ -98,7 +98,9 @@ fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
     // The PNG shows the markers there.
     let legend = grasplan_figures::grasp_legend(&data, 0, vp);
     let canvas = grasp::draw_grasp(&view, Some(g), &cam, &legend);
-    let png_bytes = canvas.to_png(grasplan_figures::PngCompression::Fast);
+    let png_bytes = canvas
+        .to_png(grasplan_figures::PngCompression::Fast)
+        .unwrap();
     let px = |q: [f64; 3]| png_pixel(&png_bytes, q[0].floor() as usize, q[1].floor() as usize);
     let c = CONTACT_COLOR;
     assert_eq!(px(p), [c.0, c.1, c.2], "contact at {p:?}");
@@ -183,7 +185,9 @@ fn palm_disc_hides_the_object(scene: &Scene, report: &Report, name: &str) {
             }
             let legend = grasplan_figures::grasp_legend(&data, ti, vp);
             let canvas = grasp::draw_grasp(&view, Some(g), &cam, &legend);
-            let png_bytes = canvas.to_png(grasplan_figures::PngCompression::Fast);
+            let png_bytes = canvas
+                .to_png(grasplan_figures::PngCompression::Fast)
+                .unwrap();
             // The object frame's axes and their labels are drawn over everything.
             let axis = view.radius * 0.22;
             let o = cam.project(&[0.0; 3]);

@@ -1,25 +1,19 @@
-//! A 2-D drawing (polygons, polylines, circles, text, in pixels, y down) with two outputs
-//! drawn from the same shapes: SVG text and a PNG painted by the canvas's own rasteriser
-//! (`raster`: straight into RGB rows, facets by row spans, everything else anti-aliased
-//! through coverage masks), its text set in the bundled DejaVu Sans (`fonts/`, Bitstream Vera
-//! licence) with ab_glyph, so PNGs look the same on a machine without system fonts.
+//! A 2-D drawing (polygons, polylines, circles, text, in pixels, y down) with two outputs:
+//! an SVG document, and a PNG rendered from that same document by resvg (usvg + tiny-skia),
+//! its text set in the bundled DejaVu Sans (`fonts/`, Bitstream Vera licence), the only font
+//! resvg is given, so that PNGs look the same on every machine.
 
-mod raster;
+mod png_render;
 
-use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use std::fmt::Write as _;
-use std::sync::OnceLock;
 
-/// The bundled font (DejaVu Sans), used for the PNG text.
+pub use png_render::PngError;
+
+/// The bundled font (DejaVu Sans): the PNGs' only font, and the measure of the legends' text.
 pub const FONT_TTF: &[u8] = include_bytes!("../../fonts/DejaVuSans.ttf");
 
 /// The font family the SVG names (DejaVu Sans first, the PNG's font).
 const SVG_FONT_FAMILY: &str = "DejaVu Sans, Verdana, Arial, sans-serif";
-
-fn font() -> &'static FontRef<'static> {
-    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
-    FONT.get_or_init(|| FontRef::try_from_slice(FONT_TTF).expect("the bundled font parses"))
-}
 
 /// An opaque colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,9 +106,10 @@ pub enum Shape {
         /// Outline, if any.
         stroke: Option<Stroke>,
     },
-    /// An opaque flat triangle of a shaded surface: in the SVG a polygon outlined in its own
-    /// colour (closing anti-aliasing seams between neighbours); in the PNG filled without
-    /// anti-aliasing (no seams, and cheap for thousands of facets).
+    /// An opaque flat triangle of a shaded surface, drawn without anti-aliasing and outlined
+    /// in its own colour (0.7 px), so that neighbouring facets leave no seams: a run of
+    /// facets is one SVG group with `shape-rendering="crispEdges"`, which resvg (the PNG) and
+    /// browsers honour alike.
     Facet {
         /// Corners.
         points: [[f64; 2]; 3],
@@ -180,8 +175,12 @@ pub struct Canvas {
     pub shapes: Vec<Shape>,
 }
 
-/// The group around a run of facets: their outline's width and join.
-const FACET_GROUP: &str = "<g stroke-width=\"0.7\" stroke-linejoin=\"round\">\n";
+/// The group around a run of facets: drawn without anti-aliasing (an anti-aliased edge shared
+/// by two facets lets the background through), each facet outlined in its own colour by
+/// 0.7 px (resvg's aliased fill alone leaves single pixels of what lies behind along some
+/// shared edges).
+const FACET_GROUP: &str =
+    "<g shape-rendering=\"crispEdges\" stroke-width=\"0.7\" stroke-linejoin=\"round\">\n";
 
 /// Appends a colour as `#rrggbb`.
 fn push_hex(s: &mut String, c: Rgb) {
@@ -252,11 +251,23 @@ fn points_attr(points: &[[f64; 2]]) -> String {
     s
 }
 
+/// `text` as XML character data: markup escaped, and the characters XML 1.0 does not allow
+/// (control characters but tab, line feed and carriage return; U+FFFE, U+FFFF) replaced by
+/// U+FFFD, so that a task's name cannot make the document unreadable.
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    let mut s = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => s.push_str("&amp;"),
+            '<' => s.push_str("&lt;"),
+            '>' => s.push_str("&gt;"),
+            '"' => s.push_str("&quot;"),
+            '\t' | '\n' | '\r' => s.push(c),
+            c if (c as u32) < 0x20 || c == '\u{fffe}' || c == '\u{ffff}' => s.push('\u{fffd}'),
+            c => s.push(c),
+        }
+    }
+    s
 }
 
 fn fill_attr(fill: Option<Fill>) -> String {
@@ -401,7 +412,7 @@ impl Canvas {
                     );
                 }
                 Shape::Facet { points, color } => {
-                    // A run of facets shares its stroke width and join in one group.
+                    // A run of facets shares its rendering (no anti-aliasing) in one group.
                     if !in_facets {
                         s.push_str(FACET_GROUP);
                         in_facets = true;
@@ -485,132 +496,35 @@ impl Canvas {
         s
     }
 
-    /// The drawing rasterised (anti-aliased), as RGB rows of `width` pixels.
-    pub fn to_rgb(&self) -> Vec<u8> {
-        let mut rgb = Vec::new();
-        self.rasterise(&mut rgb, &mut raster::Scratch::default());
-        rgb
+    /// The drawing rendered from its SVG document ([`Canvas::to_svg`]), as RGB rows of
+    /// `width` pixels.
+    pub fn to_rgb(&self) -> Result<Vec<u8>, PngError> {
+        png_render::rgb(self)
     }
 
-    /// Paints the drawing into `rgb` (resized to the canvas, 3 bytes a pixel). The buffer's
-    /// earlier contents do not matter: the background covers every pixel.
-    fn rasterise(&self, rgb: &mut Vec<u8>, scratch: &mut raster::Scratch) {
-        let (w, h) = (self.width.max(1) as usize, self.height.max(1) as usize);
-        // A buffer kept from an earlier drawing is reused as it is (no zeroing).
-        rgb.resize(w * h * 3, 0);
-        let mut px = raster::Pixels::new(w, h, &mut rgb[..], scratch, self.background);
-        for shape in &self.shapes {
-            match shape {
-                Shape::Polygon {
-                    points,
-                    fill,
-                    stroke,
-                } => {
-                    if let Some(f) = fill {
-                        px.fill_polygon(points, f.color, f.opacity);
-                    }
-                    if let Some(s) = stroke {
-                        px.stroke(points, true, s.width, s.dash, s.color, s.opacity);
-                    }
-                }
-                Shape::Facet { points, color } => px.fill_triangle(points, *color),
-                Shape::Polyline { points, stroke } => px.stroke(
-                    points,
-                    false,
-                    stroke.width,
-                    stroke.dash,
-                    stroke.color,
-                    stroke.opacity,
-                ),
-                Shape::Circle {
-                    center,
-                    radius,
-                    fill,
-                    stroke,
-                } => {
-                    if let Some(f) = fill {
-                        px.fill_disc(*center, *radius, f.color, f.opacity);
-                    }
-                    if let Some(s) = stroke {
-                        px.stroke_circle(*center, *radius, s.width, s.color, s.opacity);
-                    }
-                }
-                Shape::Text {
-                    at,
-                    text,
-                    size,
-                    color,
-                    anchor,
-                    vertical,
-                } => px.text(*at, text, *size, *color, *anchor, *vertical),
-            }
-        }
-    }
-
-    /// The drawing as a PNG file (8-bit RGB).
-    pub fn to_png(&self, compression: PngCompression) -> Vec<u8> {
-        thread_local! {
-            /// The pixel and mask buffers of the thread's last drawing, reused by the next one.
-            static BUFFERS: std::cell::RefCell<(Vec<u8>, raster::Scratch)> =
-                std::cell::RefCell::new((Vec::new(), raster::Scratch::default()));
-        }
-        BUFFERS.with(|b| {
-            let mut b = b.borrow_mut();
-            let (rgb, scratch) = &mut *b;
-            self.rasterise(rgb, scratch);
-            self.encode_png(rgb, compression)
-        })
-    }
-
-    /// Encodes RGB rows of this canvas's size as a PNG file.
-    fn encode_png(&self, rgb: &[u8], compression: PngCompression) -> Vec<u8> {
-        let mut out = Vec::with_capacity(rgb.len() / 16);
-        {
-            let mut enc = png::Encoder::new(&mut out, self.width.max(1), self.height.max(1));
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            match compression {
-                PngCompression::Fast => {
-                    enc.set_compression(png::Compression::Fast);
-                    // One cheap filter: the drawings are mostly flat colour.
-                    enc.set_filter(png::Filter::Up);
-                }
-                PngCompression::High => {
-                    enc.set_compression(png::Compression::High);
-                    enc.set_filter(png::Filter::Adaptive);
-                }
-            }
-            // Writing into memory cannot fail but for a bad header, which the sizes exclude.
-            let mut w = enc.write_header().expect("a valid PNG header");
-            w.write_image_data(rgb)
-                .expect("PNG data of the header's size");
-        }
-        out
+    /// The drawing as a PNG file (8-bit RGB), rendered from its SVG document.
+    pub fn to_png(&self, compression: PngCompression) -> Result<Vec<u8>, PngError> {
+        png_render::png(self, compression)
     }
 }
 
-/// Width of `text` at `size` in the bundled font \[px\].
+/// Width of `text` at `size` in the bundled font \[px\]: the sum of the glyphs' advances
+/// (without kerning, which moves DejaVu Sans's glyphs by a small fraction of a pixel at the
+/// legends' sizes).
 pub fn text_width(text: &str, size: f64) -> f64 {
-    let f = font();
-    let scaled = f.as_scaled(px_scale(size));
-    let mut w = 0.0f32;
-    let mut prev = None;
-    for c in text.chars() {
-        let id = f.glyph_id(c);
-        if let Some(p) = prev {
-            w += scaled.kern(p, id);
-        }
-        w += scaled.h_advance(id);
-        prev = Some(id);
-    }
-    w as f64
-}
-
-/// ab_glyph's scale is the font's height (ascent − descent); CSS's font size is the em.
-fn px_scale(size: f64) -> PxScale {
-    let f = font();
-    let em = f.units_per_em().unwrap_or(2048.0);
-    PxScale::from((size as f32) * f.height_unscaled() / em)
+    use skrifa::instance::{LocationRef, Size};
+    use skrifa::MetadataProvider as _;
+    let Ok(font) = skrifa::FontRef::new(FONT_TTF) else {
+        return 0.0;
+    };
+    let charmap = font.charmap();
+    let metrics = font.glyph_metrics(Size::new(size as f32), LocationRef::default());
+    text.chars()
+        .map(|c| {
+            let id = charmap.map(c).unwrap_or_default();
+            metrics.advance_width(id).unwrap_or(0.0) as f64
+        })
+        .sum()
 }
 
 #[cfg(test)]
@@ -628,7 +542,7 @@ mod tests {
             Some(Fill::solid(Rgb(200, 10, 20))),
             None,
         );
-        let rgb = c.to_rgb();
+        let rgb = c.to_rgb().unwrap();
         let px = |x: usize, y: usize| &rgb[(y * 40 + x) * 3..(y * 40 + x) * 3 + 3];
         assert_eq!(px(20, 10), &[200, 10, 20]);
         assert_eq!(px(5, 10), &[255, 255, 255]);
@@ -636,29 +550,123 @@ mod tests {
     }
 
     #[test]
-    fn a_facet_fills_the_pixel_centres_inside_it() {
+    fn a_facet_colours_its_inside_and_not_its_outside() {
         let mut c = Canvas::new(20, 20);
         c.push(Shape::Facet {
             points: [[0.0, 0.0], [20.0, 0.0], [0.0, 20.0]],
             color: Rgb(0, 0, 255),
         });
-        let rgb = c.to_rgb();
+        let rgb = c.to_rgb().unwrap();
         let px = |x: usize, y: usize| &rgb[(y * 20 + x) * 3..(y * 20 + x) * 3 + 3];
-        // Centre (x + 0.5, y + 0.5) inside when x + y + 1 ≤ 20.
-        assert_eq!(px(9, 9), &[0, 0, 255]);
-        assert_eq!(px(3, 15), &[0, 0, 255]);
-        assert_eq!(px(10, 10), &[255, 255, 255]);
+        assert_eq!(px(5, 5), &[0, 0, 255]);
+        assert_eq!(px(3, 14), &[0, 0, 255]);
+        assert_eq!(px(11, 11), &[255, 255, 255]);
         assert_eq!(px(19, 19), &[255, 255, 255]);
+    }
+
+    /// A strip of facets (two per cell, corners off the pixel grid, slanted shared edges)
+    /// of one colour: no pixel inside it shows the background through a seam.
+    #[test]
+    fn neighbouring_facets_leave_no_seam() {
+        let (w, h) = (64u32, 40u32);
+        let mut c = Canvas::new(w, h);
+        let color = Rgb(40, 90, 160);
+        let (x0, y0, y1) = (3.3, 4.7, 35.2);
+        let xs: Vec<f64> = (0..=8).map(|i| x0 + 7.13 * i as f64).collect();
+        for k in 0..8 {
+            // Each cell a trapezoid split along a diagonal; the cells' top edges rise.
+            let (a, b) = (
+                [xs[k], y0 + 0.37 * k as f64],
+                [xs[k + 1], y0 + 0.37 * (k + 1) as f64],
+            );
+            let (d, e) = ([xs[k] + 0.61, y1], [xs[k + 1] + 0.61, y1]);
+            c.push(Shape::Facet {
+                points: [a, b, e],
+                color,
+            });
+            c.push(Shape::Facet {
+                points: [a, e, d],
+                color,
+            });
+        }
+        let rgb = c.to_rgb().unwrap();
+        let mut off = Vec::new();
+        for y in 10..34 {
+            for x in 6..60 {
+                let i = (y * w as usize + x) * 3;
+                if rgb[i..i + 3] != [color.0, color.1, color.2] {
+                    off.push((x, y, rgb[i..i + 3].to_vec()));
+                }
+            }
+        }
+        assert!(
+            off.is_empty(),
+            "{} seam pixels, e.g. {:?}",
+            off.len(),
+            &off[..off.len().min(5)]
+        );
     }
 
     #[test]
     fn text_is_drawn_in_the_png_with_the_bundled_font() {
         let mut c = Canvas::new(120, 40);
         c.text([10.0, 30.0], "σ Q φ", 20.0, Rgb(0, 0, 0), Anchor::Start);
-        let rgb = c.to_rgb();
+        let rgb = c.to_rgb().unwrap();
         let dark = rgb.chunks_exact(3).filter(|p| p[0] < 100).count();
         assert!(dark > 30, "{dark} dark pixels");
-        assert!(text_width("σ Q φ", 20.0) > 30.0);
+    }
+
+    /// The columns of `rgb` (rows of `w` pixels) that hold a dark pixel: first and last.
+    fn dark_columns(rgb: &[u8], w: usize) -> (usize, usize) {
+        let cols: Vec<usize> = rgb
+            .chunks_exact(3)
+            .enumerate()
+            .filter(|(_, p)| p[0] < 128)
+            .map(|(i, _)| i % w)
+            .collect();
+        (*cols.iter().min().unwrap(), *cols.iter().max().unwrap())
+    }
+
+    /// The legends place their entries by `text_width`: the width of the text resvg draws.
+    #[test]
+    fn text_width_is_the_width_of_the_drawn_text() {
+        let (text, size) = ("Q = 0.482 (task b)", 12.0);
+        let width = text_width(text, size);
+        for (anchor, x) in [
+            (Anchor::Start, 20.0),
+            (Anchor::End, 180.0),
+            (Anchor::Middle, 100.0),
+        ] {
+            let mut c = Canvas::new(200, 30);
+            c.text([x, 20.0], text, size, Rgb(0, 0, 0), anchor);
+            let (first, last) = dark_columns(&c.to_rgb().unwrap(), 200);
+            let start = match anchor {
+                Anchor::Start => x,
+                Anchor::End => x - width,
+                Anchor::Middle => x - width / 2.0,
+            };
+            // The ink lies within the advances, less the side bearings (about a pixel).
+            assert!(
+                (first as f64 - start).abs() < 2.0
+                    && (last as f64 + 1.0 - (start + width)).abs() < 2.0,
+                "{anchor:?}: ink {first}..={last}, advances {start:.1}..{:.1}",
+                start + width
+            );
+        }
+    }
+
+    #[test]
+    fn text_with_control_characters_still_makes_a_readable_svg_and_a_png() {
+        let mut c = Canvas::new(60, 20);
+        c.text(
+            [2.0, 15.0],
+            "a\u{1}b\u{1b}c",
+            10.0,
+            Rgb(0, 0, 0),
+            Anchor::Start,
+        );
+        assert!(c.to_svg().contains("a\u{fffd}b\u{fffd}c"));
+        assert!(c.to_png(PngCompression::Fast).is_ok());
     }
 
     #[test]
@@ -695,7 +703,7 @@ mod tests {
     #[test]
     fn png_has_the_signature_and_decodes_to_the_canvas_size() {
         let c = Canvas::new(7, 5);
-        let png = c.to_png(PngCompression::Fast);
+        let png = c.to_png(PngCompression::Fast).unwrap();
         let dec = png::Decoder::new(std::io::Cursor::new(png));
         let reader = dec.read_info().unwrap();
         assert_eq!((reader.info().width, reader.info().height), (7, 5));
@@ -712,9 +720,9 @@ mod tests {
     }
 
     #[test]
-    fn pngs_drawn_one_after_another_on_a_thread_keep_nothing_of_the_previous_one() {
-        // A large drawing, then a smaller one with another background: the reused pixel
-        // buffers must not show through.
+    fn pngs_drawn_one_after_another_keep_nothing_of_the_previous_one() {
+        // A large drawing, then a smaller one with another background: nothing of the first
+        // may show through.
         let mut big = Canvas::new(64, 48);
         big.rect(0.0, 0.0, 64.0, 48.0, Some(Fill::solid(Rgb(0, 0, 0))), None);
         let mut small = Canvas::new(13, 7);
@@ -724,13 +732,17 @@ mod tests {
             color: Rgb(250, 1, 2),
         });
         for c in [&big, &small, &big, &small] {
-            assert_eq!(decoded(c.to_png(PngCompression::Fast)), c.to_rgb());
+            let rgb = c.to_rgb().unwrap();
+            assert_eq!(decoded(c.to_png(PngCompression::Fast).unwrap()), rgb);
+            assert_eq!(decoded(c.to_png(PngCompression::High).unwrap()), rgb);
         }
-        assert_eq!(&small.to_rgb()[12 * 3..13 * 3], &[10, 200, 30]);
+        // The corner away from the facet.
+        let corner = (6 * 13 + 12) * 3;
+        assert_eq!(&small.to_rgb().unwrap()[corner..corner + 3], &[10, 200, 30]);
     }
 
     #[test]
-    fn svg_groups_runs_of_facets_with_their_outline_width() {
+    fn svg_groups_runs_of_facets_without_anti_aliasing() {
         let mut c = Canvas::new(10, 10);
         let facet = |color| Shape::Facet {
             points: [[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]],
