@@ -152,7 +152,14 @@ fn bundled_mug_file_is_the_procedural_mug() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/meshes");
     let (file, notes) = TriMesh::load(&root.join("mug.obj"), 1.0).unwrap();
     let made = mug(&MugDimensions::default()).unwrap();
-    assert_eq!(notes, Default::default(), "the bundled mug needs no repair");
+    assert_eq!(
+        notes,
+        grasplan::mesh::MeshNotes {
+            components: 1,
+            ..Default::default()
+        },
+        "the bundled mug needs no repair"
+    );
     assert_eq!(file, made);
     let (torus, notes) = TriMesh::load(&root.join("torus.stl"), 1.0).unwrap();
     assert_eq!(notes.dropped_degenerate + notes.flipped_for_consistency, 0);

@@ -187,8 +187,9 @@ fn bulb_approach_optima() {
     assert_eq!(r.search.grasps.len(), 366);
 }
 
-/// `plan examples/mug.toml` (33 parts from V-HACD, approach placements): elevation 9.11°,
-/// azimuth 35.39°, θ = 60°, Q = 0.254593 (REPRODUCTION.md, section 4).
+/// `plan examples/mug.toml` (33 parts from V-HACD, approach placements, the lift and pour
+/// as a motion with the mesh's computed mass properties): elevation 9.11°, azimuth 35.39°,
+/// θ = 60°, Q = 0.092119 (REPRODUCTION.md, sections 4 and 5).
 #[test]
 fn mug_approach_optima() {
     let s = scene("mug.toml", SceneOverrides::default());
@@ -196,7 +197,7 @@ fn mug_approach_optima() {
         &s,
         &[Expected {
             params: [("elevation", "9.11"), ("azimuth", "35.39"), ("theta", "60")],
-            q: "0.254593",
+            q: "0.092119",
         }],
     );
 }

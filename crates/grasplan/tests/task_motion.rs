@@ -498,7 +498,7 @@ fn the_mugs_motion_gives_its_formulas_wrench_plus_the_rotational_inertia() {
     // What the formulas left out is small but not nothing.
     assert!(largest_inertial > 1e-3 && largest_inertial < 0.05);
     // The mass properties are the mesh's: its volume × 2400 kg/m³.
-    let volume = scene.meshes[0].volume;
+    let volume = scene.meshes[0].volume.expect("the mug is closed");
     assert!((props.mass() - 2400e-9 * volume).abs() < 1e-12 * props.mass());
 }
 
