@@ -372,7 +372,9 @@ fn run_plan(
     let classical = match classical {
         Some((args, rank)) => Some(grasplan::plan::report::ClassicalOptions {
             torque_scale: args.torque_scale()?,
-            all_grasps: all_q,
+            // Every grasp only when ranking needs it: ε∞ of a grasp hulls up to 20,000 points
+            // (about 0.1 s), too slow for every grasp of `--all-q` and the figures.
+            all_grasps: false,
             rank_by: rank.map(|r| match r {
                 RankArg::Eps | RankArg::EpsL1 => grasplan::plan::report::RankBy::EpsL1,
                 RankArg::EpsLinf => grasplan::plan::report::RankBy::EpsLinf,
