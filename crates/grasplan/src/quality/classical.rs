@@ -48,7 +48,7 @@ pub type ScaledWrench = Vector6<f64>;
 pub const EXACT_CONE_EDGES: usize = 16;
 
 /// The default largest number of points of the L∞ Minkowski sum (before each reduction).
-pub const LINF_POINT_LIMIT: usize = 20_000;
+pub const LINF_POINT_LIMIT: usize = 2_000;
 
 /// Relative tolerance of the force-closure test: the margin must exceed this times the
 /// largest primitive wrench's norm (qhull's own roundoff is ~1e-15 relative).
