@@ -393,17 +393,20 @@ fn run_plan(
             Phase::Optimum => "optimum",
         });
     };
-    // The figures need Q of every grasp (the plan scans every grasp and replays Algorithm 3
-    // on the scans) and the scene's meshes (tessellated while the plan runs); the report
-    // shows Q of every grasp only with --all-q.
+    // The figures need Q of every grasp (scanned after the plan, so that the report keeps
+    // Algorithm 3's own counts) and the scene's meshes (tessellated while the plan runs);
+    // the report shows Q of every grasp only with --all-q.
     let (result, meshes) = pool.install(|| {
         rayon::join(
             || {
                 if feasible_only {
                     grasplan::plan::feasible_only(&scene, &progress)
                 } else {
-                    let all_q = all_q || figures.is_some();
-                    plan(&scene, PlanOptions { all_q }, &progress)
+                    let mut r = plan(&scene, PlanOptions { all_q }, &progress)?;
+                    if figures.is_some() {
+                        grasplan::plan::fill_q_by_grasp(&scene, &mut r)?;
+                    }
+                    Ok(r)
                 }
             },
             || figures.map(|_| grasplan_figures::model::scene_meshes(&scene)),

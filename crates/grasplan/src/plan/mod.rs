@@ -235,6 +235,31 @@ pub fn plan(
     })
 }
 
+/// Fills in Q of every feasible grasp under every task (`q_by_grasp`) of a plan made
+/// without [`PlanOptions::all_q`], leaving its optima, counts and times as they are: the
+/// figures' Q maps need every Q, the report keeps Algorithm 3's own cost.
+pub fn fill_q_by_grasp(scene: &Scene, result: &mut PlanResult) -> Result<(), PlanError> {
+    if result.tasks.iter().all(|t| t.q_by_grasp.is_some()) {
+        return Ok(());
+    }
+    let settings = QualitySettings {
+        parallel: false,
+        ..quality_settings(&scene.contact)
+    };
+    let candidates = result
+        .search
+        .grasps
+        .iter()
+        .map(|g| grasp_contacts(g, &scene.contact))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tasks: Vec<&Task> = scene.tasks.iter().collect();
+    let by_task = all_scans(&candidates, &settings, &tasks)?;
+    for (tr, scans) in result.tasks.iter_mut().zip(by_task) {
+        tr.q_by_grasp = Some(scans.into_iter().map(|s| s.quality).collect());
+    }
+    Ok(())
+}
+
 /// Every candidate scanned along every task ([`GraspEvaluator::scan`]:
 /// `by_task[task][candidate]`), the candidates in parallel, one evaluator per candidate for
 /// all tasks (each scan starts cold at k = 0, so its Q is that of [`q`]).
