@@ -103,15 +103,41 @@ fn text_summary_shows_the_mesh_line() {
 
 #[test]
 fn mesh_in_the_wrong_units_warns_on_stderr() {
-    // The scene in m (the hand converts itself), the mug's coordinates still in mm.
+    // The scene in m (the hand converts itself), the mug's coordinates still in mm. The
+    // mug's motion task then weighs 10⁹ times too much: its wrench is out of range, and the
+    // error carries the warning that explains it.
     let (_dir, scene) = mug_copy(|t| t.replace("length = \"mm\"", "length = \"m\""));
+    let out = grasplan().arg("feasible").arg(&scene).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("is out of range"), "{err}");
+    assert!(
+        err.contains("warning: mesh `mug`") && err.contains("mm while the scene is in m"),
+        "{err}"
+    );
+    assert!(err.contains("scale = 0.001"), "{err}");
+}
+
+#[test]
+fn mesh_in_the_wrong_units_with_a_task_of_formulas_plans_with_the_warning_on_stderr() {
+    // The same mesh with a task that does not depend on the object's mass: the scene loads
+    // and the warning goes to stderr.
+    let (_dir, scene) = mug_copy(|t| {
+        let t = t.replace("length = \"mm\"", "length = \"m\"");
+        let start = t.find("[[task]]").unwrap();
+        format!(
+            "{}{}",
+            &t[..start],
+            "[[task]]\nname = \"weight\"\nkind = \"trajectory\"\nperiod = 1\nsamples = 4\n\
+             wrench = [\"0\", \"0\", \"-1\", \"0\", \"0\", \"0\"]\n"
+        )
+    });
     let out = grasplan().arg("feasible").arg(&scene).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         err.contains("warning: mesh `mug`") && err.contains("mm while the scene is in m"),
         "{err}"
     );
-    assert!(err.contains("scale = 0.001"), "{err}");
 }
 
 #[test]

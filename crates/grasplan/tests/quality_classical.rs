@@ -339,3 +339,37 @@ fn bad_torque_scale_is_an_error() {
         .is_err());
     }
 }
+
+/// ε∞ is computed up to `linf_point_limit` points of the Minkowski sum, counted before any
+/// reduction (Π (l_i + 1)), and left `None` past it without building a hull: four contacts of
+/// 10 edges (11⁴ = 14,641 points) are past the default limit, three (1,331) are not, and the
+/// same three are past a limit of 1,330.
+#[test]
+fn linf_is_none_past_the_point_limit_counted_before_reduction() {
+    let r = 1.0;
+    let four = vec![
+        contact([r, 0.0, 0.0], [-1.0, 0.0, 0.0], 0.5),
+        contact([-r, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5),
+        contact([0.0, r, 0.0], [0.0, -1.0, 0.0], 0.5),
+        contact([0.0, 0.0, r], [0.0, 0.0, -1.0], 0.5),
+    ];
+    let model = ContactModel::LinearizedFriction { edges: 10 };
+    let run = |cs: &[GraspContact], s: &ClassicalSettings| {
+        classical_metrics(cs, &model, TangentBasis::Centroid, s).unwrap()
+    };
+    let m4 = run(&four, &settings(r));
+    assert_eq!((m4.eps_linf, m4.linf_points), (None, 0));
+    assert!(m4.eps_l1 > 0.0);
+    let m3 = run(&four[..3], &settings(r));
+    assert!(m3.eps_linf.is_some());
+    assert!(m3.linf_points > 0 && m3.linf_points <= 1_331);
+    let tight = ClassicalSettings {
+        linf_point_limit: 1_330,
+        ..settings(r)
+    };
+    assert_eq!(run(&four[..3], &tight).eps_linf, None);
+    let sets =
+        primitive_wrenches(&four[..3], &model, TangentBasis::Centroid, &settings(r)).unwrap();
+    assert!(linf_points(&sets, 1_330).unwrap().is_none());
+    assert!(linf_points(&sets, 1_331).unwrap().is_some());
+}

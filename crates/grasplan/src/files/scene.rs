@@ -540,7 +540,10 @@ fn build_scene(
         solid: Some(&solid),
         warnings: Vec::new(),
     };
-    let tasks = build_tasks(path, dir, &file.task, overrides.samples, &mut ctx)?;
+    // A task computed from the object's geometry (its mass properties) fails on a mesh in
+    // the wrong units: the error says what was warned of before it.
+    let tasks = build_tasks(path, dir, &file.task, overrides.samples, &mut ctx)
+        .map_err(|e| with_warnings(e, &warnings))?;
     warnings.extend(ctx.warnings);
 
     Ok(Scene {
@@ -559,6 +562,14 @@ fn build_scene(
         meshes,
         warnings,
     })
+}
+
+/// `err` with the scene's warnings so far appended to its message.
+fn with_warnings(mut err: FileError, warnings: &[String]) -> FileError {
+    for w in warnings {
+        err.message.push_str(&format!(" (after the warning: {w})"));
+    }
+    err
 }
 
 /// Checks that a linearised model has at most [`MAX_EDGES`] edges.

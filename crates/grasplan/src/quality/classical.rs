@@ -29,7 +29,8 @@
 //! of the contacts' point sets, built one contact at a time and reduced to its hull's
 //! vertices after each contact: (l+1)^m points for m contacts with l edges at the end
 //! (4 contacts of 10 edges: 14 641). Past [`ClassicalSettings::linf_point_limit`] points
-//! ε∞ is not computed (`None`), never approximated.
+//! (counted before any reduction) ε∞ is not computed (`None`), never approximated, and costs
+//! nothing.
 //!
 //! # Torque scale
 //! [`default_torque_scale`]: the largest distance from the object's centroid of volume to
@@ -47,8 +48,11 @@ pub type ScaledWrench = Vector6<f64>;
 /// The number of cone edges used for an exact (Coulomb) cone, which has no edges of its own.
 pub const EXACT_CONE_EDGES: usize = 16;
 
-/// The default largest number of points of the L∞ Minkowski sum (before each reduction).
-pub const LINF_POINT_LIMIT: usize = 2_000;
+/// The default largest number of points of the L∞ Minkowski sum, Π (l_i + 1) (before the
+/// sum's reduction, see [`linf_points`]): 4,096 admits three contacts of 10 edges (1,331)
+/// and twelve frictionless contacts (2¹²), not four contacts of 10 edges (14,641, whose
+/// hulls take seconds).
+pub const LINF_POINT_LIMIT: usize = 4_096;
 
 /// Relative tolerance of the force-closure test: the margin must exceed this times the
 /// largest primitive wrench's norm (qhull's own roundoff is ~1e-15 relative).
@@ -318,20 +322,33 @@ fn hull_vertices(points: Vec<ScaledWrench>) -> Result<Vec<ScaledWrench>, Classic
 }
 
 /// The points of W∞ = ⊕_i conv({0} ∪ `sets[i]`), reduced to the vertices of their hull
-/// after each contact; `None` when a sum would exceed `limit` points.
+/// after each contact; `None` when the sum has more than `limit` points, counted before it
+/// is formed: Π_i of the vertex counts of conv({0} ∪ `sets[i]`) (l + 1 for a cone of l
+/// edges; 2 for a frictionless contact, or edges that coincide at μ = 0). A grasp past the
+/// limit costs only its contacts' own small hulls.
 pub fn linf_points(
     sets: &[Vec<ScaledWrench>],
     limit: usize,
 ) -> Result<Option<Vec<ScaledWrench>>, ClassicalError> {
+    let reduced = sets
+        .iter()
+        .map(|set| {
+            let mut with_zero = Vec::with_capacity(set.len() + 1);
+            with_zero.push(ScaledWrench::zeros());
+            with_zero.extend_from_slice(set);
+            hull_vertices(with_zero)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let count = reduced
+        .iter()
+        .try_fold(1usize, |n, set| n.checked_mul(set.len()));
+    if count.is_none_or(|n| n > limit) {
+        return Ok(None);
+    }
     let mut acc = vec![ScaledWrench::zeros()];
-    for set in sets {
-        let n = acc.len() * (set.len() + 1);
-        if n > limit {
-            return Ok(None);
-        }
-        let mut next = Vec::with_capacity(n);
+    for set in &reduced {
+        let mut next = Vec::with_capacity(acc.len() * set.len());
         for a in &acc {
-            next.push(*a);
             for w in set {
                 next.push(a + w);
             }
