@@ -322,7 +322,30 @@ fn default_torque_scale_of_a_box_and_a_ball() {
     .unwrap()])
     .unwrap();
     let rho = default_torque_scale(&ball).unwrap();
-    assert!((rho - 2.0).abs() < 1e-3, "the ball's ρ {rho}");
+    assert!((rho - 2.0).abs() < 1e-9, "the ball's ρ {rho}");
+    // Two boxes (half extents 1, 1, 1 and 1, 2, 1), centres 4 apart on x: the centroid
+    // of volume lies between them, nearer the bigger one.
+    let small = Cuboid::new(Vector3::new(1.0, 1.0, 1.0)).unwrap();
+    let big = Cuboid::new(Vector3::new(1.0, 2.0, 1.0)).unwrap();
+    let pair = Object::new(vec![
+        Part::new("small", Arc::new(small), Isometry3::identity(), 0.0).unwrap(),
+        Part::new(
+            "big",
+            Arc::new(big),
+            Isometry3::translation(4.0, 0.0, 0.0),
+            0.0,
+        )
+        .unwrap(),
+    ])
+    .unwrap();
+    // Volumes 8 and 16: centroid x = (0·8 + 4·16)/24 = 8/3. Farthest vertex: the small
+    // cube's (−1, ±1, ±1), at √((11/3)² + 1 + 1).
+    let want = ((11.0f64 / 3.0).powi(2) + 2.0).sqrt();
+    close(
+        default_torque_scale(&pair).unwrap(),
+        want,
+        "the two cubes' ρ",
+    );
 }
 
 /// Bad settings are errors, not numbers.

@@ -415,35 +415,60 @@ pub const TORQUE_SCALE_DIRECTIONS: usize = 2000;
 /// The default torque scale ρ of `object`: the largest distance from its centroid of volume
 /// to its surface.
 ///
-/// Each part is replaced by the hull of its support points in [`TORQUE_SCALE_DIRECTIONS`]
-/// Fibonacci directions (qhull in 3-D); the centroid is the volume-weighted mean of these
-/// hulls' centroids (overlapping parts are counted twice where they overlap), and ρ is the
-/// largest distance from it to a support point. The farthest point of a convex set from a
-/// point is one of its extreme points, so ρ is exact up to the sampling of the extreme points
-/// (a relative error of order 1e-3 or less for curved parts, none for polytopes whose
-/// vertices are sampled).
+/// The centroid is the volume-weighted mean of the parts' centroids (overlapping parts are
+/// counted twice where they overlap): from their closed-form volume moments
+/// ([`crate::mass`]) when every part has them and none is rounded, otherwise from the hulls
+/// of each part's support points in [`TORQUE_SCALE_DIRECTIONS`] Fibonacci directions (qhull
+/// in 3-D). ρ is the largest distance from the centroid to a support point in those
+/// directions. The farthest point of a convex set from a point is one of its extreme points,
+/// so ρ is exact up to the sampling of the extreme points (a relative error of order 1e-3 or
+/// less for curved parts, none for polytopes whose vertices are sampled).
 pub fn default_torque_scale(object: &Object) -> Result<f64, ClassicalError> {
     let dirs = fibonacci_directions(TORQUE_SCALE_DIRECTIONS);
-    let mut weighted = Vector3::zeros();
-    let mut total = 0.0;
-    let mut all_points: Vec<Point3> = Vec::new();
-    for part in object.parts() {
-        let pts: Vec<Point3> = dirs
-            .iter()
-            .map(|d| part.shape.support_point(&part.pose, d) + d * part.rounding)
-            .collect();
-        let (vol, c) = hull_volume_centroid(&pts)?;
-        weighted += c.coords * vol;
-        total += vol;
-        all_points.extend(pts);
-    }
-    let centre = if total > 0.0 {
-        weighted / total
-    } else {
-        all_points.iter().map(|p| p.coords).sum::<Vector3>() / all_points.len().max(1) as f64
-    };
-    let rho = all_points
+    let support_points: Vec<Vec<Point3>> = object
+        .parts()
         .iter()
+        .map(|part| {
+            dirs.iter()
+                .map(|d| part.shape.support_point(&part.pose, d) + d * part.rounding)
+                .collect()
+        })
+        .collect();
+    let closed_forms = object
+        .parts()
+        .iter()
+        .map(|part| {
+            (part.rounding == 0.0)
+                .then(|| part.shape.volume_moments())
+                .flatten()
+                .map(|m| m.transformed(&part.pose))
+        })
+        .collect::<Option<Vec<_>>>()
+        .and_then(|ms| {
+            ms.iter()
+                .fold(crate::mass::VolumeMoments::zero(), |a, m| a.sum(m))
+                .centroid()
+        });
+    let all_points = || support_points.iter().flatten();
+    let centre = match closed_forms {
+        Some(c) => c.coords,
+        None => {
+            let mut weighted = Vector3::zeros();
+            let mut total = 0.0;
+            for pts in &support_points {
+                let (vol, c) = hull_volume_centroid(pts)?;
+                weighted += c.coords * vol;
+                total += vol;
+            }
+            if total > 0.0 {
+                weighted / total
+            } else {
+                all_points().map(|p| p.coords).sum::<Vector3>()
+                    / support_points.iter().map(Vec::len).sum::<usize>().max(1) as f64
+            }
+        }
+    };
+    let rho = all_points()
         .map(|p| (p.coords - centre).norm())
         .fold(0.0, f64::max);
     if !(rho.is_finite() && rho > 0.0) {
