@@ -10,7 +10,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for ex in bulb bottle mug; do
   # Exit code 3 (a task no grasp holds) still writes every figure.
-  "$bin" plan "examples/$ex.toml" --figures "$tmp/$ex" --png-compression high >/dev/null || [ $? -eq 3 ]
+  # The bulb also ranks every grasp by ε (its Q-against-ε plots).
+  rank=(); [ "$ex" = bulb ] && rank=(--rank-by eps)
+  "$bin" plan "examples/$ex.toml" "${rank[@]}" --figures "$tmp/$ex" --png-compression high >/dev/null || [ $? -eq 3 ]
   rm -rf "docs/figures/$ex"
   mkdir -p "docs/figures/$ex"
   cp "$tmp/$ex"/*.png "$tmp/$ex"/sigma-*.svg "$tmp/$ex"/qmap-*.svg "$tmp/$ex/view.html" "docs/figures/$ex/"

@@ -48,6 +48,10 @@ enum Command {
         /// report's `classical.rank_by` gives the ε-optimal grasp and its Q under each task.
         #[arg(long, value_enum, value_name = "METRIC")]
         rank_by: Option<RankArg>,
+        /// Also compute ε∞ (the hull of the contacts' Minkowski sum: up to seconds per grasp
+        /// of four contacts, `null` past 4,096 points); `--rank-by eps-linf` implies it.
+        #[arg(long)]
+        eps_linf: bool,
         #[command(flatten)]
         classical: ClassicalArgs,
     },
@@ -367,14 +371,14 @@ fn run_plan(
     all_q: bool,
     feasible_only: bool,
     figures: Option<(&Path, grasplan_figures::RenderOptions)>,
-    classical: Option<(&ClassicalArgs, Option<RankArg>)>,
+    classical: Option<(&ClassicalArgs, Option<RankArg>, bool)>,
 ) -> Result<Outcome, Failure> {
     let classical = match classical {
-        Some((args, rank)) => Some(grasplan::plan::report::ClassicalOptions {
+        Some((args, rank, linf)) => Some(grasplan::plan::report::ClassicalOptions {
             torque_scale: args.torque_scale()?,
-            // Every grasp only when ranking needs it: ε∞ of a grasp hulls up to 20,000 points
-            // (about 0.1 s), too slow for every grasp of `--all-q` and the figures.
+            // Every grasp only when ranking needs it (`--all-q` and the figures do not).
             all_grasps: false,
+            linf: linf || rank == Some(RankArg::EpsLinf),
             rank_by: rank.map(|r| match r {
                 RankArg::Eps | RankArg::EpsL1 => grasplan::plan::report::RankBy::EpsL1,
                 RankArg::EpsLinf => grasplan::plan::report::RankBy::EpsLinf,
@@ -479,6 +483,7 @@ fn run() -> Result<Outcome, Failure> {
             figures,
             drawing,
             rank_by,
+            eps_linf,
             classical,
         } => run_plan(
             scene,
@@ -486,7 +491,7 @@ fn run() -> Result<Outcome, Failure> {
             *all_q,
             false,
             figures.as_deref().map(|d| (d, drawing.options())),
-            Some((classical, *rank_by)),
+            Some((classical, *rank_by, *eps_linf)),
         ),
         Command::Feasible { scene, common } => run_plan(scene, common, false, true, None, None),
         Command::Render {

@@ -328,3 +328,75 @@ fn formats_choose_the_pictures_and_remove_those_of_the_other_format() {
         assert!(!fresh.exists());
     }
 }
+
+/// With `--rank-by eps` the figures add a Q-against-ε plot per task (from the report alone:
+/// `render` of the saved report draws the same bytes), whose legend names both optima; a
+/// later plan without the ranking removes them from the folder.
+#[test]
+fn rank_by_eps_adds_the_q_against_eps_plots_and_a_plan_without_it_removes_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (dir, again, report) = (
+        tmp.path().join("f"),
+        tmp.path().join("g"),
+        tmp.path().join("r.json"),
+    );
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .args(["--rank-by", "eps", "--figures"])
+        .arg(&dir)
+        .arg("--out")
+        .arg(&report)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let plots = [
+        "q-vs-eps-a.svg",
+        "q-vs-eps-a.png",
+        "q-vs-eps-b.svg",
+        "q-vs-eps-b.png",
+    ];
+    let files = names(&dir);
+    assert_eq!(files.len(), 26, "{files:?}");
+    for p in plots {
+        assert!(files.iter().any(|f| f == p), "{p} missing: {files:?}");
+    }
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+    let best = r["classical"]["rank_by"]["grasp"].as_u64().unwrap();
+    let optimum = r["tasks"][1]["optimum"]["grasp"].as_u64().unwrap();
+    let svg = std::fs::read_to_string(dir.join("q-vs-eps-b.svg")).unwrap();
+    assert!(
+        svg.contains(&format!("task optimum: grasp {optimum},")),
+        "{svg}"
+    );
+    assert!(svg.contains(&format!("ε₁-optimal: grasp {best},")), "{svg}");
+    assert!(svg.contains("216 grasps that hold it"));
+    let out = grasplan()
+        .arg("render")
+        .arg(&report)
+        .arg("--figures")
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_same_files(&dir, &again, plots);
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bulb.toml"))
+        .arg("--figures")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let files = names(&dir);
+    assert_eq!(files.len(), 22, "{files:?}");
+    assert!(!files.iter().any(|f| f.starts_with("q-vs-eps")));
+}

@@ -14,7 +14,8 @@
 //! - [`canvas`]: 2-D shapes with two outputs, an SVG document and a PNG rendered from it by
 //!   resvg (the bundled DejaVu Sans its only font).
 //! - [`grasp`]: pictures of a grasp from three viewpoints; [`sigma`]: σ_min along each task,
-//!   with the cross comparison; [`qmap`]: Q over the placement grid.
+//!   with the cross comparison; [`qmap`]: Q over the placement grid; [`versus`]: Q
+//!   against the classical ε of every grasp.
 //! - [`html`]: the interactive 3-D view, one self-contained HTML file (inline viewer, data
 //!   as JSON; works offline) in which one orbits, zooms and switches tasks and grasps.
 //! - [`render_all`]: every figure, written atomically into a folder.
@@ -29,6 +30,7 @@
 //! | `grasp-<task>-side.svg/.png`, `-oblique`, `-back` | the task's optimal grasp from three viewpoints (the object alone when no grasp holds the task) |
 //! | `sigma-<task>.svg/.png` | σ_min of every sample for this task's optimum and every other task's optimum |
 //! | `qmap-<task>.svg/.png` | Q over the placements, infeasible and cannot-hold placements marked, the optimum ringed |
+//! | `q-vs-eps-<task>.svg/.png` | Q of every grasp against its ε, the task's optimum and the ε-optimal grasp ringed; only when the report ranks every grasp by ε (`plan --rank-by`) |
 //!
 //! each picture in the formats [`RenderOptions`] asks for (both by default), and always
 //! `view.json`, the [`view::ViewData`] of the plan (the best grasps of every task), and
@@ -44,6 +46,7 @@ pub mod plot;
 pub mod qmap;
 pub mod sigma;
 pub mod union;
+pub mod versus;
 pub mod view;
 
 pub use canvas::PngCompression;
@@ -159,6 +162,19 @@ enum Figure {
     Grasp(&'static grasp::Viewpoint),
     Sigma,
     Qmap,
+    /// Q against ε of every grasp (only with the classical metrics of every grasp).
+    Versus,
+}
+
+/// Whether `report` has what `figure` draws (the Q-against-ε plot needs a ranking by ε).
+fn available(report: &Report, figure: Figure) -> bool {
+    match figure {
+        Figure::Versus => report
+            .classical
+            .as_ref()
+            .is_some_and(|c| c.rank_by.is_some()),
+        _ => true,
+    }
 }
 
 /// The drawings of every task, in file order: (task, figure).
@@ -168,7 +184,7 @@ fn figure_list(tasks: usize) -> Vec<(usize, Figure)> {
             grasp::VIEWPOINTS
                 .iter()
                 .map(Figure::Grasp)
-                .chain([Figure::Sigma, Figure::Qmap])
+                .chain([Figure::Sigma, Figure::Qmap, Figure::Versus])
                 .map(move |f| (ti, f))
         })
         .collect()
@@ -180,6 +196,7 @@ fn figure_stem(stems: &[String], ti: usize, figure: Figure) -> String {
         Figure::Grasp(vp) => format!("grasp-{}-{}", stems[ti], vp.name),
         Figure::Sigma => format!("sigma-{}", stems[ti]),
         Figure::Qmap => format!("qmap-{}", stems[ti]),
+        Figure::Versus => format!("q-vs-eps-{}", stems[ti]),
     }
 }
 
@@ -199,6 +216,15 @@ fn draw_figure(
         }
         Figure::Sigma => sigma::draw_sigma(data, &sigma::sigma_plot_data(data, ti)?),
         Figure::Qmap => qmap::draw_qmap(data, &qmap::qmap_data(data, ti)),
+        Figure::Versus => match versus::versus_data(data, ti) {
+            Some(v) => versus::draw_versus(data, &v),
+            None => {
+                return Err(Error::Report {
+                    field: "classical.rank_by".into(),
+                    message: "a Q-against-ε plot needs the ranking of every grasp".into(),
+                })
+            }
+        },
     })
 }
 
@@ -207,6 +233,9 @@ fn draw_figure(
 pub fn drawings(data: &PlanData, view: &ViewData) -> Result<Vec<(String, Canvas)>, Error> {
     let stems = task_stems(data.report);
     figure_list(data.report.tasks.len())
+        .into_iter()
+        .filter(|&(_, f)| available(data.report, f))
+        .collect::<Vec<_>>()
         .into_par_iter()
         .map(|(ti, f)| Ok((figure_stem(&stems, ti, f), draw_figure(data, view, ti, f)?)))
         .collect::<Vec<_>>()
@@ -298,12 +327,14 @@ pub fn render_all_with(
                     let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
                     // A picture of a format not asked for is removed, so that the folder
                     // never holds pictures of two plans under one name.
+                    // So is one the report cannot draw (a Q-against-ε plot of an earlier plan).
+                    let drawn = available(report, f);
                     for (wanted, name) in [(options.svg, &svg), (options.png, &png)] {
-                        if !wanted {
+                        if !(wanted && drawn) {
                             remove_if_present(&dir.join(name))?;
                         }
                     }
-                    if !options.svg && !options.png {
+                    if !drawn || (!options.svg && !options.png) {
                         return Ok(Vec::new());
                     }
                     let canvas = draw_figure(&data, &view, ti, f)?;

@@ -2,7 +2,8 @@
 //! divided by 1, 2 and 4: 320, 2,304 and 17,408 placements), both tasks, one thread, in
 //! the thread's CPU time (robust to a loaded machine): Algorithm 1 once per grid, then the
 //! optimum phase (Algorithm 3 for tasks a and b) in the paper's order and best-first; then
-//! the largest grid best-first on one and two threads (wall time, results compared).
+//! the largest grid best-first on one and two threads, the tasks in sequence and side by
+//! side (wall time, results compared).
 //! `OPTIMUM_GRIDS_COUNTS=1` prints each run's counts and the process's CPU time.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -10,7 +11,8 @@ use grasplan::contact::GraspContact;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::hand::placement::{Grid, Patch};
 use grasplan::plan::{grasp_contacts, quality_settings, search_scene};
-use grasplan::quality::{optimal_grasp_with, QualitySettings, SearchOrder};
+use grasplan::quality::{optimal_grasp_with, optimal_grasps_with, QualitySettings, SearchOrder};
+use grasplan::task::Task;
 use std::path::Path;
 use std::time::Instant;
 
@@ -102,8 +104,10 @@ fn bench_order(
 }
 
 /// The largest grid best-first on rayon pools of one and two threads (wall time; the
-/// machine's load shows here, not in the thread CPU time above). With
-/// `OPTIMUM_GRIDS_COUNTS` set, also the process's CPU time per run.
+/// machine's load shows here, not in the thread CPU time above): the tasks one after the
+/// other (each spreading its blocks of bound checks) and side by side
+/// (`optimal_grasps_with`, as `plan` runs them). With `OPTIMUM_GRIDS_COUNTS` set, also the
+/// process's CPU time per run.
 fn bench_threads(c: &mut Criterion) {
     let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     let scene = refined_bulb(4.0);
@@ -114,42 +118,64 @@ fn bench_threads(c: &mut Criterion) {
         .map(|g| grasp_contacts(g, &scene.contact).unwrap())
         .collect();
     let settings = quality_settings(&scene.contact);
+    let tasks: Vec<&Task> = scene.tasks.iter().collect();
     let mut group = c.benchmark_group("optimum_bulb_17408_placements_best_first_wall");
     group.sample_size(10);
     let mut reports = Vec::new();
-    for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let run = || {
-            pool.install(|| {
-                scene
-                    .tasks
-                    .iter()
-                    .map(|task| {
-                        optimal_grasp_with(&candidates, &settings, task, SearchOrder::BestFirst)
+    for side_by_side in [false, true] {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let run = || {
+                pool.install(|| {
+                    if side_by_side {
+                        optimal_grasps_with(&candidates, &settings, &tasks, SearchOrder::BestFirst)
                             .unwrap()
-                    })
-                    .collect::<Vec<_>>()
-            })
-        };
-        reports.push(run());
-        if std::env::var_os("OPTIMUM_GRIDS_COUNTS").is_some() {
-            let runs = 20;
-            let (cpu0, t0) = (process_cpu_s(), Instant::now());
-            for _ in 0..runs {
-                run();
-            }
-            eprintln!(
-                "{threads} thread(s): {:.1} ms wall, {:.1} ms process CPU per run (mean of {runs})",
-                t0.elapsed().as_secs_f64() * 1e3 / runs as f64,
-                (process_cpu_s() - cpu0) * 1e3 / runs as f64
+                    } else {
+                        tasks
+                            .iter()
+                            .map(|task| {
+                                optimal_grasp_with(
+                                    &candidates,
+                                    &settings,
+                                    task,
+                                    SearchOrder::BestFirst,
+                                )
+                                .unwrap()
+                            })
+                            .collect::<Vec<_>>()
+                    }
+                })
+            };
+            reports.push(run());
+            let name = format!(
+                "{}/{threads}_threads",
+                if side_by_side {
+                    "tasks_side_by_side"
+                } else {
+                    "tasks_in_sequence"
+                }
             );
+            if std::env::var_os("OPTIMUM_GRIDS_COUNTS").is_some() {
+                let runs = 20;
+                let (cpu0, t0) = (process_cpu_s(), Instant::now());
+                for _ in 0..runs {
+                    run();
+                }
+                eprintln!(
+                    "{name}: {:.1} ms wall, {:.1} ms process CPU per run (mean of {runs})",
+                    t0.elapsed().as_secs_f64() * 1e3 / runs as f64,
+                    (process_cpu_s() - cpu0) * 1e3 / runs as f64
+                );
+            }
+            group.bench_function(name, |b| b.iter(run));
         }
-        group.bench_function(format!("{threads}_threads"), |b| b.iter(run));
     }
-    assert_eq!(reports[0], reports[1], "one and two threads differ");
+    for r in &reports[1..] {
+        assert_eq!(&reports[0], r, "the runs differ");
+    }
     group.finish();
 }
 

@@ -10,7 +10,7 @@ use crate::feasible::{search, FeasibleError, FeasibleGrasp, SearchResult};
 use crate::files::scene::{ContactSettings, Scene};
 use crate::hand::placement::PlacementError;
 use crate::quality::{
-    optimal_grasp_from_scans_with, optimal_grasp_with, q, GraspEvaluator, OptimumReport, Quality,
+    optimal_grasp_from_scans_with, optimal_grasps_with, q, GraspEvaluator, OptimumReport, Quality,
     QualityError, QualitySettings, TaskScan,
 };
 use crate::task::Task;
@@ -175,19 +175,22 @@ pub fn plan(
     } else {
         None
     };
+    progress(Phase::Optimum, 0, scene.tasks.len());
+    // Without scans, the tasks' searches run side by side (each as it would alone).
+    let task_refs: Vec<&Task> = scene.tasks.iter().collect();
+    let reports = match &scans {
+        Some(by_task) => scene
+            .tasks
+            .iter()
+            .zip(by_task)
+            .map(|(task, scans)| {
+                optimal_grasp_from_scans_with(&candidates, &settings, task, scans, scene.order)
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        None => optimal_grasps_with(&candidates, &settings, &task_refs, scene.order)?,
+    };
     let mut tasks = Vec::with_capacity(scene.tasks.len());
-    for (i, task) in scene.tasks.iter().enumerate() {
-        progress(Phase::Optimum, i, scene.tasks.len());
-        let report = match &scans {
-            Some(by_task) => optimal_grasp_from_scans_with(
-                &candidates,
-                &settings,
-                task,
-                &by_task[i],
-                scene.order,
-            )?,
-            None => optimal_grasp_with(&candidates, &settings, task, scene.order)?,
-        };
+    for ((i, task), report) in scene.tasks.iter().enumerate().zip(reports) {
         let optimum = report.optimum.as_ref().map(|o| TaskOptimum {
             grasp: o.index,
             q: o.q,

@@ -295,7 +295,8 @@ pub struct ClassicalGraspReport {
     pub force_closure_margin: f64,
     /// Ferrari–Canny ε, L1 (hull of the union of the primitive wrenches).
     pub eps_l1: f64,
-    /// Ferrari–Canny ε, L∞ (hull of their Minkowski sum); `null` when not computed.
+    /// Ferrari–Canny ε, L∞ (hull of their Minkowski sum); `null` when not computed (`plan`
+    /// without `--eps-linf`, past the point limit, or a sum qhull cannot hull).
     pub eps_linf: Option<f64>,
     /// The 6-volume of the L1 grasp wrench space.
     pub gws_volume: f64,
@@ -361,6 +362,9 @@ pub struct ClassicalOptions {
     pub all_grasps: bool,
     /// Rank every feasible grasp by this metric.
     pub rank_by: Option<RankBy>,
+    /// Also compute ε∞ ([`ClassicalSettings::linf`]: the hull of the Minkowski sum, up to
+    /// seconds per grasp); implied by ranking by ε∞.
+    pub linf: bool,
 }
 
 /// The classical metrics of `result`'s grasps: each task's optimum by default, every
@@ -379,7 +383,10 @@ pub fn classical_report(
             "centroid_to_surface",
         ),
     };
-    let settings = ClassicalSettings::with_torque_scale(rho);
+    let settings = ClassicalSettings {
+        linf: options.linf || options.rank_by == Some(RankBy::EpsLinf),
+        ..ClassicalSettings::with_torque_scale(rho)
+    };
     let ids: Vec<usize> = if options.all_grasps || options.rank_by.is_some() {
         (0..result.search.grasps.len()).collect()
     } else {

@@ -97,7 +97,8 @@ pub struct ClassicalMetrics {
     pub force_closure_margin: f64,
     /// ε₁ = max(margin, 0).
     pub eps_l1: f64,
-    /// ε∞, `None` when not computed (too many points, or not asked for).
+    /// ε∞, `None` when not computed (not asked for, too many points, or a sum qhull cannot
+    /// hull).
     pub eps_linf: Option<f64>,
     /// vol₆(W₁) (0 when W₁ is flat).
     pub gws_volume: f64,
@@ -370,24 +371,25 @@ pub fn classical_metrics(
     let l1 = hull_metrics(&all)?;
     let scale = all.iter().map(|w| w.norm()).fold(0.0, f64::max);
     let force_closure = l1.full_dimensional && l1.margin > FORCE_CLOSURE_TOLERANCE * scale;
-    let (eps_linf, linf_points_count) = if settings.linf {
-        match linf_points(&sets, settings.linf_point_limit)? {
-            Some(points) => {
-                let n = points.len();
-                let h = hull_metrics(&points)?;
-                (
-                    Some(if h.full_dimensional {
-                        h.margin.max(0.0)
-                    } else {
-                        0.0
-                    }),
-                    n,
-                )
-            }
-            None => (None, 0),
-        }
-    } else {
-        (None, 0)
+    // ε∞ is `None` past the point limit, and where qhull cannot make the sum's hull (a
+    // topology error on a sum of many coplanar facets): never approximated, and never the
+    // end of the other metrics.
+    let linf = || -> Result<Option<(f64, usize)>, ClassicalError> {
+        let Some(points) = linf_points(&sets, settings.linf_point_limit)? else {
+            return Ok(None);
+        };
+        let h = hull_metrics(&points)?;
+        let eps = if h.full_dimensional {
+            h.margin.max(0.0)
+        } else {
+            0.0
+        };
+        Ok(Some((eps, points.len())))
+    };
+    let (eps_linf, linf_points_count) = match settings.linf.then(linf) {
+        Some(Ok(Some((eps, n)))) => (Some(eps), n),
+        Some(Err(ClassicalError::Qhull(_))) | Some(Ok(None)) | None => (None, 0),
+        Some(Err(e)) => return Err(e),
     };
     let edges = match *model {
         ContactModel::LinearizedFriction { edges } | ContactModel::SoftFinger { edges, .. } => {

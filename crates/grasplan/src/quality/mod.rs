@@ -30,7 +30,7 @@ pub use evaluator::{
 };
 pub use optimum::{
     optimal_grasp, optimal_grasp_from_scans, optimal_grasp_from_scans_with, optimal_grasp_with,
-    Optimum, OptimumReport, SearchOrder, REPLAY_MARGIN,
+    optimal_grasps_with, Optimum, OptimumReport, SearchOrder, REPLAY_MARGIN,
 };
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};

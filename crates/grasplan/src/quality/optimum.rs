@@ -111,6 +111,25 @@ pub fn optimal_grasp_with(
     }
 }
 
+/// Algorithm 3 for each of `tasks` over the same `grasps` ([`optimal_grasp_with`]), the
+/// tasks side by side on the current rayon pool when `settings.parallel` (each task's own
+/// blocks spread too). Tasks are independent, so each report is the one
+/// [`optimal_grasp_with`] gives alone, for any number of threads; the reports come in the
+/// tasks' order.
+pub fn optimal_grasps_with(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    tasks: &[&Task],
+    order: SearchOrder,
+) -> Result<Vec<OptimumReport>, QualityError> {
+    let one = |task: &&Task| optimal_grasp_with(grasps, settings, task, order);
+    if settings.parallel {
+        tasks.par_iter().map(one).collect()
+    } else {
+        tasks.iter().map(one).collect()
+    }
+}
+
 /// Algorithm 3 replayed on scans that every candidate has already had
 /// ([`GraspEvaluator::scan`], `scans[i]` of `grasps[i]` along `task`), as when Q of every
 /// grasp is wanted anyway (`plan --all-q`, the figures' Q maps), in the paper's order: see
