@@ -564,6 +564,18 @@ fn build_scene(
     })
 }
 
+/// A task's sample count: `samples_override` (the CLI's `--samples`) or the file's, at most
+/// [`MAX_SAMPLES`].
+fn sample_count(given: usize, samples_override: Option<usize>) -> Result<usize, String> {
+    let samples = samples_override.unwrap_or(given);
+    if samples > MAX_SAMPLES {
+        return Err(format!(
+            "{samples} samples exceed the limit of {MAX_SAMPLES}"
+        ));
+    }
+    Ok(samples)
+}
+
 /// `err` with the scene's warnings so far appended to its message.
 fn with_warnings(mut err: FileError, warnings: &[String]) -> FileError {
     for w in warnings {
@@ -619,13 +631,8 @@ pub(crate) fn build_tasks(
                         )))
                     }
                 };
-                let samples = samples_override.unwrap_or(*samples);
-                if samples > MAX_SAMPLES {
-                    return Err(sub_err(
-                        "samples",
-                        format!("{samples} samples exceed the limit of {MAX_SAMPLES}"),
-                    ));
-                }
+                let samples =
+                    sample_count(*samples, samples_override).map_err(|m| sub_err("samples", m))?;
                 let task =
                     Task::from_formulas(name, formulas, *period, samples).map_err(|e| match e {
                         TaskError::ZeroSamples => sub_err("samples", e.to_string()),
@@ -688,13 +695,8 @@ pub(crate) fn build_tasks(
                     ctx,
                     &sub,
                 )?;
-                let samples = samples_override.unwrap_or(*samples);
-                if samples > MAX_SAMPLES {
-                    return Err(sub_err(
-                        "samples",
-                        format!("{samples} samples exceed the limit of {MAX_SAMPLES}"),
-                    ));
-                }
+                let samples =
+                    sample_count(*samples, samples_override).map_err(|m| sub_err("samples", m))?;
                 let task =
                     Task::from_motion(name, motion, *period, samples).map_err(|e| match e {
                         TaskError::BadPeriod(_) => sub("period", e.to_string()),

@@ -477,15 +477,7 @@ impl TriMesh {
     /// their hull's surface.
     pub fn in_convex_position(&self, relative_tolerance: f64) -> bool {
         let tol = relative_tolerance * self.diagonal();
-        self.triangles.iter().all(|t| {
-            let [a, b, c] = self.corners(t);
-            let n = (b - a).cross(&(c - a));
-            let len = n.norm();
-            if len == 0.0 {
-                return true;
-            }
-            let n: Vector3 = n / len;
-            let off = n.dot(&a.coords);
+        self.triangle_planes().all(|(n, off)| {
             let (mut lo, mut hi) = (0.0_f64, 0.0_f64);
             for v in &self.vertices {
                 let d = n.dot(&v.coords) - off;
@@ -503,16 +495,21 @@ impl TriMesh {
     /// `relative_tolerance` × the bounding-box diagonal.
     pub fn is_convex(&self, relative_tolerance: f64) -> bool {
         let tol = relative_tolerance * self.diagonal();
-        self.triangles.iter().all(|t| {
+        self.triangle_planes()
+            .all(|(n, off)| self.vertices.iter().all(|v| n.dot(&v.coords) - off <= tol))
+    }
+
+    /// The unit normal n and offset nᵀa of every triangle's plane (a, b, c its corners,
+    /// n ∥ (b − a) × (c − a)); degenerate triangles, which have no plane, are skipped.
+    fn triangle_planes(&self) -> impl Iterator<Item = (Vector3, f64)> + '_ {
+        self.triangles.iter().filter_map(|t| {
             let [a, b, c] = self.corners(t);
             let n = (b - a).cross(&(c - a));
             let len = n.norm();
-            if len == 0.0 {
-                return true;
-            }
-            let n: Vector3 = n / len;
-            let off = n.dot(&a.coords);
-            self.vertices.iter().all(|v| n.dot(&v.coords) - off <= tol)
+            (len != 0.0).then(|| {
+                let n: Vector3 = n / len;
+                (n, n.dot(&a.coords))
+            })
         })
     }
 }
