@@ -50,6 +50,8 @@ enum Command {
         rank_by: Option<RankArg>,
         #[command(flatten)]
         classical: ClassicalArgs,
+        #[command(flatten)]
+        refine: RefineArgs,
     },
     /// Draw the figures of a saved JSON report (`plan --out`), as `plan --figures` does.
     Render {
@@ -165,6 +167,36 @@ impl ClassicalArgs {
             ))),
             r => Ok(r),
         }
+    }
+}
+
+/// The refinement of each task's optimum off the placement grid (`plan`).
+#[derive(Args, Clone, Debug)]
+struct RefineArgs {
+    /// Refine each task's optimum off the placement grid: a local search over the
+    /// continuous placement parameters from the best grid grasps (the report's
+    /// `tasks[].refined`).
+    #[arg(long)]
+    refine: bool,
+    /// Starts of the refinement per task: the grid optimum and the next best grid grasps
+    /// on other placements (default 3).
+    #[arg(long, value_name = "N", requires = "refine")]
+    refine_starts: Option<usize>,
+}
+
+impl RefineArgs {
+    fn settings(&self) -> Result<Option<grasplan::plan::refine::RefineSettings>, Failure> {
+        if !self.refine {
+            return Ok(None);
+        }
+        let mut settings = grasplan::plan::refine::RefineSettings::default();
+        if let Some(n) = self.refine_starts {
+            settings.starts = n;
+        }
+        settings
+            .validate()
+            .map_err(|e| Failure::Input(anyhow::anyhow!("--refine-starts: {e}")))?;
+        Ok(Some(settings))
     }
 }
 
@@ -368,6 +400,7 @@ fn run_plan(
     feasible_only: bool,
     figures: Option<(&Path, grasplan_figures::RenderOptions)>,
     classical: Option<(&ClassicalArgs, Option<RankArg>)>,
+    refine: Option<grasplan::plan::refine::RefineSettings>,
 ) -> Result<Outcome, Failure> {
     let classical = match classical {
         Some((args, rank)) => Some(grasplan::plan::report::ClassicalOptions {
@@ -416,6 +449,14 @@ fn run_plan(
         .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
     pb.finish_and_clear();
     let mut report = grasplan::plan::report::Report::new(&scene, &result);
+    if let Some(settings) = &refine {
+        let refinements = pool
+            .install(|| grasplan::plan::refine::refine(&scene, &result, settings))
+            .map_err(|e| {
+                classify(anyhow::Error::from(e).context(scene_path.display().to_string()))
+            })?;
+        grasplan::plan::report::attach_refinements(&mut report, &scene, &refinements);
+    }
     if let Some(options) = &classical {
         let c = pool
             .install(|| grasplan::plan::report::classical_report(&scene, &result, options))
@@ -464,7 +505,8 @@ fn classify(e: anyhow::Error) -> Failure {
     match e.downcast_ref::<PlanError>() {
         Some(PlanError::Feasible(_))
         | Some(PlanError::Placement(_))
-        | Some(PlanError::Contact(_)) => Failure::Input(e),
+        | Some(PlanError::Contact(_))
+        | Some(PlanError::BadSetting { .. }) => Failure::Input(e),
         _ => Failure::Other(e),
     }
 }
@@ -480,6 +522,7 @@ fn run() -> Result<Outcome, Failure> {
             drawing,
             rank_by,
             classical,
+            refine,
         } => run_plan(
             scene,
             common,
@@ -487,8 +530,11 @@ fn run() -> Result<Outcome, Failure> {
             false,
             figures.as_deref().map(|d| (d, drawing.options())),
             Some((classical, *rank_by)),
+            refine.settings()?,
         ),
-        Command::Feasible { scene, common } => run_plan(scene, common, false, true, None, None),
+        Command::Feasible { scene, common } => {
+            run_plan(scene, common, false, true, None, None, None)
+        }
         Command::Render {
             report,
             figures,

@@ -1,8 +1,9 @@
 //! The readable summary printed by `grasplan plan` and `grasplan feasible`.
 
 use grasplan::files::scene::Scene;
-use grasplan::plan::report::{GraspReport, Report};
+use grasplan::plan::report::{ContactReport, GraspReport, ParamValue, RefinedReport, Report};
 use grasplan::plan::PlanResult;
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 fn ms(s: f64) -> String {
@@ -15,8 +16,13 @@ fn ms(s: f64) -> String {
 
 /// A placement in the scene's units: `sphere S: φ = 0°, ψ = 180°, θ = 0°`.
 pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
+    placement_map_text(scene, &g.placement)
+}
+
+/// A placement given by its set and parameters by name, in the scene's units.
+fn placement_map_text(scene: &Scene, placement: &BTreeMap<String, ParamValue>) -> String {
     use grasplan::plan::report::ParamValue as Value;
-    let set = match g.placement.get("set") {
+    let set = match placement.get("set") {
         Some(Value::Text(s)) => s.clone(),
         _ => String::new(),
     };
@@ -34,7 +40,7 @@ pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
         ("azimuth", "azimuth"),
         ("theta", "θ"),
     ] {
-        if let Some(Value::Number(v)) = g.placement.get(name) {
+        if let Some(Value::Number(v)) = placement.get(name) {
             if name == "phi" && is_disc {
                 parts.push(format!("{symbol} = {v:.4} {}", scene.length_unit.symbol()));
             } else {
@@ -46,10 +52,20 @@ pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
 }
 
 fn grasp_block(out: &mut String, scene: &Scene, g: &GraspReport) {
+    contacts_block(out, scene, &g.placement, &g.joints, &g.contacts);
+}
+
+/// A grasp's placement, joints and contacts.
+fn contacts_block(
+    out: &mut String,
+    scene: &Scene,
+    placement: &BTreeMap<String, ParamValue>,
+    joints: &[Vec<f64>],
+    contacts: &[ContactReport],
+) {
     let unit = scene.length_unit.symbol();
-    let _ = writeln!(out, "  placement  {}", placement_text(scene, g));
-    let joints: Vec<String> = g
-        .joints
+    let _ = writeln!(out, "  placement  {}", placement_map_text(scene, placement));
+    let joints: Vec<String> = joints
         .iter()
         .map(|j| {
             j.iter()
@@ -66,7 +82,7 @@ fn grasp_block(out: &mut String, scene: &Scene, g: &GraspReport) {
         format!("position [{unit}]"),
         "inward normal"
     );
-    for c in &g.contacts {
+    for c in contacts {
         let _ = writeln!(
             out,
             "             {:<10} [{:>8.3} {:>8.3} {:>8.3}]   [{:>7.4} {:>7.4} {:>7.4}]   {}",
@@ -215,6 +231,9 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
                         t.pruned,
                         t.lp_solves
                     );
+                    if let Some(r) = &t.refined {
+                        refined_block(&mut out, scene, r);
+                    }
                 }
             }
         }
@@ -251,6 +270,47 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
         ms(t.total)
     );
     out
+}
+
+/// A task's optimum refined off the grid: its Q beside the grid's, the grasp, the work.
+fn refined_block(out: &mut String, scene: &Scene, r: &RefinedReport) {
+    let at = match (r.critical.time, r.critical.vertex) {
+        (Some(time), _) => format!("t = {time:.4} s"),
+        (_, Some(v)) => format!("vertex {v}"),
+        _ => String::new(),
+    };
+    let _ = writeln!(
+        out,
+        "  refined    Q = {:.4} against the grid's {:.4} ({:.2} % lower; critical sample k = {}, {at})",
+        r.q,
+        r.grid_q,
+        100.0 * r.improvement,
+        r.critical.index
+    );
+    contacts_block(out, scene, &r.placement, &r.joints, &r.contacts);
+    let starts: Vec<String> = r
+        .starts
+        .iter()
+        .map(|s| {
+            format!(
+                "grasp {} {:.4} → {:.4}{}",
+                s.grasp,
+                s.grid_q,
+                s.q,
+                if s.converged { "" } else { " (budget)" }
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "  refining   {} placement evaluations in {} from {} start{} ({}), best from start {}",
+        r.evaluations,
+        ms(r.time_s),
+        r.starts.len(),
+        if r.starts.len() == 1 { "" } else { "s" },
+        starts.join(", "),
+        r.start + 1
+    );
 }
 
 /// The classical metrics beside Q: each reported grasp's line (the tasks' optima, or with

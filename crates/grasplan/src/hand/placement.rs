@@ -585,6 +585,54 @@ impl PlacementSet {
         })
     }
 
+    /// The set of the one placement of this set's patch at `params` (φ, ψ, θ, or
+    /// elevation, azimuth, θ for an approach patch, as in [`Placement::params`], in radians
+    /// and the length unit): the same patch with one-value grids, so that the placement is
+    /// made by the same formulas as the set's own (bit for bit at a grid point of a sphere
+    /// or disc patch). An approach patch's direction is then given by its elevation and
+    /// azimuth, whatever its set of directions.
+    pub fn at(&self, params: [f64; 3]) -> PlacementSet {
+        let one = |x: f64| Grid::Values(vec![x]);
+        let patch = match &self.patch {
+            Patch::Sphere { center, radius, .. } => Patch::Sphere {
+                center: *center,
+                radius: *radius,
+                phi: one(params[0]),
+                psi: one(params[1]),
+            },
+            Patch::Disc {
+                center,
+                u,
+                v,
+                o,
+                t,
+                n,
+                ..
+            } => Patch::Disc {
+                center: *center,
+                u: *u,
+                v: *v,
+                o: *o,
+                t: *t,
+                n: *n,
+                phi: one(params[0]),
+                psi: one(params[1]),
+            },
+            Patch::Approach { center, .. } => Patch::Approach {
+                center: *center,
+                directions: Directions::Grid {
+                    elevation: one(params[0]),
+                    azimuth: one(params[1]),
+                },
+            },
+        };
+        PlacementSet {
+            name: self.name.clone(),
+            patch,
+            theta: one(params[2]),
+        }
+    }
+
     /// The frames of a sphere or disc patch over its φ × ψ grid.
     fn grid_frames(&self, phi: &Grid, psi: &Grid) -> Result<Vec<PatchPoint>, PlacementError> {
         let name = self.name.as_str();

@@ -1,8 +1,10 @@
 //! The planner: Algorithm 1 over a scene's placements, then Algorithm 3 for every task (in
 //! the scene's [`crate::quality::SearchOrder`]), and
 //! the cross table (each task's optimum evaluated under every task, as at the end of
-//! Section 5).
+//! Section 5); and, when asked, each task's optimum refined off the placement grid
+//! ([`refine`]).
 
+pub mod refine;
 pub mod report;
 
 use crate::contact::{ContactError, GraspContact};
@@ -34,6 +36,14 @@ pub enum PlanError {
     /// Q could not be computed.
     #[error(transparent)]
     Quality(#[from] QualityError),
+    /// A setting of the planner out of range (e.g. of [`refine::RefineSettings`]).
+    #[error("setting `{name}` {reason}")]
+    BadSetting {
+        /// The setting.
+        name: &'static str,
+        /// Why.
+        reason: String,
+    },
 }
 
 /// Options of a plan run.

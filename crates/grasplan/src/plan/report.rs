@@ -6,6 +6,7 @@ use super::{PlanResult, Timing};
 use crate::contact::ContactModel;
 use crate::feasible::{FeasibleGrasp, SearchResult};
 use crate::files::scene::Scene;
+use crate::hand::placement::Placement;
 use crate::quality::classical::{
     classical_metrics, default_torque_scale, ClassicalError, ClassicalMetrics, ClassicalSettings,
 };
@@ -193,6 +194,86 @@ pub struct TaskReport {
     /// A motion task's mass properties, as given or computed (absent for other kinds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_properties: Option<MassReport>,
+    /// The optimum refined off the grid (`plan --refine`; absent without it, and when the
+    /// task has no optimum).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined: Option<RefinedReport>,
+}
+
+/// A task's optimum refined off the placement grid ([`super::refine`]).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RefinedReport {
+    /// The grid optimum's grasp id.
+    pub grid_grasp: usize,
+    /// The grid optimum's Q.
+    pub grid_q: f64,
+    /// The refined Q (≤ `grid_q`).
+    pub q: f64,
+    /// (grid_q − q) / grid_q.
+    pub improvement: f64,
+    /// The refined grasp's critical sample.
+    pub critical: CriticalReport,
+    /// The refined placement: its set's name and parameters by name (as searched: wrapping
+    /// angles may lie outside [0, 2π)).
+    pub placement: BTreeMap<String, ParamValue>,
+    /// The hand's pose `object_from_hand` there.
+    pub hand_pose: PoseReport,
+    /// Joint values per finger [rad or length].
+    pub joints: Vec<Vec<f64>>,
+    /// Finger contacts, then the palm.
+    pub contacts: Vec<ContactReport>,
+    /// The start the refined optimum came from (an index of `starts`).
+    pub start: usize,
+    /// Every start: the grid grasp, its Q, the Q its search reached, its evaluations.
+    pub starts: Vec<RefineStartReport>,
+    /// Placement evaluations over every start.
+    pub evaluations: usize,
+    /// Wall time of the task's refinement \[s\] (varies between runs).
+    pub time_s: f64,
+}
+
+/// One start of a refinement.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RefineStartReport {
+    /// The grid grasp's id.
+    pub grasp: usize,
+    /// Its Q.
+    pub grid_q: f64,
+    /// The Q its search reached.
+    pub q: f64,
+    /// Its placement evaluations (its start included).
+    pub evaluations: usize,
+    /// Whether every step fell below the tolerance (`false`: the budget ended it).
+    pub converged: bool,
+}
+
+/// The report of a refinement of `task` (in `scene`).
+pub fn refined_report(scene: &Scene, task: &Task, r: &super::refine::Refinement) -> RefinedReport {
+    RefinedReport {
+        grid_grasp: r.grid_grasp,
+        grid_q: r.grid_q,
+        q: r.q,
+        improvement: r.improvement(),
+        critical: critical(task, r.critical_index),
+        placement: placement_map(scene, &r.placement),
+        hand_pose: PoseReport::from_isometry(&r.placement.object_from_hand),
+        joints: r.grasp.fingers.iter().map(|f| f.joints.clone()).collect(),
+        contacts: contact_reports(scene, &r.grasp),
+        start: r.start,
+        starts: r
+            .starts
+            .iter()
+            .map(|s| RefineStartReport {
+                grasp: s.grasp,
+                grid_q: s.grid_q,
+                q: s.q,
+                evaluations: s.evaluations,
+                converged: s.converged,
+            })
+            .collect(),
+        evaluations: r.evaluations,
+        time_s: r.seconds,
+    }
 }
 
 /// The mass properties a motion task used, in F_O.
@@ -569,6 +650,19 @@ pub fn grasp_report(
     g: &FeasibleGrasp,
 ) -> GraspReport {
     let pl = &search.placements[g.placement];
+    GraspReport {
+        id,
+        placement: placement_map(scene, pl),
+        placement_index: g.placement,
+        hand_pose: PoseReport::from_isometry(&pl.object_from_hand),
+        same_pose_as_placement: search.duplicate_of[g.placement],
+        joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
+        contacts: contact_reports(scene, g),
+    }
+}
+
+/// A placement as reported: its set's name and its parameters by name.
+pub fn placement_map(scene: &Scene, pl: &Placement) -> BTreeMap<String, ParamValue> {
     let mut placement = BTreeMap::new();
     placement.insert(
         "set".to_string(),
@@ -577,6 +671,11 @@ pub fn grasp_report(
     for (name, v) in pl.params {
         placement.insert(name.to_string(), ParamValue::Number(v));
     }
+    placement
+}
+
+/// A grasp's contacts as reported: the fingers', then the palm's if it is a contact.
+pub fn contact_reports(scene: &Scene, g: &FeasibleGrasp) -> Vec<ContactReport> {
     let mut contacts: Vec<ContactReport> = g
         .fingers
         .iter()
@@ -597,14 +696,18 @@ pub fn grasp_report(
             tangents: Some([g.palm.tangents.0.into(), g.palm.tangents.1.into()]),
         });
     }
-    GraspReport {
-        id,
-        placement,
-        placement_index: g.placement,
-        hand_pose: PoseReport::from_isometry(&pl.object_from_hand),
-        same_pose_as_placement: search.duplicate_of[g.placement],
-        joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
-        contacts,
+    contacts
+}
+
+/// Sets each task's `refined` from [`super::refine::refine`]'s result (one entry per
+/// task, in order).
+pub fn attach_refinements(
+    report: &mut Report,
+    scene: &Scene,
+    refinements: &[Option<super::refine::Refinement>],
+) {
+    for ((tr, task), r) in report.tasks.iter_mut().zip(&scene.tasks).zip(refinements) {
+        tr.refined = r.as_ref().map(|r| refined_report(scene, task, r));
     }
 }
 
@@ -690,6 +793,7 @@ impl Report {
                         .as_ref()
                         .map(|v| v.iter().map(Quality::value).collect()),
                     mass_properties: mass_report(task),
+                    refined: None,
                 })
                 .collect(),
             cross: result

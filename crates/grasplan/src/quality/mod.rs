@@ -24,6 +24,7 @@ mod evaluator;
 mod optimum;
 pub mod reference;
 
+pub(crate) use evaluator::Bounded;
 pub use evaluator::{
     GraspEvaluator, SigmaBound, SigmaMin, SolveCounts, TaskScan, CONE_BOUND_EDGES,
     CONE_CURVE_EDGES, CONE_FINE_EDGES,
