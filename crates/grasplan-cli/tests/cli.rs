@@ -442,3 +442,52 @@ fn bulb_approach_plan_finds_optima_and_quality_reevaluates_one_by_its_angles() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("takes elevation, azimuth, theta"), "{err}");
 }
+
+#[test]
+fn plan_refine_reports_each_task_refined_optimum_and_plan_without_it_has_none() {
+    let plain = plan_json(&example("bulb.toml"), &[]);
+    for t in plain["tasks"].as_array().unwrap() {
+        assert!(t.get("refined").is_none(), "{t}");
+    }
+    let mut refined = plan_json(&example("bulb.toml"), &["--refine"]);
+    for t in refined["tasks"].as_array().unwrap() {
+        let r = &t["refined"];
+        let q = r["q"].as_f64().unwrap();
+        let grid_q = r["grid_q"].as_f64().unwrap();
+        assert_eq!(r["grid_q"], t["optimum"]["q"]);
+        assert_eq!(r["grid_grasp"], t["optimum"]["grasp"]);
+        assert!(q < grid_q, "{r}");
+        assert!((r["improvement"].as_f64().unwrap() - (grid_q - q) / grid_q).abs() < 1e-15);
+        assert_eq!(r["placement"]["set"], "sphere S");
+        for p in ["phi", "psi", "theta"] {
+            assert!(r["placement"][p].is_f64(), "{r}");
+        }
+        assert_eq!(r["contacts"].as_array().unwrap().len(), 4);
+        assert_eq!(r["joints"].as_array().unwrap().len(), 3);
+        assert_eq!(r["starts"].as_array().unwrap().len(), 3);
+        assert!(r["evaluations"].as_u64().unwrap() > 3);
+        assert!(r["time_s"].as_f64().unwrap() >= 0.0);
+    }
+    // Everything else is the report without --refine.
+    for t in refined["tasks"].as_array_mut().unwrap() {
+        t.as_object_mut().unwrap().remove("refined");
+    }
+    assert_eq!(without_timing(refined), without_timing(plain));
+    // The summary shows it; `--refine-starts 0` is bad input.
+    let out = grasplan()
+        .args(["plan", "--refine", "--refine-starts", "2"])
+        .arg(example("bulb.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.matches("  refined    Q = ").count(), 2, "{text}");
+    assert_eq!(text.matches("from 2 starts").count(), 2, "{text}");
+    let out = grasplan()
+        .args(["plan", "--refine", "--refine-starts", "0"])
+        .arg(example("bulb.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("refine.starts"));
+}
