@@ -28,9 +28,9 @@ fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     println!(
-        "| scene | task | grid Q | refined Q | improvement | finer grid Q | evaluations (grid + refinement = finer grid) | refinement | finer-grid plan |"
+        "| scene | task | grid Q | refined Q | improvement | finer grid Q | placements: grid + refinement (this task's) | finer grid | refinement (this task) | finer-grid plan |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     for name in ["bulb", "bottle"] {
         let scene = load_scene(
             &examples.join(format!("{name}.toml")),
@@ -57,7 +57,7 @@ fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let finer_s = t.elapsed().as_secs_f64();
         for ((task, r), f) in result.tasks.iter().zip(&refined).zip(&finer_result.tasks) {
             let (Some(o), Some(r)) = (&task.optimum, r) else {
-                println!("| {name} | {} | no optimum | | | | | | |", task.name);
+                println!("| {name} | {} | no optimum | | | | | | | |", task.name);
                 continue;
             };
             let finer_q = f
@@ -65,13 +65,11 @@ fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
                 .as_ref()
                 .map_or("none".to_string(), |o| format!("{:.6}", o.q));
             println!(
-                "| {name} | {} | {:.6} | {:.6} | {:.2} % | {finer_q} | {grid} + {} (task {}: {}) = {finer_count} | {:.1} ms | {:.1} ms |",
+                "| {name} | {} | {:.6} | {:.6} | {:.2} % | {finer_q} | {grid} + {evaluations} ({}) | {finer_count} | {:.1} ms | {:.1} ms |",
                 task.name,
                 o.q,
                 r.q,
                 100.0 * r.improvement(),
-                evaluations,
-                task.name,
                 r.evaluations,
                 1e3 * r.seconds,
                 1e3 * finer_s,
