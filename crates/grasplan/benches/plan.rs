@@ -2,10 +2,11 @@
 //! grasps for each task (as such, and replayed on scans of every grasp, the scans made
 //! beforehand), the scans themselves (`all_scans`, Q of every grasp), and the whole plan
 //! (Algorithm 1, Algorithm 3 for both tasks, the cross table) for the bulb and the bottle,
-//! without and with `all_q`.
+//! without and with `all_q`, and the refinement of both tasks' optima off the grid.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};
+use grasplan::plan::refine::{refine, RefineSettings};
 use grasplan::plan::{
     all_scans, grasp_contacts, plan, quality_settings, search_scene, PlanOptions,
 };
@@ -60,6 +61,14 @@ fn bench(c: &mut Criterion) {
         });
         group.bench_function(format!("{name}_all_q"), |b| {
             b.iter(|| pool.install(|| plan(scene, PlanOptions { all_q: true }, &none).unwrap()))
+        });
+        // The refinement of both tasks' optima off the grid, after the plan (default
+        // settings: three starts a task).
+        let result = pool
+            .install(|| plan(scene, PlanOptions::default(), &none))
+            .unwrap();
+        group.bench_function(format!("{name}_refine_both_tasks"), |b| {
+            b.iter(|| pool.install(|| refine(scene, &result, &RefineSettings::default()).unwrap()))
         });
     }
     group.finish();

@@ -4,7 +4,7 @@ use super::text::placement_text;
 use crate::{emit_json, load, thread_pool, Common, Failure, Outcome};
 use grasplan::contact::GraspContact;
 use grasplan::files::contacts::load_contacts;
-use grasplan::hand::placement::{Directions, Grid, Patch, PlacementSet};
+use grasplan::hand::placement::Patch;
 use grasplan::plan::report::{critical, grasp_report};
 use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
 use grasplan::quality::classical::{
@@ -265,53 +265,16 @@ pub fn run(
                         names.join(", ")
                     )));
                 }
-                let v = |i: usize, s: f64| -> Result<Grid, Failure> {
+                let v = |i: usize, s: f64| -> Result<f64, Failure> {
                     let x = vals
                         .iter()
                         .rev()
                         .find(|(k, _)| k == names[i])
                         .map(|(_, x)| *x)
                         .ok_or_else(|| input(format!("--placement: `{}` is missing", names[i])))?;
-                    Ok(Grid::Values(vec![x * s]))
+                    Ok(x * s)
                 };
-                let patch = match &base.patch {
-                    Patch::Sphere { center, radius, .. } => Patch::Sphere {
-                        center: *center,
-                        radius: *radius,
-                        phi: v(0, phi_scale)?,
-                        psi: v(1, angle)?,
-                    },
-                    Patch::Disc {
-                        center,
-                        u,
-                        v: vv,
-                        o,
-                        t,
-                        n,
-                        ..
-                    } => Patch::Disc {
-                        center: *center,
-                        u: *u,
-                        v: *vv,
-                        o: *o,
-                        t: *t,
-                        n: *n,
-                        phi: v(0, phi_scale)?,
-                        psi: v(1, angle)?,
-                    },
-                    Patch::Approach { center, .. } => Patch::Approach {
-                        center: *center,
-                        directions: Directions::Grid {
-                            elevation: v(0, angle)?,
-                            azimuth: v(1, angle)?,
-                        },
-                    },
-                };
-                let one = PlacementSet {
-                    name: base.name.clone(),
-                    patch,
-                    theta: v(2, angle)?,
-                };
+                let one = base.at([v(0, phi_scale)?, v(1, angle)?, v(2, angle)?]);
                 pool.install(|| search_sets(&sc, std::slice::from_ref(&one), &no_progress))
                     .map_err(|e| {
                         Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))

@@ -41,7 +41,9 @@ use super::{grasp_contacts, quality_settings, PlanError, PlanResult};
 use crate::feasible::{search, FeasibleGrasp};
 use crate::files::scene::Scene;
 use crate::hand::placement::{Directions, Grid, Patch, Placement, PlacementError, PlacementSet};
-use crate::quality::{optimal_grasp_with, Bounded, GraspEvaluator, Quality, QualitySettings};
+use crate::quality::{
+    optimal_grasp_with, Bounded, GraspEvaluator, Quality, QualitySettings, SearchOrder,
+};
 use crate::task::Task;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -238,8 +240,8 @@ pub fn refine(
         .collect()
 }
 
-/// The starts of a task: (grasp, its Q). The grid optimum first, then Algorithm 3 over the
-/// grasps on placements not yet taken (a placement and every placement of the same hand
+/// The starts of a task: (grasp, its Q). The grid optimum first, then Algorithm 3
+/// (best-first) over the grasps on placements not yet taken (a placement and every placement of the same hand
 /// pose are taken together), until `count` starts or no grasp is left that holds the task.
 fn start_grasps(
     scene: &Scene,
@@ -265,7 +267,8 @@ fn start_grasps(
             break;
         }
         let subset: Vec<_> = left.iter().map(|&g| candidates[g].clone()).collect();
-        let report = optimal_grasp_with(&subset, &settings, task, scene.order)?;
+        // Best-first whatever the scene's order: the same optimum, bit for bit, for less work.
+        let report = optimal_grasp_with(&subset, &settings, task, SearchOrder::BestFirst)?;
         let Some(o) = report.optimum else { break };
         let grasp = left[o.index];
         starts.push((grasp, o.q));
