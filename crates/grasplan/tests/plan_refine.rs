@@ -2,7 +2,8 @@
 //! paper's bulb and bottle: it never does worse than the grid, its optimum is what a fresh
 //! plan at the refined placement finds (bit for bit), it is deterministic for any number
 //! of threads, and on the bulb it gains more than its stopping tolerance could explain and
-//! beats a finer grid given the same budget of placement evaluations.
+//! beats a finer grid given the same budget of placement evaluations; a step whose palm
+//! leaves the object is infeasible, not an error.
 
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::plan::refine::{finer_grid, refine, RefineSettings, Refinement};
@@ -292,4 +293,35 @@ fn one_start_and_a_small_budget_stop_early_but_never_do_worse() {
         assert!(rf.evaluations <= 20);
         assert!(rf.q <= rf.grid_q);
     }
+}
+
+#[test]
+fn a_step_whose_palm_leaves_the_object_is_infeasible_not_an_error() {
+    use grasplan::hand::placement::{Grid, Patch};
+    // The bottle with radii 0 and 6 mm only: the first steps (3 mm) from φ = 6 poll φ = 9,
+    // beyond the upper face of E (radius 10 cos 30° = 8.66 mm).
+    let mut s = scene("bottle.toml");
+    if let Patch::Disc { phi, .. } = &mut s.placement_sets[0].patch {
+        *phi = Grid::Values(vec![0.0, 6.0]);
+    }
+    let r = plan(&s, PlanOptions::default(), &none).unwrap();
+    let off = s.placement_sets[0].at([9.0, 0.0, 0.0]);
+    assert!(matches!(
+        search_sets(&s, std::slice::from_ref(&off), &none),
+        Err(PlanError::Feasible(_))
+    ));
+    let rfs = refine(&s, &r, &RefineSettings::default()).unwrap();
+    let mut from_the_rim = 0;
+    for rf in rfs.iter().flatten() {
+        for st in &rf.starts {
+            let p = r.search.placements[r.search.grasps[st.grasp].placement].params[0].1;
+            from_the_rim += usize::from(p == 6.0);
+            assert!(st.params[0] <= 10.0 * 30f64.to_radians().cos(), "{st:?}");
+        }
+        assert!(rf.q <= rf.grid_q);
+    }
+    assert!(
+        from_the_rim > 0,
+        "no start at φ = 6 mm: the test tests nothing"
+    );
 }

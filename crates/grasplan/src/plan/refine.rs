@@ -213,15 +213,12 @@ pub fn refine(
                 )?);
             }
             // The smallest Q over the starts, ties to the earlier start.
-            let best = (0..outcomes.len())
-                .reduce(|b, i| {
-                    if outcomes[i].1.q < outcomes[b].1.q {
-                        i
-                    } else {
-                        b
-                    }
-                })
-                .expect("at least one start");
+            let mut best = 0;
+            for (i, (_, found)) in outcomes.iter().enumerate() {
+                if found.q < outcomes[best].1.q {
+                    best = i;
+                }
+            }
             let evaluations = outcomes.iter().map(|(s, _)| s.evaluations).sum();
             let found = outcomes[best].1.clone();
             Ok(Some(Refinement {
@@ -241,8 +238,9 @@ pub fn refine(
 }
 
 /// The starts of a task: (grasp, its Q). The grid optimum first, then Algorithm 3
-/// (best-first) over the grasps on placements not yet taken (a placement and every placement of the same hand
-/// pose are taken together), until `count` starts or no grasp is left that holds the task.
+/// (best-first) over the grasps on placements not yet taken (a placement and every
+/// placement of the same hand pose are taken together), until `count` starts or no grasp
+/// is left that holds the task.
 fn start_grasps(
     scene: &Scene,
     plan: &PlanResult,
