@@ -48,12 +48,17 @@ enum Command {
         /// report's `classical.rank_by` gives the ε-optimal grasp and its Q under each task.
         #[arg(long, value_enum, value_name = "METRIC")]
         rank_by: Option<RankArg>,
+        /// Also report the classical metrics (force closure, ε₁, GWS volume) of each task's
+        /// optimum (`classical`; a 6-D hull each, some 20 ms); `--rank-by`, `--eps-linf` and
+        /// `--torque-scale` imply it.
+        #[arg(long)]
+        classical: bool,
         /// Also compute ε∞ (the hull of the contacts' Minkowski sum: up to seconds per grasp
         /// of four contacts, `null` past 4,096 points); `--rank-by eps-linf` implies it.
         #[arg(long)]
         eps_linf: bool,
         #[command(flatten)]
-        classical: ClassicalArgs,
+        classical_args: ClassicalArgs,
         #[command(flatten)]
         refine: RefineArgs,
     },
@@ -525,8 +530,9 @@ fn run() -> Result<Outcome, Failure> {
             figures,
             drawing,
             rank_by,
+            classical: wanted,
             eps_linf,
-            classical,
+            classical_args,
             refine,
         } => run_plan(
             scene,
@@ -534,7 +540,8 @@ fn run() -> Result<Outcome, Failure> {
             *all_q,
             false,
             figures.as_deref().map(|d| (d, drawing.options())),
-            Some((classical, *rank_by, *eps_linf)),
+            (*wanted || rank_by.is_some() || *eps_linf || classical_args.torque_scale.is_some())
+                .then_some((classical_args, *rank_by, *eps_linf)),
             refine.settings()?,
         ),
         Command::Feasible { scene, common } => {

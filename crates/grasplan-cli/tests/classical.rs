@@ -1,5 +1,5 @@
-//! `grasplan plan`'s classical metrics: the optima's by default (ε∞ only when asked), every
-//! grasp ranked with `--rank-by`, and a bad torque scale refused.
+//! `grasplan plan`'s classical metrics: the optima's with `--classical` (ε∞ only when asked),
+//! every grasp ranked with `--rank-by`, and a bad torque scale refused.
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -30,7 +30,9 @@ fn plan_json(args: &[&str]) -> Value {
 
 #[test]
 fn the_optima_have_their_classical_metrics_and_eps_linf_only_when_asked() {
-    let r = plan_json(&[]);
+    // Without `--classical` (or an option that implies it) the report has none.
+    assert!(plan_json(&[]).get("classical").is_none());
+    let r = plan_json(&["--classical"]);
     let c = &r["classical"];
     assert_eq!(c["torque_scale_from"], "centroid_to_surface");
     // The bulb's centroid of volume lies on the axis below the sphere's centre; the farthest

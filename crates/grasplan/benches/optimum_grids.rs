@@ -159,14 +159,20 @@ fn bench_threads(c: &mut Criterion) {
                 }
             );
             if std::env::var_os("OPTIMUM_GRIDS_COUNTS").is_some() {
+                // The fastest run as well as the mean: on a shared machine the other core's
+                // load only ever slows a run down.
                 let runs = 20;
                 let (cpu0, t0) = (process_cpu_s(), Instant::now());
+                let mut fastest = f64::INFINITY;
                 for _ in 0..runs {
+                    let t = Instant::now();
                     run();
+                    fastest = fastest.min(t.elapsed().as_secs_f64());
                 }
                 eprintln!(
-                    "{name}: {:.1} ms wall, {:.1} ms process CPU per run (mean of {runs})",
+                    "{name}: {:.1} ms wall (fastest {:.1} ms), {:.1} ms process CPU per run (mean of {runs})",
                     t0.elapsed().as_secs_f64() * 1e3 / runs as f64,
+                    fastest * 1e3,
                     (process_cpu_s() - cpu0) * 1e3 / runs as f64
                 );
             }
