@@ -145,8 +145,8 @@ pub fn draw_versus(data: &PlanData, v: &Versus) -> Canvas {
             ),
         ));
     }
-    match v.eps_optimum {
-        Some((id, eps)) => match find(id) {
+    if let Some((id, eps)) = v.eps_optimum {
+        match find(id) {
             Some(&(_, _, q)) => {
                 ring(&mut c, &axes, eps, q, EPS_OPTIMUM, 11.0);
                 legend.push((
@@ -165,8 +165,7 @@ pub fn draw_versus(data: &PlanData, v: &Versus) -> Canvas {
                     short_number(eps, 4)
                 ),
             )),
-        },
-        None => {}
+        }
     }
     // The legend in the top right corner, where a grasp with both a large ε and a large Q
     // would be: rare, as the figure shows.
