@@ -49,7 +49,7 @@ enum Command {
         #[arg(long, value_enum, value_name = "METRIC")]
         rank_by: Option<RankArg>,
         /// Also report the classical metrics (force closure, ε₁, GWS volume) of each task's
-        /// optimum (`classical`; a 6-D hull each, some 20 ms); `--rank-by`, `--eps-linf` and
+        /// optimum (`classical`; a 6-D hull each, about 9 ms); `--rank-by`, `--eps-linf` and
         /// `--torque-scale` imply it.
         #[arg(long)]
         classical: bool,

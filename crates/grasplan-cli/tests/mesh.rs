@@ -1,6 +1,8 @@
 //! The real `grasplan` binary on the bundled mug (a triangle mesh) and on broken meshes.
 
 use assert_cmd::Command;
+use grasplan::geometry::Vector3;
+use grasplan::mesh::procedural;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -177,29 +179,17 @@ fn obj(v: &[[f64; 3]], t: &[[usize; 3]]) -> String {
     s
 }
 
-/// The box [x0, x0 + a] × [y0, y0 + b] × [0, c] with outward triangles.
+/// The box [x0, x0 + a] × [y0, y0 + b] × [0, c] with outward triangles
+/// ([`procedural::cuboid`] moved into place).
 fn boxed(x0: f64, y0: f64, a: f64, b: f64, c: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
-    let v = (0..8)
-        .map(|i| {
-            [
-                x0 + a * (i & 1) as f64,
-                y0 + b * ((i >> 1) & 1) as f64,
-                c * ((i >> 2) & 1) as f64,
-            ]
-        })
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let t = quads
+    let m = procedural::cuboid(Vector3::new(a, b, c) / 2.0).unwrap();
+    let centre = [x0 + a / 2.0, y0 + b / 2.0, c / 2.0];
+    let v = m
+        .vertices
         .iter()
-        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .map(|p| [p.x + centre[0], p.y + centre[1], p.z + centre[2]])
         .collect();
+    let t = m.triangles.iter().map(|t| t.map(|i| i as usize)).collect();
     (v, t)
 }
 

@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::contact::GraspContact;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::hand::placement::{Grid, Patch};
-use grasplan::plan::{grasp_contacts, quality_settings, search_scene};
+use grasplan::plan::{every_grasp_contacts, quality_settings, search_scene};
 use grasplan::quality::{optimal_grasp_with, optimal_grasps_with, QualitySettings, SearchOrder};
 use grasplan::task::Task;
 use std::path::Path;
@@ -49,11 +49,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
         let t = Instant::now();
         let search = search_scene(&scene, &none).unwrap();
         let feasible_s = t.elapsed().as_secs_f64();
-        let candidates: Vec<Vec<GraspContact>> = search
-            .grasps
-            .iter()
-            .map(|g| grasp_contacts(g, &scene.contact).unwrap())
-            .collect();
+        let candidates = every_grasp_contacts(&search.grasps, &scene.contact).unwrap();
         let settings = QualitySettings {
             parallel: false,
             ..quality_settings(&scene.contact)
@@ -112,11 +108,7 @@ fn bench_threads(c: &mut Criterion) {
     let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     let scene = refined_bulb(4.0);
     let search = search_scene(&scene, &none).unwrap();
-    let candidates: Vec<Vec<GraspContact>> = search
-        .grasps
-        .iter()
-        .map(|g| grasp_contacts(g, &scene.contact).unwrap())
-        .collect();
+    let candidates = every_grasp_contacts(&search.grasps, &scene.contact).unwrap();
     let settings = quality_settings(&scene.contact);
     let tasks: Vec<&Task> = scene.tasks.iter().collect();
     let mut group = c.benchmark_group("optimum_bulb_17408_placements_best_first_wall");

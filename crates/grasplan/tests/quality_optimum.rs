@@ -7,32 +7,13 @@ mod quality_fixtures;
 use grasplan::contact::GraspContact;
 use grasplan::contact::{ContactModel, TangentBasis};
 use grasplan::quality::{
-    optimal_grasp, optimal_grasp_from_scans, q, GraspEvaluator, OptimumReport, Quality,
-    QualityError, QualitySettings, TaskScan,
+    optimal_grasp, optimal_grasp_from_scans, GraspEvaluator, OptimumReport, QualityError,
+    QualitySettings, TaskScan,
 };
 use grasplan::task::Task;
 use quality_fixtures::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn exhaustive(
-    grasps: &[Vec<GraspContact>],
-    s: &QualitySettings,
-    task: &Task,
-) -> Option<(usize, f64, usize)> {
-    let mut best: Option<(usize, f64, usize)> = None;
-    for (i, g) in grasps.iter().enumerate() {
-        if let Quality::Holds {
-            q, critical_index, ..
-        } = q(g, s, task).unwrap()
-        {
-            if best.is_none_or(|b| q < b.1) {
-                best = Some((i, q, critical_index));
-            }
-        }
-    }
-    best
-}
 
 /// A report without its solve counts (the replay's are the scans' and its own).
 fn without_solves(r: &OptimumReport) -> OptimumReport {

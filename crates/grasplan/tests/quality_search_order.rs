@@ -10,34 +10,13 @@ mod quality_fixtures;
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
 use grasplan::geometry::{Point3, Vector3};
 use grasplan::quality::{
-    optimal_grasp_from_scans_with, optimal_grasp_with, q, GraspEvaluator, OptimumReport, Quality,
+    optimal_grasp_from_scans_with, optimal_grasp_with, GraspEvaluator, OptimumReport,
     QualitySettings, SearchOrder, TaskScan,
 };
 use grasplan::task::Task;
 use quality_fixtures::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-/// The exhaustive optimum: Q of every grasp by itself, the smallest, ties to the lowest
-/// index: (index, Q, critical sample).
-fn exhaustive(
-    grasps: &[Vec<GraspContact>],
-    s: &QualitySettings,
-    task: &Task,
-) -> Option<(usize, f64, usize)> {
-    let mut best: Option<(usize, f64, usize)> = None;
-    for (i, g) in grasps.iter().enumerate() {
-        if let Quality::Holds {
-            q, critical_index, ..
-        } = q(g, s, task).unwrap()
-        {
-            if best.is_none_or(|b| q < b.1) {
-                best = Some((i, q, critical_index));
-            }
-        }
-    }
-    best
-}
 
 fn found(r: &OptimumReport) -> Option<(usize, u64, usize)> {
     r.optimum

@@ -113,6 +113,14 @@ pub struct PlanResult {
     pub timing: Timing,
 }
 
+/// [`grasp_contacts`] of every grasp, in order: the candidates of Algorithm 3.
+pub fn every_grasp_contacts(
+    grasps: &[FeasibleGrasp],
+    contact: &ContactSettings,
+) -> Result<Vec<Vec<GraspContact>>, ContactError> {
+    grasps.iter().map(|g| grasp_contacts(g, contact)).collect()
+}
+
 /// The contacts of a feasible grasp for the quality criterion: the fingertips (with the
 /// scene's μ and f^U) and, if the palm is a contact, the palm with its printed tangents.
 pub fn grasp_contacts(
@@ -165,11 +173,7 @@ pub fn plan(
     let t_feasible = start.elapsed().as_secs_f64();
 
     let settings = quality_settings(&scene.contact);
-    let candidates = result
-        .grasps
-        .iter()
-        .map(|g| grasp_contacts(g, &scene.contact))
-        .collect::<Result<Vec<_>, _>>()?;
+    let candidates = every_grasp_contacts(&result.grasps, &scene.contact)?;
 
     let serial = QualitySettings {
         parallel: false,
@@ -259,12 +263,7 @@ pub fn fill_q_by_grasp(scene: &Scene, result: &mut PlanResult) -> Result<(), Pla
         parallel: false,
         ..quality_settings(&scene.contact)
     };
-    let candidates = result
-        .search
-        .grasps
-        .iter()
-        .map(|g| grasp_contacts(g, &scene.contact))
-        .collect::<Result<Vec<_>, _>>()?;
+    let candidates = every_grasp_contacts(&result.search.grasps, &scene.contact)?;
     let tasks: Vec<&Task> = scene.tasks.iter().collect();
     let by_task = all_scans(&candidates, &settings, &tasks)?;
     for (tr, scans) in result.tasks.iter_mut().zip(by_task) {

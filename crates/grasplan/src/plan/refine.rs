@@ -37,7 +37,7 @@
 //! reflections and shrinks move through infeasible (+∞) vertices, where this search must
 //! take feasible steps only; the compass search below is a few dozen lines.
 
-use super::{grasp_contacts, quality_settings, PlanError, PlanResult};
+use super::{every_grasp_contacts, grasp_contacts, quality_settings, PlanError, PlanResult};
 use crate::feasible::{search, FeasibleGrasp};
 use crate::files::scene::Scene;
 use crate::hand::placement::{Directions, Grid, Patch, Placement, PlacementError, PlacementSet};
@@ -179,12 +179,7 @@ pub fn refine(
     settings: &RefineSettings,
 ) -> Result<Vec<Option<Refinement>>, PlanError> {
     settings.validate()?;
-    let candidates = plan
-        .search
-        .grasps
-        .iter()
-        .map(|g| grasp_contacts(g, &scene.contact))
-        .collect::<Result<Vec<_>, _>>()?;
+    let candidates = every_grasp_contacts(&plan.search.grasps, &scene.contact)?;
     let names: Vec<String> = scene
         .placement_sets
         .iter()

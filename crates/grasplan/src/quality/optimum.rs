@@ -282,25 +282,19 @@ where
         // Steps 2 / 5: evaluate the next remaining candidate in index order.
         let idx = remaining.remove(0);
         let bound = incumbent.as_ref().map_or(f64::INFINITY, |o| o.q);
-        report.full_evaluations += 1;
+        // The candidate is done with after this: its solves are counted now.
         let mut slot = evaluators[idx].take();
-        let outcome = evaluate(
+        let outcome = full_evaluation(
+            &mut evaluate,
+            grasps,
+            quiet,
             idx,
             bound,
-            &mut Slot {
-                ev: &mut slot,
-                contacts: &grasps[idx],
-                settings: quiet,
-            },
+            &mut slot,
+            &mut report,
         )?;
-        // The candidate is done with: its solves are counted now.
-        report.solves += counts_of(&slot);
         let improved = match outcome {
-            Bounded::AtLeastBound => {
-                report.stopped_early += 1;
-                false
-            }
-            Bounded::Done(Quality::CannotHold { .. }) => false,
+            Bounded::AtLeastBound | Bounded::Done(Quality::CannotHold { .. }) => false,
             Bounded::Done(Quality::Holds {
                 q, critical_index, ..
             }) => {
@@ -365,6 +359,38 @@ where
     report.solves += evaluators.iter().map(counts_of).sum();
     report.optimum = incumbent;
     Ok(report)
+}
+
+/// Steps 2 / 5 of either order: `evaluate(idx, bound, …)` with the candidate's evaluator in
+/// `slot` (built on first use), the evaluation, an early stop and the evaluator's solves
+/// counted in `report`.
+fn full_evaluation<E>(
+    evaluate: &mut E,
+    grasps: &[Vec<GraspContact>],
+    quiet: &QualitySettings,
+    idx: usize,
+    bound: f64,
+    slot: &mut Option<GraspEvaluator>,
+    report: &mut OptimumReport,
+) -> Result<Bounded, QualityError>
+where
+    E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
+{
+    report.full_evaluations += 1;
+    let outcome = evaluate(
+        idx,
+        bound,
+        &mut Slot {
+            ev: slot,
+            contacts: &grasps[idx],
+            settings: quiet,
+        },
+    )?;
+    report.solves += counts_of(slot);
+    if matches!(outcome, Bounded::AtLeastBound) {
+        report.stopped_early += 1;
+    }
+    Ok(outcome)
 }
 
 /// The solves of a candidate's evaluator (none if it was never built).
@@ -533,20 +559,17 @@ where
             Some(o) if idx < o.index => just_above(o.q),
             Some(o) => o.q,
         };
-        report.full_evaluations += 1;
-        let mut slot = None;
-        let outcome = evaluate(
+        let outcome = full_evaluation(
+            &mut evaluate,
+            grasps,
+            quiet,
             idx,
             bound,
-            &mut Slot {
-                ev: &mut slot,
-                contacts: &grasps[idx],
-                settings: quiet,
-            },
+            &mut None,
+            &mut report,
         )?;
-        report.solves += counts_of(&slot);
         match outcome {
-            Bounded::AtLeastBound => report.stopped_early += 1,
+            Bounded::AtLeastBound => {}
             Bounded::Done(Quality::CannotHold {
                 first_failing_index,
             }) => {

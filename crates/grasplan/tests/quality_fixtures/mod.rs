@@ -3,7 +3,7 @@
 
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
 use grasplan::geometry::{Point3, Vector3};
-use grasplan::quality::QualitySettings;
+use grasplan::quality::{q, Quality, QualitySettings};
 use grasplan::task::Task;
 use rand::Rng;
 
@@ -231,4 +231,25 @@ pub fn random_wrench<R: Rng>(rng: &mut R, s: f64) -> grasplan::contact::Wrench {
         let scale = if i < 3 { s } else { 20.0 * s };
         rng.random_range(-scale..scale)
     })
+}
+
+/// The exhaustive optimum: Q of every grasp by itself, the smallest, ties to the lowest
+/// index: (index, Q, critical sample).
+pub fn exhaustive(
+    grasps: &[Vec<GraspContact>],
+    s: &QualitySettings,
+    task: &Task,
+) -> Option<(usize, f64, usize)> {
+    let mut best: Option<(usize, f64, usize)> = None;
+    for (i, g) in grasps.iter().enumerate() {
+        if let Quality::Holds {
+            q, critical_index, ..
+        } = q(g, s, task).unwrap()
+        {
+            if best.is_none_or(|b| q < b.1) {
+                best = Some((i, q, critical_index));
+            }
+        }
+    }
+    best
 }
