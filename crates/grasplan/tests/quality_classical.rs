@@ -27,6 +27,25 @@ fn close(a: f64, b: f64, what: &str) {
     assert!((a - b).abs() <= TOL * (1.0 + b.abs()), "{what}: {a} vs {b}");
 }
 
+/// Twelve frictionless contacts on the cube [−a, a]³, two on each face, offset by ±b along
+/// the next axis (x faces along y, y faces along z, z faces along x).
+fn cube_twelve_contacts(a: f64, b: f64) -> Vec<GraspContact> {
+    let mut cs = Vec::new();
+    for (k, off) in [(0usize, 1usize), (1, 2), (2, 0)] {
+        for s in [1.0, -1.0] {
+            for o in [b, -b] {
+                let mut p = [0.0; 3];
+                p[k] = s * a;
+                p[off] = o;
+                let mut n = [0.0; 3];
+                n[k] = -s;
+                cs.push(contact(p, n, 0.0));
+            }
+        }
+    }
+    cs
+}
+
 /// Six frictionless contacts at the face centres of a cube: every moment about the centre is
 /// zero, so the primitive wrenches span only the forces: no force closure, ε₁ = ε∞ = 0.
 #[test]
@@ -66,21 +85,8 @@ fn cube_face_centres_frictionless_are_not_force_closure() {
 /// ε∞ = 2β/√(1+β²).
 #[test]
 fn cube_twelve_frictionless_contacts_closed_forms() {
-    let a = 1.0;
     let b = 0.5;
-    let mut cs = Vec::new();
-    for (k, off) in [(0usize, 1usize), (1, 2), (2, 0)] {
-        for s in [1.0, -1.0] {
-            for o in [b, -b] {
-                let mut p = [0.0; 3];
-                p[k] = s * a;
-                p[off] = o;
-                let mut n = [0.0; 3];
-                n[k] = -s;
-                cs.push(contact(p, n, 0.0));
-            }
-        }
-    }
+    let cs = cube_twelve_contacts(1.0, b);
     for rho in [1.0, 0.8, 0.25] {
         let beta = b / rho;
         let eps1 = beta.min(1.0) / 3f64.sqrt();
@@ -107,20 +113,7 @@ fn cube_twelve_frictionless_contacts_closed_forms() {
 /// direction (the missing one's force-and-moment) unresisted.
 #[test]
 fn cube_with_one_contact_removed_is_not_force_closure() {
-    let (a, b) = (1.0, 0.5);
-    let mut cs = Vec::new();
-    for (k, off) in [(0usize, 1usize), (1, 2), (2, 0)] {
-        for s in [1.0, -1.0] {
-            for o in [b, -b] {
-                let mut p = [0.0; 3];
-                p[k] = s * a;
-                p[off] = o;
-                let mut n = [0.0; 3];
-                n[k] = -s;
-                cs.push(contact(p, n, 0.0));
-            }
-        }
-    }
+    let mut cs = cube_twelve_contacts(1.0, 0.5);
     cs.pop();
     let m = classical_metrics(
         &cs,
