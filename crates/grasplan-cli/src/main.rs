@@ -13,7 +13,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use grasplan::contact::{ContactModel, TangentBasis};
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
-use grasplan::plan::{plan, Phase, PlanOptions};
+use grasplan::plan::{Observer, Phase, Planner, PlannerSettings};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -77,6 +77,26 @@ enum Command {
         threads: Option<usize>,
         #[command(flatten)]
         drawing: FigureArgs,
+    },
+    /// Plan many items (scenes, or meshes in a template scene) on this machine's cores: one
+    /// report per item in OUT/reports and the table OUT/results.csv; items already planned
+    /// are skipped, an item that fails does not stop the others.
+    Batch {
+        /// The batch file (`grasplan-batch/1`), or give --template and --meshes.
+        #[arg(required_unless_present = "meshes", conflicts_with_all = ["template", "meshes"])]
+        batch: Option<PathBuf>,
+        /// The scene every mesh of --meshes is planned in (its object replaced).
+        #[arg(long, requires = "meshes")]
+        template: Option<PathBuf>,
+        /// A folder whose .stl and .obj files are the items.
+        #[arg(long, value_name = "DIR", requires = "template")]
+        meshes: Option<PathBuf>,
+        /// The output folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Number of items planned at once (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
     },
     /// Find every feasible grasp (Algorithm 1) only.
     Feasible {
@@ -228,6 +248,17 @@ enum BasisArg {
     Centroid,
 }
 
+/// A contact model given on the command line.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
+enum ConeArg {
+    /// Coulomb cones linearised with `--edges` edges (default 10).
+    Linearized,
+    /// Exact Coulomb cones (second-order cone programme).
+    Exact,
+    /// Frictionless point contacts.
+    Frictionless,
+}
+
 #[derive(Args, Clone)]
 struct Common {
     /// Write the full report as JSON to stdout.
@@ -242,10 +273,11 @@ struct Common {
     /// Tangent basis of the fingertip contacts.
     #[arg(long, value_enum)]
     tangent_basis: Option<BasisArg>,
-    /// Friction cone: `linearized` (with --edges) or `exact`.
-    #[arg(long, value_name = "CONE")]
-    cone: Option<String>,
-    /// Number of edges of the linearised cone.
+    /// The contact model of every contact, instead of the scene's.
+    #[arg(long, value_enum, value_name = "CONE")]
+    cone: Option<ConeArg>,
+    /// Number of edges of the linearised cones (of `--cone linearized`, else of the scene's
+    /// model: an error for a model without edges).
     #[arg(long, value_name = "L")]
     edges: Option<usize>,
     /// Number of samples K of every trajectory task given by formulas and every motion task.
@@ -286,27 +318,21 @@ enum Outcome {
 }
 
 fn overrides(common: &Common) -> Result<SceneOverrides, Failure> {
-    let model = match (common.cone.as_deref(), common.edges) {
-        (None, None) => None,
-        (None | Some("linearized"), edges) => Some(ContactModel::LinearizedFriction {
-            edges: edges.unwrap_or(10),
-        }),
-        (Some("exact"), None) => Some(ContactModel::ExactCone),
-        (Some("exact"), Some(_)) => {
-            return Err(Failure::Input(anyhow::anyhow!(
-                "--edges applies to the linearized cone only"
-            )))
-        }
-        (Some(other), _) => {
-            return Err(Failure::Input(anyhow::anyhow!(
-                "--cone {other}: expected `linearized` or `exact`"
-            )))
-        }
-    };
-    if let Some(ContactModel::LinearizedFriction { edges }) = model {
+    let model = common.cone.map(|c| match c {
+        ConeArg::Linearized => ContactModel::LinearizedFriction { edges: 10 },
+        ConeArg::Exact => ContactModel::ExactCone,
+        ConeArg::Frictionless => ContactModel::Frictionless,
+    });
+    if let Some(edges) = common.edges {
         if edges < 3 {
             return Err(Failure::Input(anyhow::anyhow!(
                 "--edges {edges}: a linearised cone needs at least 3 edges"
+            )));
+        }
+        if let Some(c @ (ConeArg::Exact | ConeArg::Frictionless)) = common.cone {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--edges applies to a linearised cone, not to --cone {}",
+                c.to_possible_value().expect("no skipped values").get_name()
             )));
         }
     }
@@ -322,6 +348,7 @@ fn overrides(common: &Common) -> Result<SceneOverrides, Failure> {
             BasisArg::Centroid => TangentBasis::Centroid,
         }),
         model,
+        edges: common.edges,
         samples: common.samples,
     })
 }
@@ -396,96 +423,83 @@ fn progress_bar(total_hint: u64) -> indicatif::ProgressBar {
 /// stderr.
 fn load(scene: &Path, common: &Common) -> Result<Scene, Failure> {
     let scene = load_scene(scene, &overrides(common)?)?;
-    for w in &scene.warnings {
+    for w in &scene.problem.warnings {
         eprintln!("warning: {w}");
     }
     Ok(scene)
 }
 
+/// The CLI's progress bar as an observer of the planner.
+struct ProgressBar(indicatif::ProgressBar);
+
+impl Observer for ProgressBar {
+    fn progress(&self, phase: Phase, done: usize, total: usize) {
+        self.0.set_length(total as u64);
+        self.0.set_position(done as u64);
+        self.0.set_message(match phase {
+            Phase::Feasible => "feasible",
+            Phase::Optimum => "optimum",
+            Phase::Refine => "refine",
+            Phase::Classical => "classical",
+        });
+    }
+}
+
 fn run_plan(
     scene_path: &Path,
     common: &Common,
-    all_q: bool,
     feasible_only: bool,
+    settings: PlannerSettings,
     figures: Option<(&Path, grasplan_figures::RenderOptions)>,
-    classical: Option<(&ClassicalArgs, Option<RankArg>, bool)>,
-    refine: Option<grasplan::plan::refine::RefineSettings>,
 ) -> Result<Outcome, Failure> {
-    let classical = match classical {
-        Some((args, rank, linf)) => Some(grasplan::plan::report::ClassicalOptions {
-            torque_scale: args.torque_scale()?,
-            // Every grasp only when ranking needs it (`--all-q` and the figures do not).
-            all_grasps: false,
-            linf: linf || rank == Some(RankArg::EpsLinf),
-            rank_by: rank.map(|r| match r {
-                RankArg::Eps | RankArg::EpsL1 => grasplan::plan::report::RankBy::EpsL1,
-                RankArg::EpsLinf => grasplan::plan::report::RankBy::EpsLinf,
-            }),
-        }),
-        None => None,
-    };
     let scene = load(scene_path, common)?;
+    let problem = &scene.problem;
     let pool = thread_pool(common)?;
-    let pb = progress_bar(0);
-    let progress = |phase: Phase, done: usize, total: usize| {
-        pb.set_length(total as u64);
-        pb.set_position(done as u64);
-        pb.set_message(match phase {
-            Phase::Feasible => "feasible",
-            Phase::Optimum => "optimum",
-        });
+    let bar = ProgressBar(progress_bar(0));
+    let planner = Planner::new(settings);
+    let failed = |e: grasplan::plan::PlanError| {
+        classify(anyhow::Error::from(e).context(scene_path.display().to_string()))
     };
     // The figures need Q of every grasp (scanned after the plan, so that the report keeps
     // Algorithm 3's own counts) and the scene's meshes (tessellated while the plan runs);
     // the report shows Q of every grasp only with --all-q.
-    let (result, meshes) = pool.install(|| {
+    let (plan, meshes) = pool.install(|| {
         rayon::join(
             || {
                 if feasible_only {
-                    grasplan::plan::feasible_only(&scene, &progress)
+                    planner
+                        .feasible_observed(problem, &bar)
+                        .map(|result| grasplan::plan::Plan {
+                            result,
+                            refinements: None,
+                            classical: None,
+                        })
                 } else {
-                    let mut r = plan(&scene, PlanOptions { all_q }, &progress)?;
+                    let mut plan = planner.plan_observed(problem, &bar)?;
                     if figures.is_some() {
-                        grasplan::plan::fill_q_by_grasp(&scene, &mut r)?;
+                        planner.fill_q_by_grasp(problem, &mut plan)?;
                     }
-                    Ok(r)
+                    Ok(plan)
                 }
             },
-            || figures.map(|_| grasplan_figures::model::scene_meshes(&scene)),
+            || figures.map(|_| grasplan_figures::model::scene_meshes(problem)),
         )
     });
-    let result = result
-        .map_err(|e| classify(anyhow::Error::from(e).context(scene_path.display().to_string())))?;
-    pb.finish_and_clear();
-    let mut report = grasplan::plan::report::Report::new(&scene, &result);
-    if let Some(settings) = &refine {
-        let refinements = pool
-            .install(|| grasplan::plan::refine::refine(&scene, &result, settings))
-            .map_err(|e| {
-                classify(anyhow::Error::from(e).context(scene_path.display().to_string()))
-            })?;
-        grasplan::plan::report::attach_refinements(&mut report, &scene, &refinements);
-    }
-    if let Some(options) = &classical {
-        let c = pool
-            .install(|| grasplan::plan::report::classical_report(&scene, &result, options))
-            .map_err(|e| {
-                classify(anyhow::Error::from(e).context(scene_path.display().to_string()))
-            })?;
-        report.classical = Some(c);
-    }
+    let plan = plan.map_err(failed)?;
+    bar.0.finish_and_clear();
+    let report = plan.report(problem, Some(&scene.path));
     if common.json || common.out.is_some() {
-        emit_json(common, &output::json::shown_report(&report, all_q))?;
+        emit_json(common, &output::json::shown_report(&report, settings.all_q))?;
     }
     if !common.json {
         print_out(&output::text::summary(
             &scene,
-            &result,
+            &plan.result,
             &report,
             feasible_only,
         ))?;
         if let Some(c) = &report.classical {
-            print_out(&output::text::classical(&scene, &report, c))?;
+            print_out(&output::text::classical(problem, &report, c))?;
         }
     }
     if let Some((dir, options)) = figures {
@@ -493,14 +507,72 @@ fn run_plan(
             Failure::Other(anyhow::anyhow!(e).context(format!("figures in {}", dir.display())))
         })?;
         let files =
-            pool.install(|| output::figures::write(&scene, &report, None, meshes, dir, &options))?;
+            pool.install(|| output::figures::write(problem, &report, None, meshes, dir, &options))?;
         if !common.json {
             print_out(&output::figures::summary_line(&files, dir))?;
         }
     }
-    let empty = result.search.grasps.is_empty()
-        || (!feasible_only && result.tasks.iter().any(|t| t.optimum.is_none()));
+    let empty = plan.result.search.grasps.is_empty() || (!feasible_only && plan.is_empty());
     Ok(if empty {
+        Outcome::Empty
+    } else {
+        Outcome::Found
+    })
+}
+
+fn run_batch(
+    batch: Option<&Path>,
+    template: Option<&Path>,
+    meshes: Option<&Path>,
+    out: &Path,
+    pool: &rayon::ThreadPool,
+) -> Result<Outcome, Failure> {
+    use grasplan::files::batch::{Batch, ItemStatus};
+    let batch = match (batch, template, meshes) {
+        (Some(file), _, _) => Batch::load(file)?,
+        (None, Some(t), Some(dir)) => Batch::folder(t, dir)?,
+        _ => {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "give a batch file, or --template SCENE and --meshes DIR"
+            )))
+        }
+    };
+    let bar = progress_bar(batch.items.len() as u64);
+    bar.set_message("items");
+    let start = std::time::Instant::now();
+    let summary = pool
+        .install(|| {
+            grasplan::files::batch::run_batch(
+                &batch,
+                out,
+                &SceneOverrides::default(),
+                &PlannerSettings::default(),
+                &|done, _| bar.set_position(done as u64),
+            )
+        })
+        .map_err(|e| Failure::Other(e.into()))?;
+    bar.finish_and_clear();
+    print_out(&output::text::batch_summary(
+        &summary,
+        out,
+        start.elapsed().as_secs_f64(),
+    ))?;
+    let count = |s: ItemStatus| summary.rows.iter().filter(|r| r.status == s).count();
+    let errors = count(ItemStatus::Error);
+    if summary.input_errors > 0 {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{errors} of {} items failed ({} on bad input); see results.csv",
+            summary.rows.len(),
+            summary.input_errors
+        )));
+    }
+    if errors > 0 {
+        return Err(Failure::Other(anyhow::anyhow!(
+            "{errors} of {} items failed; see results.csv",
+            summary.rows.len()
+        )));
+    }
+    Ok(if count(ItemStatus::Empty) > 0 {
         Outcome::Empty
     } else {
         Outcome::Found
@@ -515,6 +587,7 @@ fn classify(e: anyhow::Error) -> Failure {
         Some(PlanError::Feasible(_))
         | Some(PlanError::Placement(_))
         | Some(PlanError::Contact(_))
+        | Some(PlanError::Problem(_))
         | Some(PlanError::BadSetting { .. }) => Failure::Input(e),
         _ => Failure::Other(e),
     }
@@ -534,18 +607,57 @@ fn run() -> Result<Outcome, Failure> {
             eps_linf,
             classical_args,
             refine,
-        } => run_plan(
-            scene,
-            common,
-            *all_q,
-            false,
-            figures.as_deref().map(|d| (d, drawing.options())),
-            (*wanted || rank_by.is_some() || *eps_linf || classical_args.torque_scale.is_some())
-                .then_some((classical_args, *rank_by, *eps_linf)),
-            refine.settings()?,
-        ),
+        } => {
+            let classical = (*wanted
+                || rank_by.is_some()
+                || *eps_linf
+                || classical_args.torque_scale.is_some())
+            .then(|| {
+                Ok::<_, Failure>(grasplan::plan::report::ClassicalOptions {
+                    torque_scale: classical_args.torque_scale()?,
+                    // Every grasp only when ranking needs it (`--all-q` and the figures
+                    // do not).
+                    all_grasps: false,
+                    linf: *eps_linf || *rank_by == Some(RankArg::EpsLinf),
+                    rank_by: rank_by.map(|r| match r {
+                        RankArg::Eps | RankArg::EpsL1 => grasplan::plan::report::RankBy::EpsL1,
+                        RankArg::EpsLinf => grasplan::plan::report::RankBy::EpsLinf,
+                    }),
+                })
+            })
+            .transpose()?;
+            let settings = PlannerSettings {
+                all_q: *all_q,
+                refine: refine.settings()?,
+                classical,
+                threads: None,
+            };
+            run_plan(
+                scene,
+                common,
+                false,
+                settings,
+                figures.as_deref().map(|d| (d, drawing.options())),
+            )
+        }
         Command::Feasible { scene, common } => {
-            run_plan(scene, common, false, true, None, None, None)
+            run_plan(scene, common, true, PlannerSettings::default(), None)
+        }
+        Command::Batch {
+            batch,
+            template,
+            meshes,
+            out,
+            threads,
+        } => {
+            let pool = thread_pool_of(*threads)?;
+            run_batch(
+                batch.as_deref(),
+                template.as_deref(),
+                meshes.as_deref(),
+                out,
+                &pool,
+            )
         }
         Command::Render {
             report,

@@ -407,6 +407,44 @@ fn command_line_overrides_reach_the_report() {
     assert_eq!(r["feasible_count"], 80);
 }
 
+/// `--edges` sets the edges of a linearised cone and never switches the model: alone it
+/// changes the scene's own cones, with a model without edges it is an error (exit 2); an
+/// unknown `--cone` is an error too.
+#[test]
+fn edges_never_switch_the_contact_model() {
+    let r = plan_json(&example("bottle.toml"), &["--edges", "6"]);
+    assert_eq!(r["settings"]["contact_model"], "linearized");
+    assert_eq!(r["settings"]["edges"], 6);
+    let r = plan_json(&example("bottle.toml"), &["--cone", "linearized"]);
+    assert_eq!(r["settings"]["edges"], 10);
+    for (cone, said) in [
+        (
+            "exact",
+            "--edges applies to a linearised cone, not to --cone exact",
+        ),
+        ("frictionless", "not to --cone frictionless"),
+    ] {
+        let out = grasplan()
+            .arg("plan")
+            .arg(example("bottle.toml"))
+            .args(["--cone", cone, "--edges", "8"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(said), "{err}");
+    }
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("bottle.toml"))
+        .args(["--cone", "pyramid"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("linearized, exact, frictionless"), "{err}");
+}
+
 #[test]
 fn bulb_approach_plan_finds_optima_and_quality_reevaluates_one_by_its_angles() {
     let r = plan_json(&example("bulb_approach.toml"), &[]);

@@ -17,7 +17,7 @@ use grasplan::files::contacts::load_contacts;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::Report;
-use grasplan::plan::{plan, PlanError, PlanOptions};
+use grasplan::plan::PlanError;
 use grasplan::quality::{q, QualitySettings};
 use grasplan_figures::model::{scene_meshes, SceneMeshes};
 use grasplan_figures::{render_all_with, RenderOptions};
@@ -258,12 +258,18 @@ fn input_error(path: &Path, e: &FileError, or: Option<&Path>) -> Result<Ending, 
 }
 
 fn plan_scene(scene: &Scene) -> Result<Ending, Defect> {
-    match plan(scene, PlanOptions { all_q: false }, &|_, _, _| {}) {
+    match grasplan::plan::Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+    {
         Ok(_) => Ok(Ending::Ran),
         // The CLI reports these as bad input (exit 2) with the scene's path.
-        Err(PlanError::Feasible(_) | PlanError::Placement(_) | PlanError::Contact(_)) => {
-            Ok(Ending::Rejected)
-        }
+        Err(
+            PlanError::Feasible(_)
+            | PlanError::Placement(_)
+            | PlanError::Contact(_)
+            | PlanError::Problem(_),
+        ) => Ok(Ending::Rejected),
         Err(e) => Err(format!("plan failed (exit 1, not bad input): {e}")),
     }
 }
@@ -312,7 +318,7 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
                 ..RenderOptions::default()
             };
             match render_all_with(
-                &fx.bulb,
+                &fx.bulb.problem,
                 &report,
                 Some(fx.bulb_meshes.clone()),
                 &out,
@@ -401,15 +407,21 @@ fn fixture() -> Fixture {
     std::fs::write(dir.join("bulb_with_mutant_hand.toml"), with_hand).unwrap();
     let bulb = load_scene(&dir.join("bulb.toml"), &SceneOverrides::default()).unwrap();
     // The report of the bulb's plan, with Q of every grasp (as `plan --all-q` writes it).
-    let result = plan(&bulb, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap();
-    let mut report = Report::new(&bulb, &result);
+    let result = grasplan::plan::Planner::new(grasplan::plan::PlannerSettings {
+        all_q: true,
+        ..Default::default()
+    })
+    .plan(&bulb.problem)
+    .map(|p| p.result)
+    .unwrap();
+    let mut report = Report::new(&bulb.problem, Some(&bulb.path), &result);
     report.scene_file = dir.join("bulb.toml").display().to_string();
     std::fs::write(
         dir.join("bulb.report.json"),
         serde_json::to_string_pretty(&report).unwrap(),
     )
     .unwrap();
-    let bulb_meshes = scene_meshes(&bulb).unwrap();
+    let bulb_meshes = scene_meshes(&bulb.problem).unwrap();
     Fixture {
         dir,
         bulb,

@@ -7,7 +7,6 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::report::Report;
-use grasplan::plan::{plan, PlanOptions};
 use grasplan_figures::model::{scene_meshes, view_data, PlanData};
 use grasplan_figures::{drawings, render_all, render_all_with, PngCompression, RenderOptions};
 use std::path::Path;
@@ -19,16 +18,19 @@ fn bench(c: &mut Criterion) {
         .unwrap();
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let scene = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
-    let result = plan(&scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
-    let report = Report::new(&scene, &result);
-    let data = PlanData::new(&scene, &report).unwrap();
+    let result = grasplan::plan::Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+        .unwrap();
+    let report = Report::new(&scene.problem, Some(&scene.path), &result);
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let view = view_data(&data, 3).unwrap();
     let canvases = pool.install(|| drawings(&data, &view)).unwrap();
     let dir = tempfile::tempdir().unwrap();
 
     let mut g = c.benchmark_group("figures_bulb_one_thread");
     g.bench_function("plan_data_q_of_216_grasps", |b| {
-        b.iter(|| pool.install(|| PlanData::new(&scene, &report).unwrap()))
+        b.iter(|| pool.install(|| PlanData::new(&scene.problem, &report).unwrap()))
     });
     g.bench_function("view_data", |b| b.iter(|| view_data(&data, 3).unwrap()));
     g.bench_function("drawings", |b| {
@@ -76,7 +78,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("render_all", |b| {
         b.iter(|| {
             pool.install(|| {
-                render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap()
+                render_all(
+                    &scene.problem,
+                    &report,
+                    dir.path(),
+                    &RenderOptions::default(),
+                )
+                .unwrap()
             })
         })
     });
@@ -92,12 +100,20 @@ fn bench(c: &mut Criterion) {
             let scene =
                 load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
             let (result, meshes) = rayon::join(
-                || plan(&scene, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap(),
-                || scene_meshes(&scene).unwrap(),
+                || {
+                    grasplan::plan::Planner::new(grasplan::plan::PlannerSettings {
+                        all_q: true,
+                        ..Default::default()
+                    })
+                    .plan(&scene.problem)
+                    .map(|p| p.result)
+                    .unwrap()
+                },
+                || scene_meshes(&scene.problem).unwrap(),
             );
-            let report = Report::new(&scene, &result);
+            let report = Report::new(&scene.problem, Some(&scene.path), &result);
             render_all_with(
-                &scene,
+                &scene.problem,
                 &report,
                 Some(meshes),
                 dir.path(),

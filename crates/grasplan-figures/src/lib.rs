@@ -53,8 +53,8 @@ pub use canvas::PngCompression;
 pub use error::Error;
 
 use canvas::Canvas;
-use grasplan::files::scene::Scene;
 use grasplan::plan::report::Report;
+use grasplan::problem::Problem;
 use model::{short_number, PlanData};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -122,7 +122,7 @@ fn task_stems(report: &Report) -> Vec<String> {
 /// The legend of a task's grasp picture.
 pub fn grasp_legend(data: &PlanData, task: usize, viewpoint: &grasp::Viewpoint) -> Vec<String> {
     let tr = &data.report.tasks[task];
-    let head = format!("{}: task {} ({})", data.scene.name, tr.name, tr.kind);
+    let head = format!("{}: task {} ({})", data.problem.name, tr.name, tr.kind);
     match &tr.optimum {
         Some(o) => {
             let at = match (o.critical.time, o.critical.vertex) {
@@ -144,7 +144,7 @@ pub fn grasp_legend(data: &PlanData, task: usize, viewpoint: &grasp::Viewpoint) 
                 format!(
                     "view: {}; lengths in {}",
                     viewpoint.name,
-                    data.scene.length_unit.symbol()
+                    data.problem.length_unit.symbol()
                 ),
             ]
         }
@@ -268,31 +268,31 @@ fn remove_if_present(path: &Path) -> Result<(), Error> {
 /// the new ones). The same scene and report give byte-identical
 /// files.
 pub fn render_all(
-    scene: &Scene,
+    problem: &Problem,
     report: &Report,
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Error> {
-    render_all_with(scene, report, None, dir, options)
+    render_all_with(problem, report, None, dir, options)
 }
 
 /// [`render_all`] with the scene's meshes tessellated beforehand ([`model::scene_meshes`]
 /// needs no report, so `grasplan plan --figures` tessellates while it plans); `None`
 /// tessellates them here. The files are the same either way.
 pub fn render_all_with(
-    scene: &Scene,
+    problem: &Problem,
     report: &Report,
     meshes: Option<model::SceneMeshes>,
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Error> {
     let (data, meshes) = match meshes {
-        Some(m) => (PlanData::new(scene, report)?, m),
+        Some(m) => (PlanData::new(problem, report)?, m),
         None => {
             // The meshes need no Q: they are tessellated while Q of every grasp is computed.
             let (data, meshes) = rayon::join(
-                || PlanData::new(scene, report),
-                || model::scene_meshes(scene),
+                || PlanData::new(problem, report),
+                || model::scene_meshes(problem),
             );
             (data?, meshes?)
         }

@@ -12,12 +12,12 @@ use crate::error::Error;
 use crate::view::{ContactView, GraspView, HandView, MeshView, TaskView, ViewData, VIEW_SCHEMA};
 use grasplan::contact::{ContactModel, GraspContact, TangentBasis};
 use grasplan::files::limits::MAX_NUMBER;
-use grasplan::files::scene::Scene;
 use grasplan::geometry::{fibonacci_directions, ConvexPolytope, Isometry3, Part, Point3, Vector3};
 use grasplan::hand::placement::{Patch, Placement};
 use grasplan::hand::Fingertip;
 use grasplan::plan::report::{GraspReport, Report, REPORT_SCHEMA};
 use grasplan::plan::{all_scans, quality_settings};
+use grasplan::problem::Problem;
 use grasplan::quality::QualitySettings;
 use grasplan::task::Task;
 use rayon::prelude::*;
@@ -33,7 +33,7 @@ const PALM_SIDES: usize = 24;
 #[derive(Debug)]
 pub struct PlanData<'a> {
     /// The scene.
-    pub scene: &'a Scene,
+    pub problem: &'a Problem,
     /// Its report.
     pub report: &'a Report,
     /// The scene's placements in report order (`GraspReport::placement_index` indexes it).
@@ -45,14 +45,14 @@ pub struct PlanData<'a> {
 }
 
 /// The scene's contact model, edges and tangent basis as the report names them.
-fn contact_names(scene: &Scene) -> (&'static str, Option<usize>, &'static str) {
-    let (model, edges) = match scene.contact.model {
+fn contact_names(problem: &Problem) -> (&'static str, Option<usize>, &'static str) {
+    let (model, edges) = match problem.contact.model {
         ContactModel::LinearizedFriction { edges } => ("linearized", Some(edges)),
         ContactModel::ExactCone => ("exact", None),
         ContactModel::Frictionless => ("frictionless", None),
         ContactModel::SoftFinger { edges, .. } => ("soft_finger", Some(edges)),
     };
-    let basis = match scene.contact.tangent_basis {
+    let basis = match problem.contact.tangent_basis {
         TangentBasis::Paper => "paper",
         TangentBasis::Centroid => "centroid",
     };
@@ -80,10 +80,10 @@ fn in_range(v: &[f64]) -> bool {
 /// within the joints' limits, contacts per finger and the palm, poses (finite, rotations
 /// orthonormal), each task's optimum and critical sample, `q_by_grasp` (one value per grasp,
 /// each finite and ≥ 0) and the cross table's grasps. The error names the field.
-pub fn check_report(scene: &Scene, report: &Report, placements: usize) -> Result<(), Error> {
-    let fingers = scene.hand.fingers();
+pub fn check_report(problem: &Problem, report: &Report, placements: usize) -> Result<(), Error> {
+    let fingers = problem.hand.fingers();
     let n_grasps = report.grasps.len();
-    let contacts_expected = fingers.len() + usize::from(scene.contact.palm);
+    let contacts_expected = fingers.len() + usize::from(problem.contact.palm);
     for (i, g) in report.grasps.iter().enumerate() {
         let field = |f: &str| format!("grasps[{i}].{f}");
         if g.id != i {
@@ -174,7 +174,7 @@ pub fn check_report(scene: &Scene, report: &Report, placements: usize) -> Result
                 format!(
                     "{} contacts, the scene's grasps have {contacts_expected} (one per finger{})",
                     g.contacts.len(),
-                    if scene.contact.palm {
+                    if problem.contact.palm {
                         " and the palm"
                     } else {
                         ""
@@ -202,7 +202,7 @@ pub fn check_report(scene: &Scene, report: &Report, placements: usize) -> Result
             }
         }
         // Unit normals, orthonormal tangents: what the quality criterion needs.
-        if let Err(Error::Contact { by, source, .. }) = report_contacts(scene, g) {
+        if let Err(Error::Contact { by, source, .. }) = report_contacts(problem, g) {
             let ci = g.contacts.iter().position(|c| c.by == by).unwrap_or(0);
             return Err(report_err(
                 field(&format!("contacts[{ci}]")),
@@ -210,7 +210,7 @@ pub fn check_report(scene: &Scene, report: &Report, placements: usize) -> Result
             ));
         }
     }
-    for (ti, (t, st)) in report.tasks.iter().zip(&scene.tasks).enumerate() {
+    for (ti, (t, st)) in report.tasks.iter().zip(&problem.tasks).enumerate() {
         let field = |f: &str| format!("tasks[{ti}].{f}");
         if let Some(o) = &t.optimum {
             if o.grasp >= n_grasps {
@@ -278,15 +278,15 @@ pub const JOINT_SLACK: f64 = 1e-6;
 pub const ROTATION_TOLERANCE: f64 = 1e-6;
 
 /// The contacts of a reported grasp: the scene's μ and f^U, the palm with its tangents.
-pub fn report_contacts(scene: &Scene, g: &GraspReport) -> Result<Vec<GraspContact>, Error> {
+pub fn report_contacts(problem: &Problem, g: &GraspReport) -> Result<Vec<GraspContact>, Error> {
     g.contacts
         .iter()
         .map(|c| {
             let gc = GraspContact::new(
                 Point3::from(c.position),
                 Vector3::from(c.normal),
-                scene.contact.mu,
-                scene.contact.f_max,
+                problem.contact.mu,
+                problem.contact.f_max,
             );
             let gc = match (gc, c.tangents) {
                 (Ok(gc), Some([o, t])) => gc.with_tangents(Vector3::from(o), Vector3::from(t)),
@@ -303,11 +303,11 @@ pub fn report_contacts(scene: &Scene, g: &GraspReport) -> Result<Vec<GraspContac
 
 /// The settings of the quality criterion for the figures: the scene's, serial (the figures
 /// parallelise over grasps), no σ of every sample.
-pub fn figure_quality_settings(scene: &Scene) -> QualitySettings {
+pub fn figure_quality_settings(problem: &Problem) -> QualitySettings {
     QualitySettings {
         record_sigmas: false,
         parallel: false,
-        ..quality_settings(&scene.contact)
+        ..quality_settings(&problem.contact)
     }
 }
 
@@ -315,29 +315,29 @@ impl<'a> PlanData<'a> {
     /// Checks that `report` is a plan of `scene` (schema, name, settings, tasks, placements,
     /// hand) and computes Q of every grasp under every task, unless the report carries it
     /// (`q_by_grasp`, from `--all-q`).
-    pub fn new(scene: &'a Scene, report: &'a Report) -> Result<PlanData<'a>, Error> {
+    pub fn new(problem: &'a Problem, report: &'a Report) -> Result<PlanData<'a>, Error> {
         if report.schema != REPORT_SCHEMA {
             return Err(mismatch(format!(
                 "report schema \"{}\", expected \"{REPORT_SCHEMA}\"",
                 report.schema
             )));
         }
-        if report.scene != scene.name {
+        if report.scene != problem.name {
             return Err(mismatch(format!(
                 "the report is of scene \"{}\", the scene file is \"{}\"",
-                report.scene, scene.name
+                report.scene, problem.name
             )));
         }
         let s = &report.settings;
-        if s.mu != scene.contact.mu
-            || s.f_max != scene.contact.f_max
-            || s.palm_contact != scene.contact.palm
+        if s.mu != problem.contact.mu
+            || s.f_max != problem.contact.f_max
+            || s.palm_contact != problem.contact.palm
         {
             return Err(mismatch(
                 "the report's mu, f_max or palm contact differ from the scene's",
             ));
         }
-        let expect = contact_names(scene);
+        let expect = contact_names(problem);
         if (expect.0, expect.1, expect.2)
             != (s.contact_model.as_str(), s.edges, s.tangent_basis.as_str())
         {
@@ -346,14 +346,14 @@ impl<'a> PlanData<'a> {
                 s.contact_model, s.edges, s.tangent_basis, expect.0, expect.1, expect.2
             )));
         }
-        if report.tasks.len() != scene.tasks.len() {
+        if report.tasks.len() != problem.tasks.len() {
             return Err(mismatch(format!(
                 "the report has {} tasks, the scene {}",
                 report.tasks.len(),
-                scene.tasks.len()
+                problem.tasks.len()
             )));
         }
-        for (t, st) in report.tasks.iter().zip(&scene.tasks) {
+        for (t, st) in report.tasks.iter().zip(&problem.tasks) {
             if t.name != st.name() || t.samples != st.samples().len() {
                 return Err(mismatch(format!(
                     "report task \"{}\" ({} samples) is scene task \"{}\" ({} samples)",
@@ -365,16 +365,16 @@ impl<'a> PlanData<'a> {
             }
         }
         let mut placements = Vec::new();
-        for (i, set) in scene.placement_sets.iter().enumerate() {
-            placements.extend(set.placements(i, &scene.hand.palm().point, &scene.object)?);
+        for (i, set) in problem.placement_sets.iter().enumerate() {
+            placements.extend(set.placements(i, &problem.hand.palm().point, &problem.object)?);
         }
-        check_report(scene, report, placements.len())?;
+        check_report(problem, report, placements.len())?;
         let contacts = report
             .grasps
             .iter()
-            .map(|g| report_contacts(scene, g))
+            .map(|g| report_contacts(problem, g))
             .collect::<Result<Vec<_>, _>>()?;
-        let settings = figure_quality_settings(scene);
+        let settings = figure_quality_settings(problem);
         // The tasks whose Q of every grasp the report does not carry.
         let missing: Vec<usize> = report
             .tasks
@@ -387,7 +387,7 @@ impl<'a> PlanData<'a> {
         let computed: Vec<Vec<Option<f64>>> = if missing.is_empty() {
             Vec::new()
         } else {
-            let tasks: Vec<&Task> = missing.iter().map(|&ti| &scene.tasks[ti]).collect();
+            let tasks: Vec<&Task> = missing.iter().map(|&ti| &problem.tasks[ti]).collect();
             all_scans(&contacts, &settings, &tasks)?
                 .iter()
                 .map(|by_grasp| by_grasp.iter().map(|s| s.quality.value()).collect())
@@ -403,7 +403,7 @@ impl<'a> PlanData<'a> {
             })
             .collect();
         Ok(PlanData {
-            scene,
+            problem,
             report,
             placements,
             contacts,
@@ -429,7 +429,7 @@ impl<'a> PlanData<'a> {
 
     /// A legend text for a placement, e.g. "sphere S: φ = 0°, ψ = 180°, θ = 0°".
     pub fn placement_label(&self, index: usize) -> String {
-        placement_label(self.scene, &self.placements[index])
+        placement_label(self.problem, &self.placements[index])
     }
 }
 
@@ -460,21 +460,25 @@ pub fn param_symbol(name: &str) -> &str {
 
 /// Whether parameter `k` of a placement of `set` is a length (the radius φ of a disc patch);
 /// the others are angles.
-pub fn param_is_length(scene: &Scene, set: usize, k: usize) -> bool {
-    k == 0 && matches!(scene.placement_sets[set].patch, Patch::Disc { .. })
+pub fn param_is_length(problem: &Problem, set: usize, k: usize) -> bool {
+    k == 0 && matches!(problem.placement_sets[set].patch, Patch::Disc { .. })
 }
 
 /// A parameter value in display units: degrees for angles, the scene's unit for lengths.
-pub fn param_text(scene: &Scene, set: usize, k: usize, value: f64) -> String {
-    if param_is_length(scene, set, k) {
-        format!("{} {}", short_number(value, 2), scene.length_unit.symbol())
+pub fn param_text(problem: &Problem, set: usize, k: usize, value: f64) -> String {
+    if param_is_length(problem, set, k) {
+        format!(
+            "{} {}",
+            short_number(value, 2),
+            problem.length_unit.symbol()
+        )
     } else {
         format!("{}°", short_number(value.to_degrees(), 2))
     }
 }
 
 /// A legend text for a placement.
-pub fn placement_label(scene: &Scene, p: &Placement) -> String {
+pub fn placement_label(problem: &Problem, p: &Placement) -> String {
     let params: Vec<String> = p
         .params
         .iter()
@@ -483,13 +487,13 @@ pub fn placement_label(scene: &Scene, p: &Placement) -> String {
             format!(
                 "{} = {}",
                 param_symbol(name),
-                param_text(scene, p.set, k, *v)
+                param_text(problem, p.set, k, *v)
             )
         })
         .collect();
     format!(
         "{}: {}",
-        scene.placement_sets[p.set].name,
+        problem.placement_sets[p.set].name,
         params.join(", ")
     )
 }
@@ -627,12 +631,12 @@ fn to_array(p: &Point3) -> [f64; 3] {
 /// The hand of `scene` at `object_from_hand` with joint values `joints` (per finger),
 /// fingertip meshes given in their link frames.
 pub fn hand_view(
-    scene: &Scene,
+    problem: &Problem,
     object_from_hand: &Isometry3,
     joints: &[Vec<f64>],
     tips: &[MeshView],
 ) -> HandView {
-    let hand = &scene.hand;
+    let hand = &problem.hand;
     let palm_point = hand.palm().point;
     let axis = if palm_point.coords.norm() > 0.0 {
         palm_point.coords.normalize()
@@ -711,12 +715,12 @@ pub struct SceneMeshes {
 
 /// Tessellates the scene's parts and fingertips, in parallel (the first error in scene
 /// order is returned), and cuts the parts to the surface of their union.
-pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
+pub fn scene_meshes(problem: &Problem) -> Result<SceneMeshes, Error> {
     let dirs = fibonacci_directions(PART_DIRECTIONS);
     let tip_dirs = fibonacci_directions(TIP_DIRECTIONS);
     let (object, tips) = rayon::join(
         || {
-            scene
+            problem
                 .object
                 .parts()
                 .par_iter()
@@ -725,7 +729,7 @@ pub fn scene_meshes(scene: &Scene) -> Result<SceneMeshes, Error> {
         },
         || {
             // Equal tips (the paper's three equal balls) are tessellated once, then renamed.
-            let fingers = scene.hand.fingers();
+            let fingers = problem.hand.fingers();
             let first_equal: Vec<usize> = fingers
                 .iter()
                 .enumerate()
@@ -792,7 +796,7 @@ fn same_tip(a: &Fingertip, b: &Fingertip) -> bool {
 /// The drawable scene: the object, and for every task its best `best_n` grasps (the
 /// optimum first) with the hand at their poses.
 pub fn view_data(data: &PlanData, best_n: usize) -> Result<ViewData, Error> {
-    view_data_with(data, scene_meshes(data.scene)?, best_n)
+    view_data_with(data, scene_meshes(data.problem)?, best_n)
 }
 
 /// [`view_data`] from the scene's meshes, computed beforehand ([`scene_meshes`], which
@@ -802,16 +806,16 @@ pub fn view_data_with(
     meshes: SceneMeshes,
     best_n: usize,
 ) -> Result<ViewData, Error> {
-    let scene = data.scene;
+    let problem = data.problem;
     let report = data.report;
     let SceneMeshes { object, tips } = meshes;
     let frictionless = report.settings.contact_model == "frictionless";
     let half_angle = if frictionless {
         0.0
     } else {
-        scene.contact.mu.atan()
+        problem.contact.mu.atan()
     };
-    let arrow_length = 0.4 * scene.object.bounding_radius();
+    let arrow_length = 0.4 * problem.object.bounding_radius();
     let tasks = report
         .tasks
         .iter()
@@ -829,7 +833,7 @@ pub fn view_data_with(
                         rank: rank + 1,
                         q: data.q[ti][id],
                         placement: data.placement_label(g.placement_index),
-                        hand: hand_view(scene, &g.hand_pose.to_isometry(), &g.joints, &tips),
+                        hand: hand_view(problem, &g.hand_pose.to_isometry(), &g.joints, &tips),
                         contacts: g
                             .contacts
                             .iter()
@@ -866,8 +870,8 @@ pub fn view_data_with(
     let (center, radius) = bounding_ball(&all);
     Ok(ViewData {
         schema: VIEW_SCHEMA.to_string(),
-        scene: scene.name.clone(),
-        length_unit: scene.length_unit.symbol().to_string(),
+        scene: problem.name.clone(),
+        length_unit: problem.length_unit.symbol().to_string(),
         object,
         center,
         radius,

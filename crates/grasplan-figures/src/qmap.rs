@@ -157,7 +157,7 @@ pub fn draw_qmap(data: &PlanData, map: &QMap) -> Canvas {
     // distinct; larger Q take the end colour (the key says so).
     let clipped = lo > 0.0 && hi > 2.0 * lo;
     let (lo, hi_c) = (lo, if clipped { 2.0 * lo } else { hi });
-    let layouts: Vec<Layout> = (0..data.scene.placement_sets.len())
+    let layouts: Vec<Layout> = (0..data.problem.placement_sets.len())
         .map(|s| layout(data, s))
         .collect();
     // Heights of each set's block.
@@ -179,7 +179,7 @@ pub fn draw_qmap(data: &PlanData, map: &QMap) -> Canvas {
         [LEFT, 26.0],
         format!(
             "{}: Q of task {} over the placements",
-            data.scene.name, task.name
+            data.problem.name, task.name
         ),
         17.0,
         TEXT,
@@ -199,7 +199,10 @@ pub fn draw_qmap(data: &PlanData, map: &QMap) -> Canvas {
     for (set, (l, h)) in layouts.iter().zip(&block_h).enumerate() {
         c.text(
             [LEFT, y + 14.0],
-            format!("placement set \"{}\"", data.scene.placement_sets[set].name),
+            format!(
+                "placement set \"{}\"",
+                data.problem.placement_sets[set].name
+            ),
             14.0,
             TEXT,
             Anchor::Start,
@@ -250,7 +253,7 @@ fn draw_grid(
         let y0 = top + 18.0 + row as f64 * (panel_h + 62.0);
         c.text(
             [x0 + 0.5 * cell * n1 as f64, y0 - 6.0],
-            format!("{} = {}", names[0], param_text(data.scene, set, 0, *v0)),
+            format!("{} = {}", names[0], param_text(data.problem, set, 0, *v0)),
             13.0,
             TEXT,
             Anchor::Middle,
@@ -328,7 +331,7 @@ fn draw_grid(
 }
 
 fn short_label(data: &PlanData, set: usize, k: usize, v: f64) -> String {
-    param_text(data.scene, set, k, v)
+    param_text(data.problem, set, k, v)
 }
 
 #[allow(clippy::too_many_arguments)] // one block of the figure: its data, place and colour range
@@ -365,8 +368,8 @@ fn draw_scatter(
     };
     let names = data.placements[first].params.map(|(n, _)| n);
     let unit = |k: usize| {
-        if crate::model::param_is_length(data.scene, set, k) {
-            data.scene.length_unit.symbol().to_string()
+        if crate::model::param_is_length(data.problem, set, k) {
+            data.problem.length_unit.symbol().to_string()
         } else {
             "rad".to_string()
         }

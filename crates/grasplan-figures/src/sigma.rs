@@ -60,9 +60,9 @@ pub fn sigma_series(
     grasp: usize,
     task: usize,
 ) -> Result<SigmaSeries, Error> {
-    let task_data = &data.scene.tasks[task];
+    let task_data = &data.problem.tasks[task];
     let samples = task_data.samples();
-    let settings = figure_quality_settings(data.scene);
+    let settings = figure_quality_settings(data.problem);
     let bracketed = GraspEvaluator::brackets_sigmas(&settings.model, samples);
     let settings = QualitySettings {
         record_sigmas: !bracketed,
@@ -101,7 +101,7 @@ pub fn sigma_series(
 
 /// The plot data of task `task`.
 pub fn sigma_plot_data(data: &PlanData, task: usize) -> Result<SigmaPlot, Error> {
-    let t = &data.scene.tasks[task];
+    let t = &data.problem.tasks[task];
     let mut is_time = true;
     let x = t
         .samples()
@@ -145,7 +145,7 @@ pub fn draw_sigma(data: &PlanData, plot: &SigmaPlot) -> Canvas {
     let mut c = Canvas::new(WIDTH, HEIGHT);
     let title = format!(
         "{}: σ_min along task {} ({}, {} {})",
-        data.scene.name,
+        data.problem.name,
         task.name,
         task.kind,
         plot.x.len(),

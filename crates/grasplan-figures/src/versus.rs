@@ -76,7 +76,7 @@ pub fn draw_versus(data: &PlanData, v: &Versus) -> Canvas {
         [80.0, 26.0],
         format!(
             "{}: Q under task {} against {symbol}, {} grasps that hold it",
-            data.scene.name,
+            data.problem.name,
             task.name,
             v.points.len()
         ),

@@ -5,7 +5,7 @@
 use grasplan::contact::ContactModel;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::plan::report::Report;
-use grasplan::plan::{grasp_contacts, plan, PlanOptions, PlanResult};
+use grasplan::plan::{grasp_contacts, PlanResult};
 use grasplan::quality::{q, GraspEvaluator, Quality, QualitySettings};
 use grasplan::task::Task;
 use grasplan_figures::camera::Camera;
@@ -24,8 +24,11 @@ fn example(name: &str) -> PathBuf {
 }
 
 fn planned(scene: Scene) -> (Scene, PlanResult, Report) {
-    let result = plan(&scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
-    let report = Report::new(&scene, &result);
+    let result = grasplan::plan::Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+        .unwrap();
+    let report = Report::new(&scene.problem, Some(&scene.path), &result);
     (scene, result, report)
 }
 
@@ -66,7 +69,7 @@ fn cross_q(report: &Report, optimum_of: &str, task: &Task) -> f64 {
 #[test]
 fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
     let (scene, _, report) = bulb();
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let view = view_data(&data, 1).unwrap();
     let g = &view.tasks[0].grasps[0];
     let palm = g.contacts.iter().find(|c| c.by == "palm").unwrap();
@@ -117,7 +120,7 @@ fn the_palm_contact_and_the_object_origin_land_at_their_projected_pixels() {
 #[test]
 fn the_bulbs_parts_are_drawn_as_the_surface_of_their_union() {
     let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
-    let meshes = grasplan_figures::model::scene_meshes(&scene).unwrap();
+    let meshes = grasplan_figures::model::scene_meshes(&scene.problem).unwrap();
     let (sphere, cone) = (&meshes.object[0], &meshes.object[1]);
     assert_eq!(
         (sphere.name.as_str(), cone.name.as_str()),
@@ -168,7 +171,7 @@ fn the_palm_disc_hides_the_object_behind_it() {
 }
 
 fn palm_disc_hides_the_object(scene: &Scene, report: &Report, name: &str) {
-    let data = PlanData::new(scene, report).unwrap();
+    let data = PlanData::new(&scene.problem, report).unwrap();
     let view = view_data(&data, 1).unwrap();
     let mut checked = 0;
     for (ti, task) in view.tasks.iter().enumerate() {
@@ -230,18 +233,19 @@ fn palm_disc_hides_the_object(scene: &Scene, report: &Report, name: &str) {
 #[test]
 fn sigma_plot_data_is_the_librarys_sigma_and_the_cross_table() {
     let (scene, result, report) = bulb();
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let settings = QualitySettings {
         record_sigmas: true,
         parallel: false,
-        ..grasplan::plan::quality_settings(&scene.contact)
+        ..grasplan::plan::quality_settings(&scene.problem.contact)
     };
-    for (ti, task) in scene.tasks.iter().enumerate() {
+    for (ti, task) in scene.problem.tasks.iter().enumerate() {
         let plot = sigma_plot_data(&data, ti).unwrap();
         assert_eq!(plot.x.len(), 500);
         assert!(plot.is_time);
         for s in &plot.series {
-            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let contacts =
+                grasp_contacts(&result.search.grasps[s.grasp], &scene.problem.contact).unwrap();
             let Quality::Holds {
                 q: qv,
                 critical_index,
@@ -282,18 +286,19 @@ fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
         ..SceneOverrides::default()
     };
     let (scene, result, report) = planned(load_scene(&example("bulb.toml"), &overrides).unwrap());
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let settings = QualitySettings {
         record_sigmas: false,
         parallel: false,
-        ..grasplan::plan::quality_settings(&scene.contact)
+        ..grasplan::plan::quality_settings(&scene.problem.contact)
     };
     let mut approximate = 0;
-    for (ti, task) in scene.tasks.iter().enumerate() {
+    for (ti, task) in scene.problem.tasks.iter().enumerate() {
         let plot = sigma_plot_data(&data, ti).unwrap();
         assert_eq!(plot.series.len(), 2);
         for s in &plot.series {
-            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let contacts =
+                grasp_contacts(&result.search.grasps[s.grasp], &scene.problem.contact).unwrap();
             let mut ev = GraspEvaluator::new(&contacts, &settings).unwrap();
             let (q, k) = s.q.unwrap();
             for (j, (a, w)) in s.sigmas.iter().zip(task.samples()).enumerate() {
@@ -315,10 +320,11 @@ fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
     assert!(approximate > 1000, "{approximate} values from the bracket");
 
     let (scene, result, report) = planned(load_scene(&example("bottle.toml"), &overrides).unwrap());
-    let data = PlanData::new(&scene, &report).unwrap();
-    for (ti, task) in scene.tasks.iter().enumerate() {
+    let data = PlanData::new(&scene.problem, &report).unwrap();
+    for (ti, task) in scene.problem.tasks.iter().enumerate() {
         for s in &sigma_plot_data(&data, ti).unwrap().series {
-            let contacts = grasp_contacts(&result.search.grasps[s.grasp], &scene.contact).unwrap();
+            let contacts =
+                grasp_contacts(&result.search.grasps[s.grasp], &scene.problem.contact).unwrap();
             let mut ev = GraspEvaluator::new(&contacts, &settings).unwrap();
             let solves: Vec<Option<f64>> = task
                 .samples()
@@ -335,7 +341,7 @@ fn the_exact_cones_sigma_plot_is_within_its_tolerance_of_the_solves() {
 #[test]
 fn qmap_cell_of_the_optimum_is_the_reported_q() {
     let (scene, _, report) = bulb();
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     assert_eq!(data.placements.len(), 320);
     for ti in 0..2 {
         let map = qmap_data(&data, ti);
@@ -363,14 +369,20 @@ fn qmap_cell_of_the_optimum_is_the_reported_q() {
 #[test]
 fn q_of_every_grasp_is_the_all_q_of_the_plan() {
     let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
-    let result = plan(&scene, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap();
-    let with = Report::new(&scene, &result);
+    let result = grasplan::plan::Planner::new(grasplan::plan::PlannerSettings {
+        all_q: true,
+        ..Default::default()
+    })
+    .plan(&scene.problem)
+    .map(|p| p.result)
+    .unwrap();
+    let with = Report::new(&scene.problem, Some(&scene.path), &result);
     let mut without = with.clone();
     for t in &mut without.tasks {
         t.q_by_grasp = None;
     }
-    let a = PlanData::new(&scene, &with).unwrap();
-    let b = PlanData::new(&scene, &without).unwrap();
+    let a = PlanData::new(&scene.problem, &with).unwrap();
+    let b = PlanData::new(&scene.problem, &without).unwrap();
     assert_eq!(a.q, b.q);
     // The ranking puts the optimum first, then by Q.
     let r = b.ranking(0);
@@ -389,23 +401,29 @@ fn a_task_no_grasp_holds_still_gets_every_figure() {
     };
     let mut scene = load_scene(&example("bulb.toml"), &overrides).unwrap();
     // A push through the origin, which frictionless grasps on the sphere can resist.
-    scene.tasks.push(
+    scene.problem.tasks.push(
         Task::from_vertices("push", vec![Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0)]).unwrap(),
     );
-    scene.tasks.push(
+    scene.problem.tasks.push(
         Task::from_vertices("twist", vec![Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)]).unwrap(),
     );
     let (scene, _, report) = planned(scene);
     assert!(report.tasks[2].optimum.is_some());
     assert!(report.tasks[3].optimum.is_none());
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     assert!(data.q[3].iter().all(Option::is_none));
     assert!(qmap_data(&data, 3)
         .cells
         .iter()
         .all(|c| !matches!(c, Cell::Holds { .. })));
     let dir = tempfile::tempdir().unwrap();
-    let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
+    let files = render_all(
+        &scene.problem,
+        &report,
+        dir.path(),
+        &RenderOptions::default(),
+    )
+    .unwrap();
     assert_eq!(files.len(), 2 + 4 * 5 * 2); // view.json, view.html, 5 drawings × (SVG, PNG) per task
     assert!(dir.path().join("qmap-twist.png").is_file());
     assert!(dir.path().join("grasp-twist-side.svg").is_file());
@@ -428,7 +446,13 @@ fn an_empty_plan_still_gets_every_figure() {
     let (scene, _, report) = planned(load_scene(&example("bottle.toml"), &overrides).unwrap());
     assert!(report.grasps.is_empty());
     let dir = tempfile::tempdir().unwrap();
-    let files = render_all(&scene, &report, dir.path(), &RenderOptions::default()).unwrap();
+    let files = render_all(
+        &scene.problem,
+        &report,
+        dir.path(),
+        &RenderOptions::default(),
+    )
+    .unwrap();
     assert_eq!(files.len(), 2 + 2 * 5 * 2);
     assert!(files.iter().all(|f| f.is_file()));
 }
@@ -439,13 +463,13 @@ fn figures_are_identical_across_runs_and_thread_counts() {
     let (scene, _, report) = bulb();
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     let opts = RenderOptions::default();
-    let fa = render_all(&scene, &report, a.path(), &opts).unwrap();
+    let fa = render_all(&scene.problem, &report, a.path(), &opts).unwrap();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
     let fb = pool
-        .install(|| render_all(&scene, &report, b.path(), &opts))
+        .install(|| render_all(&scene.problem, &report, b.path(), &opts))
         .unwrap();
     assert_eq!(fa.len(), fb.len());
     for (x, y) in fa.iter().zip(&fb) {
@@ -463,7 +487,7 @@ fn figures_are_identical_across_runs_and_thread_counts() {
         png: false,
         ..opts
     };
-    let fc = render_all(&scene, &report, a.path(), &none).unwrap();
+    let fc = render_all(&scene.problem, &report, a.path(), &none).unwrap();
     let names: Vec<_> = fc
         .iter()
         .map(|p| p.file_name().unwrap().to_owned())
@@ -477,7 +501,9 @@ fn figures_are_identical_across_runs_and_thread_counts() {
 fn a_report_of_another_scene_is_a_mismatch() {
     let (_, _, report) = bulb();
     let bottle = load_scene(&example("bottle.toml"), &SceneOverrides::default()).unwrap();
-    let err = PlanData::new(&bottle, &report).unwrap_err().to_string();
+    let err = PlanData::new(&bottle.problem, &report)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("bulb") && err.contains("bottle"), "{err}");
 }
 
@@ -487,7 +513,7 @@ fn a_report_of_another_scene_is_a_mismatch() {
 fn placements_off_a_grid_are_drawn_as_a_scatter() {
     use grasplan_figures::canvas::Shape;
     let (scene, _, report) = bulb();
-    let mut data = PlanData::new(&scene, &report).unwrap();
+    let mut data = PlanData::new(&scene.problem, &report).unwrap();
     let n = data.placements.len();
     for (i, p) in data.placements.iter_mut().enumerate() {
         p.params[1].1 += 1e-3 * i as f64;
@@ -547,7 +573,7 @@ fn approach_placements_are_drawn_one_marker_per_direction() {
     use grasplan_figures::canvas::Shape;
     let scene = load_scene(&example("bulb_approach.toml"), &SceneOverrides::default()).unwrap();
     let (scene, _, report) = planned(scene);
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let mut directions: Vec<(u64, u64)> = data
         .placements
         .iter()
@@ -574,8 +600,8 @@ fn equal_fingertips_share_one_tessellation_under_their_own_names() {
     use grasplan::geometry::fibonacci_directions;
     use grasplan_figures::model::{scene_meshes, tip_mesh, TIP_DIRECTIONS};
     let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
-    let meshes = scene_meshes(&scene).unwrap();
-    let fingers = scene.hand.fingers();
+    let meshes = scene_meshes(&scene.problem).unwrap();
+    let fingers = scene.problem.hand.fingers();
     assert_eq!(meshes.tips.len(), fingers.len());
     let dirs = fibonacci_directions(TIP_DIRECTIONS);
     for (mesh, f) in meshes.tips.iter().zip(fingers) {
@@ -594,7 +620,7 @@ fn view_json_has_six_digit_vertices_and_reads_back_exactly() {
     assert_eq!(round_significant(98765432.1, 6), 98765400.0);
     assert_eq!(round_significant(0.0, 6), 0.0);
     let (scene, _, report) = bulb();
-    let data = PlanData::new(&scene, &report).unwrap();
+    let data = PlanData::new(&scene.problem, &report).unwrap();
     let view = view_data(&data, 3).unwrap();
     let json = serde_json::to_string(&view).unwrap();
     let back: grasplan_figures::view::ViewData = serde_json::from_str(&json).unwrap();

@@ -928,9 +928,12 @@ fn the_palm_disc_hides_the_object_behind_it() {
     use grasplan::files::scene::{load_scene, SceneOverrides};
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let scene = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
-    let result = grasplan::plan::plan(&scene, Default::default(), &|_, _, _| {}).unwrap();
-    let report = grasplan::plan::report::Report::new(&scene, &result);
-    let data = grasplan_figures::model::PlanData::new(&scene, &report).unwrap();
+    let result = grasplan::plan::Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+        .unwrap();
+    let report = grasplan::plan::report::Report::new(&scene.problem, Some(&scene.path), &result);
+    let data = grasplan_figures::model::PlanData::new(&scene.problem, &report).unwrap();
     let view = grasplan_figures::model::view_data(&data, 1).unwrap();
     let page = write_page(&view);
     let html = view_html(&view);

@@ -30,7 +30,7 @@ pub fn refined_bulb(divisor: f64) -> Scene {
             *step /= divisor;
         }
     };
-    for set in &mut scene.placement_sets {
+    for set in &mut scene.problem.placement_sets {
         refine(&mut set.theta);
         if let Patch::Sphere { phi, psi, .. } = &mut set.patch {
             refine(phi);
@@ -41,18 +41,17 @@ pub fn refined_bulb(divisor: f64) -> Scene {
 }
 
 fn bench(c: &mut Criterion<ThreadCpuTime>) {
-    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     let mut group = c.benchmark_group("optimum_bulb_grids_one_thread");
     group.sample_size(10);
     for divisor in [1.0, 2.0, 4.0] {
         let scene = refined_bulb(divisor);
         let t = Instant::now();
-        let search = search_scene(&scene, &none).unwrap();
+        let search = search_scene(&scene.problem, &grasplan::plan::Silent).unwrap();
         let feasible_s = t.elapsed().as_secs_f64();
-        let candidates = every_grasp_contacts(&search.grasps, &scene.contact).unwrap();
+        let candidates = every_grasp_contacts(&search.grasps, &scene.problem.contact).unwrap();
         let settings = QualitySettings {
             parallel: false,
-            ..quality_settings(&scene.contact)
+            ..quality_settings(&scene.problem.contact)
         };
         let name = format!(
             "{}_placements_{}_grasps",
@@ -65,6 +64,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
                 continue;
             }
             let reports: Vec<_> = scene
+                .problem
                 .tasks
                 .iter()
                 .map(|task| optimal_grasp_with(&candidates, &settings, task, order).unwrap())
@@ -92,7 +92,7 @@ fn bench_order(
 ) {
     group.bench_function(format!("{name}/{order:?}"), |b| {
         b.iter(|| {
-            for task in &scene.tasks {
+            for task in &scene.problem.tasks {
                 optimal_grasp_with(candidates, settings, task, order).unwrap();
             }
         })
@@ -105,12 +105,11 @@ fn bench_order(
 /// (`optimal_grasps_with`, as `plan` runs them). With `OPTIMUM_GRIDS_COUNTS` set, also the
 /// process's CPU time per run.
 fn bench_threads(c: &mut Criterion) {
-    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     let scene = refined_bulb(4.0);
-    let search = search_scene(&scene, &none).unwrap();
-    let candidates = every_grasp_contacts(&search.grasps, &scene.contact).unwrap();
-    let settings = quality_settings(&scene.contact);
-    let tasks: Vec<&Task> = scene.tasks.iter().collect();
+    let search = search_scene(&scene.problem, &grasplan::plan::Silent).unwrap();
+    let candidates = every_grasp_contacts(&search.grasps, &scene.problem.contact).unwrap();
+    let settings = quality_settings(&scene.problem.contact);
+    let tasks: Vec<&Task> = scene.problem.tasks.iter().collect();
     let mut group = c.benchmark_group("optimum_bulb_17408_placements_best_first_wall");
     group.sample_size(10);
     let mut reports = Vec::new();

@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::refine::{refine, RefineSettings};
 use grasplan::plan::{
-    all_scans, grasp_contacts, plan, quality_settings, search_scene, PlanOptions,
+    all_scans, grasp_contacts, quality_settings, search_scene, Planner, PlannerSettings, Silent,
 };
 use grasplan::quality::{optimal_grasp, optimal_grasp_from_scans, QualitySettings};
 use grasplan::task::Task;
@@ -22,24 +22,25 @@ fn bench(c: &mut Criterion) {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let bulb = load_scene(&examples.join("bulb.toml"), &SceneOverrides::default()).unwrap();
     let bottle = load_scene(&examples.join("bottle.toml"), &SceneOverrides::default()).unwrap();
-    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
 
-    let search = pool.install(|| search_scene(&bulb, &none)).unwrap();
+    let search = pool
+        .install(|| search_scene(&bulb.problem, &Silent))
+        .unwrap();
     let candidates: Vec<_> = search
         .grasps
         .iter()
-        .map(|g| grasp_contacts(g, &bulb.contact).unwrap())
+        .map(|g| grasp_contacts(g, &bulb.problem.contact).unwrap())
         .collect();
     let settings = QualitySettings {
         parallel: false,
-        ..quality_settings(&bulb.contact)
+        ..quality_settings(&bulb.problem.contact)
     };
-    let tasks: Vec<&Task> = bulb.tasks.iter().collect();
+    let tasks: Vec<&Task> = bulb.problem.tasks.iter().collect();
     let scans = pool
         .install(|| all_scans(&candidates, &settings, &tasks))
         .unwrap();
     let mut group = c.benchmark_group("algorithm_3_bulb_one_thread");
-    for (ti, task) in bulb.tasks.iter().enumerate() {
+    for (ti, task) in bulb.problem.tasks.iter().enumerate() {
         group.bench_function(
             format!("task_{}_{}_grasps", task.name(), candidates.len()),
             |b| b.iter(|| pool.install(|| optimal_grasp(&candidates, &settings, task).unwrap())),
@@ -57,18 +58,39 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan_one_thread");
     for (name, scene) in [("bulb", &bulb), ("bottle", &bottle)] {
         group.bench_function(name, |b| {
-            b.iter(|| pool.install(|| plan(scene, PlanOptions::default(), &none).unwrap()))
+            b.iter(|| {
+                pool.install(|| {
+                    Planner::default()
+                        .plan(&scene.problem)
+                        .map(|p| p.result)
+                        .unwrap()
+                })
+            })
         });
         group.bench_function(format!("{name}_all_q"), |b| {
-            b.iter(|| pool.install(|| plan(scene, PlanOptions { all_q: true }, &none).unwrap()))
+            b.iter(|| {
+                pool.install(|| {
+                    Planner::new(PlannerSettings {
+                        all_q: true,
+                        ..PlannerSettings::default()
+                    })
+                    .plan(&scene.problem)
+                    .map(|p| p.result)
+                    .unwrap()
+                })
+            })
         });
         // The refinement of both tasks' optima off the grid, after the plan (default
         // settings: three starts a task).
         let result = pool
-            .install(|| plan(scene, PlanOptions::default(), &none))
+            .install(|| Planner::default().plan(&scene.problem).map(|p| p.result))
             .unwrap();
         group.bench_function(format!("{name}_refine_both_tasks"), |b| {
-            b.iter(|| pool.install(|| refine(scene, &result, &RefineSettings::default()).unwrap()))
+            b.iter(|| {
+                pool.install(|| {
+                    refine(&scene.problem, &result, &RefineSettings::default()).unwrap()
+                })
+            })
         });
     }
     group.finish();

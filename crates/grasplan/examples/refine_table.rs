@@ -8,7 +8,6 @@
 
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::refine::{finer_grid, refine, RefineSettings};
-use grasplan::plan::{plan, PlanOptions};
 use std::path::Path;
 use std::time::Instant;
 
@@ -26,7 +25,6 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
 
 fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    let none = |_: grasplan::plan::Phase, _: usize, _: usize| {};
     println!(
         "| scene | task | grid Q | refined Q | improvement | finer grid Q | placements: grid + refinement (this task's) | finer grid | refinement (this task) | finer-grid plan |"
     );
@@ -37,23 +35,27 @@ fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             &SceneOverrides::default(),
         )?;
         let t = Instant::now();
-        let result = plan(&scene, PlanOptions::default(), &none)?;
+        let result = grasplan::plan::Planner::default()
+            .plan(&scene.problem)
+            .map(|p| p.result)?;
         let plan_s = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let refined = refine(&scene, &result, &RefineSettings::default())?;
+        let refined = refine(&scene.problem, &result, &RefineSettings::default())?;
         let refine_s = t.elapsed().as_secs_f64();
         let evaluations: usize = refined.iter().flatten().map(|r| r.evaluations).sum();
         let grid = result.search.stats.placements;
         let mut finer = scene.clone();
         let mut finer_count = 0;
-        for set in &mut finer.placement_sets {
+        for set in &mut finer.problem.placement_sets {
             let share = grid + evaluations;
-            let (f, n) = finer_grid(set, share * placements_of(&scene, set)? / grid)?;
+            let (f, n) = finer_grid(set, share * placements_of(&scene.problem, set)? / grid)?;
             *set = f;
             finer_count += n;
         }
         let t = Instant::now();
-        let finer_result = plan(&finer, PlanOptions::default(), &none)?;
+        let finer_result = grasplan::plan::Planner::default()
+            .plan(&finer.problem)
+            .map(|p| p.result)?;
         let finer_s = t.elapsed().as_secs_f64();
         for ((task, r), f) in result.tasks.iter().zip(&refined).zip(&finer_result.tasks) {
             let (Some(o), Some(r)) = (&task.optimum, r) else {
@@ -86,10 +88,10 @@ fn run() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
 
 /// A set's number of placements in the scene's plan.
 fn placements_of(
-    scene: &grasplan::files::scene::Scene,
+    problem: &grasplan::problem::Problem,
     set: &grasplan::hand::placement::PlacementSet,
 ) -> Result<usize, Box<dyn std::error::Error + Send + Sync>> {
     Ok(set
-        .placements(0, &scene.hand.palm().point, &scene.object)?
+        .placements(0, &problem.hand.palm().point, &problem.object)?
         .len())
 }

@@ -264,18 +264,18 @@ fn mesh_scene_loads_with_stats_and_a_convex_box_is_one_part() {
         "name = \"cube\"\nfile = \"box.obj\"\npose = { xyz = [0, 0, 20] }",
     );
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
-    assert_eq!(s.meshes.len(), 1);
-    let m = &s.meshes[0];
+    assert!(s.problem.warnings.is_empty(), "{:?}", s.problem.warnings);
+    assert_eq!(s.problem.meshes.len(), 1);
+    let m = &s.problem.meshes[0];
     assert!(m.convex && m.parts == 1 && m.triangles == 12 && !m.cached);
-    assert_eq!(s.object.parts()[0].name, "cube#0");
+    assert_eq!(s.problem.object.parts()[0].name, "cube#0");
     // The pose moves the part: the box spans z ∈ [0, 40] in the object frame.
-    let top = s.object.support_function(&nalgebra::Vector3::z());
-    let bottom = -s.object.support_function(&-nalgebra::Vector3::z());
+    let top = s.problem.object.support_function(&nalgebra::Vector3::z());
+    let bottom = -s.problem.object.support_function(&-nalgebra::Vector3::z());
     assert!((top - 40.0).abs() < 1e-9 && bottom.abs() < 1e-9);
     // The cache beside the scene now holds it.
     let s2 = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert!(s2.meshes[0].cached);
+    assert!(s2.problem.meshes[0].cached);
     assert!(dir.path().join(".grasplan-cache").is_dir());
 }
 
@@ -290,8 +290,8 @@ fn mesh_a_thousand_times_the_hand_warns_of_a_unit_mistake() {
     );
     let p = scene(dir.path(), "m", "name = \"crate\"\nfile = \"box.obj\"");
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    let w = &s.warnings[0];
+    assert_eq!(s.problem.warnings.len(), 1, "{:?}", s.problem.warnings);
+    let w = &s.problem.warnings[0];
     assert!(w.contains("`crate`") && w.contains("box.obj"), "{w}");
     assert!(
         w.contains("mm while the scene is in m") && w.contains("scale = 0.001"),
@@ -304,7 +304,7 @@ fn mesh_a_thousand_times_the_hand_warns_of_a_unit_mistake() {
         "name = \"crate\"\nfile = \"box.obj\"\nscale = 0.001",
     );
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    assert!(s.problem.warnings.is_empty(), "{:?}", s.problem.warnings);
     // A mesh written in m in a scene in mm: a thousand times too small.
     write_obj(
         dir.path(),
@@ -313,10 +313,10 @@ fn mesh_a_thousand_times_the_hand_warns_of_a_unit_mistake() {
     );
     let p = scene(dir.path(), "mm", "name = \"crate\"\nfile = \"small.obj\"");
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert_eq!(s.problem.warnings.len(), 1, "{:?}", s.problem.warnings);
     assert!(
-        s.warnings[0].contains("m while the scene is in mm")
-            && s.warnings[0].contains("scale = 1000")
+        s.problem.warnings[0].contains("m while the scene is in mm")
+            && s.problem.warnings[0].contains("scale = 1000")
     );
 }
 
@@ -329,8 +329,10 @@ fn repaired_mesh_in_a_scene_gives_a_warning() {
     write_text(dir.path(), "inward.obj", &obj_text(&v, &t));
     let p = scene(dir.path(), "mm", "name = \"cube\"\nfile = \"inward.obj\"");
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-    assert!(s.warnings[0].contains("inward") && s.warnings[0].contains("inward.obj"));
+    assert_eq!(s.problem.warnings.len(), 1, "{:?}", s.problem.warnings);
+    assert!(
+        s.problem.warnings[0].contains("inward") && s.problem.warnings[0].contains("inward.obj")
+    );
 }
 
 #[test]
@@ -408,8 +410,8 @@ fn object_file_meshes_are_relative_to_the_object_file_and_in_its_units() {
     std::fs::write(&p, text).unwrap();
     let s = load_scene(&p, &SceneOverrides::default()).unwrap();
     // 2 (cm numbers) × 0.01 (m) = 0.02 m = 20 mm half extent.
-    let x = s.object.support_function(&nalgebra::Vector3::x());
+    let x = s.problem.object.support_function(&nalgebra::Vector3::x());
     assert!((x - 20.0).abs() < 1e-9, "{x}");
-    assert_eq!(s.meshes[0].name, "box");
-    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    assert_eq!(s.problem.meshes[0].name, "box");
+    assert!(s.problem.warnings.is_empty(), "{:?}", s.problem.warnings);
 }

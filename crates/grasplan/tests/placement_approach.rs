@@ -346,7 +346,7 @@ fn the_bulb_approach_example_loads_with_800_placements() {
         &SceneOverrides::default(),
     )
     .unwrap();
-    let set = &scene.placement_sets[0];
+    let set = &scene.problem.placement_sets[0];
     assert!(matches!(
         set.patch,
         Patch::Approach {
@@ -355,7 +355,7 @@ fn the_bulb_approach_example_loads_with_800_placements() {
         }
     ));
     let pls = set
-        .placements(0, &scene.hand.palm().point, &scene.object)
+        .placements(0, &scene.problem.hand.palm().point, &scene.problem.object)
         .unwrap();
     assert_eq!(pls.len(), 800);
 }
@@ -439,8 +439,8 @@ theta = { values = [0] }"#,
     );
     let scene = load_scene(&path, &SceneOverrides::default()).unwrap();
     let _ = std::fs::remove_file(&path);
-    let pls = scene.placement_sets[0]
-        .placements(0, &scene.hand.palm().point, &scene.object)
+    let pls = scene.problem.placement_sets[0]
+        .placements(0, &scene.problem.hand.palm().point, &scene.problem.object)
         .unwrap();
     assert_eq!(pls.len(), 7 * 12);
 }
@@ -600,7 +600,7 @@ impl grasplan::geometry::ConvexShape for SideOnlyBall {
 #[test]
 fn approach_placements_whose_palm_point_is_off_the_surface_are_dropped_and_counted() {
     use grasplan::plan::report::Report;
-    use grasplan::plan::{plan, search_scene, PlanOptions};
+    use grasplan::plan::{search_scene, Planner, Silent};
     // The bulb with a side-only ball of radius 8 above it (z from 22 to 38): the approach
     // rays from above stop inside that ball, 1 inside by its own measure.
     let mut scene = load_scene(
@@ -608,7 +608,7 @@ fn approach_placements_whose_palm_point_is_off_the_surface_are_dropped_and_count
         &SceneOverrides::default(),
     )
     .unwrap();
-    let mut parts = scene.object.parts().to_vec();
+    let mut parts = scene.problem.object.parts().to_vec();
     parts.push(
         Part::new(
             "side-only ball",
@@ -618,10 +618,10 @@ fn approach_placements_whose_palm_point_is_off_the_surface_are_dropped_and_count
         )
         .unwrap(),
     );
-    scene.object = Object::new(parts).unwrap();
-    let set = &scene.placement_sets[0];
+    scene.problem.object = Object::new(parts).unwrap();
+    let set = &scene.problem.placement_sets[0];
     let e = set
-        .enumerate(0, &scene.hand.palm().point, &scene.object)
+        .enumerate(0, &scene.problem.hand.palm().point, &scene.problem.object)
         .unwrap();
     assert!(e.dropped_placements > 0, "nothing dropped");
     assert_eq!(e.dropped_placements % 8, 0, "whole directions (8 θ each)");
@@ -630,16 +630,24 @@ fn approach_placements_whose_palm_point_is_off_the_surface_are_dropped_and_count
         800 - 8 * e.missed_rays
     );
     // Every dropped direction points at the side-only ball, every kept palm on the surface.
-    let r = scene.object.bounding_radius();
+    let r = scene.problem.object.bounding_radius();
     for pl in &e.placements {
-        let d = scene.object.ball_contact(&pl.palm_point, 0.0).contact.dist;
+        let d = scene
+            .problem
+            .object
+            .ball_contact(&pl.palm_point, 0.0)
+            .contact
+            .dist;
         assert!(d.abs() <= 1e-9 * r, "{:?}: {d}", pl.params);
     }
     // The search runs on the rest, and the report counts the dropped ones.
-    let search = search_scene(&scene, &|_, _, _| {}).unwrap();
+    let search = search_scene(&scene.problem, &Silent).unwrap();
     assert_eq!(search.stats.dropped_placements, e.dropped_placements);
     assert_eq!(search.stats.placements, e.placements.len());
-    let result = plan(&scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
-    let report = Report::new(&scene, &result);
+    let result = Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+        .unwrap();
+    let report = Report::new(&scene.problem, Some(&scene.path), &result);
     assert_eq!(report.search.dropped_placements, e.dropped_placements);
 }

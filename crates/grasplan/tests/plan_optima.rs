@@ -6,7 +6,7 @@
 
 use grasplan::contact::{contact_frames, wrench_generators, ContactModel};
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
-use grasplan::plan::{grasp_contacts, plan, PlanOptions, PlanResult};
+use grasplan::plan::{grasp_contacts, PlanResult, Planner};
 use grasplan::quality::reference::{sigma_min_exact_cone, sigma_min_lp};
 use grasplan::quality::SigmaMin;
 use std::path::Path;
@@ -42,10 +42,13 @@ fn assert_printed(value: f64, printed: &str, what: &str) {
 /// Plans `scene`, checks each task's optimum against `expected` and backs its Q by the
 /// reference solves.
 fn check(scene: &Scene, expected: &[Expected]) -> PlanResult {
-    let r = plan(scene, PlanOptions::default(), &|_, _, _| {}).unwrap();
+    let r = Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+        .unwrap();
     assert_eq!(r.tasks.len(), expected.len());
-    for ((task, result), want) in scene.tasks.iter().zip(&r.tasks).zip(expected) {
-        let what = format!("{}, task {}", scene.name, task.name());
+    for ((task, result), want) in scene.problem.tasks.iter().zip(&r.tasks).zip(expected) {
+        let what = format!("{}, task {}", scene.problem.name, task.name());
         let opt = result.optimum.as_ref().unwrap();
         let grasp = &r.search.grasps[opt.grasp];
         let placement = &r.search.placements[grasp.placement];
@@ -57,7 +60,7 @@ fn check(scene: &Scene, expected: &[Expected]) -> PlanResult {
         );
         for ((name, value), (want_name, printed)) in placement.params.iter().zip(want.params) {
             assert_eq!(*name, want_name, "{what}");
-            let shown = if *name == "phi" && scene.name == "bottle" {
+            let shown = if *name == "phi" && scene.problem.name == "bottle" {
                 *value // the bottle's disc radius φ, in mm
             } else {
                 value.to_degrees()
@@ -67,9 +70,9 @@ fn check(scene: &Scene, expected: &[Expected]) -> PlanResult {
         assert_printed(opt.q, want.q, &format!("{what}, Q"));
 
         // The reference: σ_min at every sample by clarabel, for the optimum's contacts.
-        let contacts = grasp_contacts(grasp, &scene.contact).unwrap();
-        let basis = scene.contact.tangent_basis;
-        let sigma = |b| match scene.contact.model {
+        let contacts = grasp_contacts(grasp, &scene.problem.contact).unwrap();
+        let basis = scene.problem.contact.tangent_basis;
+        let sigma = |b| match scene.problem.contact.model {
             ContactModel::ExactCone => {
                 let frames = contact_frames(&contacts, basis).unwrap();
                 sigma_min_exact_cone(&contacts, &frames, &b).unwrap()

@@ -8,7 +8,7 @@
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::plan::refine::{finer_grid, refine, RefineSettings, Refinement};
 use grasplan::plan::{
-    grasp_contacts, plan, quality_settings, search_sets, PlanError, PlanOptions, PlanResult,
+    grasp_contacts, quality_settings, search_sets, PlanError, PlanResult, Planner, Silent,
 };
 use grasplan::quality::{q, Quality, QualitySettings};
 use grasplan::task::Task;
@@ -21,16 +21,17 @@ fn scene(name: &str) -> Scene {
     load_scene(&path, &SceneOverrides::default()).unwrap()
 }
 
-fn none(_: grasplan::plan::Phase, _: usize, _: usize) {}
-
 fn planned(name: &str) -> (Scene, PlanResult) {
     let s = scene(name);
-    let r = plan(&s, PlanOptions::default(), &none).unwrap();
+    let r = Planner::default()
+        .plan(&s.problem)
+        .map(|p| p.result)
+        .unwrap();
     (s, r)
 }
 
 fn refined(s: &Scene, r: &PlanResult) -> Vec<Option<Refinement>> {
-    refine(s, r, &RefineSettings::default()).unwrap()
+    refine(&s.problem, r, &RefineSettings::default()).unwrap()
 }
 
 /// The smallest Q (ties to the first grasp) and its critical sample among the feasible
@@ -38,15 +39,15 @@ fn refined(s: &Scene, r: &PlanResult) -> Vec<Option<Refinement>> {
 /// grasp's Q evaluated whole; `None` when there is none that holds, or the placement cannot
 /// be made.
 fn fresh_q_at(s: &Scene, set: usize, params: [f64; 3], task: &Task) -> Option<(f64, usize)> {
-    let one = s.placement_sets[set].at(params);
-    let search = search_sets(s, std::slice::from_ref(&one), &none).ok()?;
+    let one = s.problem.placement_sets[set].at(params);
+    let search = search_sets(&s.problem, std::slice::from_ref(&one), &Silent).ok()?;
     let settings = QualitySettings {
         parallel: false,
-        ..quality_settings(&s.contact)
+        ..quality_settings(&s.problem.contact)
     };
     let mut best: Option<(f64, usize)> = None;
     for g in &search.grasps {
-        let contacts = grasp_contacts(g, &s.contact).unwrap();
+        let contacts = grasp_contacts(g, &s.problem.contact).unwrap();
         if let Quality::Holds {
             q, critical_index, ..
         } = q(&contacts, &settings, task).unwrap()
@@ -112,7 +113,7 @@ fn refined_q_is_never_above_the_grid_q_and_the_first_start_is_the_grid_optimum()
 fn refined_placement_re_evaluated_from_scratch_gives_the_same_q_bit_for_bit() {
     for name in ["bulb.toml", "bottle.toml"] {
         let (s, r) = planned(name);
-        for (task, rf) in s.tasks.iter().zip(refined(&s, &r)) {
+        for (task, rf) in s.problem.tasks.iter().zip(refined(&s, &r)) {
             let rf = rf.unwrap();
             let params = rf.placement.params.map(|(_, v)| v);
             assert_eq!(params, rf.starts[rf.start].params);
@@ -121,8 +122,8 @@ fn refined_placement_re_evaluated_from_scratch_gives_the_same_q_bit_for_bit() {
             assert_eq!(fresh.to_bits(), rf.q.to_bits(), "{name} {}", task.name());
             assert_eq!(critical, rf.critical_index, "{name} {}", task.name());
             // The grasp reported is the one found there.
-            let contacts = grasp_contacts(&rf.grasp, &s.contact).unwrap();
-            let settings = quality_settings(&s.contact);
+            let contacts = grasp_contacts(&rf.grasp, &s.problem.contact).unwrap();
+            let settings = quality_settings(&s.problem.contact);
             assert_eq!(
                 q(&contacts, &settings, task)
                     .unwrap()
@@ -164,10 +165,10 @@ fn bulb_refinement_gains_more_than_its_tolerance_explains_and_beats_a_finer_grid
     let (s, r) = planned("bulb.toml");
     let settings = RefineSettings::default();
     let rfs = refined(&s, &r);
-    let set = &s.placement_sets[0];
+    let set = &s.problem.placement_sets[0];
     // The grid steps of φ, ψ, θ (22.5°, 45°, 15°).
     let steps = [22.5f64, 45.0, 15.0].map(f64::to_radians);
-    for (task, rf) in s.tasks.iter().zip(&rfs) {
+    for (task, rf) in s.problem.tasks.iter().zip(&rfs) {
         let rf = rf.as_ref().unwrap();
         let p = rf.placement.params.map(|(_, v)| v);
         // What the tolerance could explain: the change of Q over a move of one stopping
@@ -205,10 +206,13 @@ fn bulb_refinement_gains_more_than_its_tolerance_explains_and_beats_a_finer_grid
     let (finer, n) = finer_grid(set, budget).unwrap();
     assert!(n >= budget);
     let mut fine = s.clone();
-    fine.placement_sets = vec![finer];
-    let fr = plan(&fine, PlanOptions::default(), &none).unwrap();
+    fine.problem.placement_sets = vec![finer];
+    let fr = Planner::default()
+        .plan(&fine.problem)
+        .map(|p| p.result)
+        .unwrap();
     assert_eq!(fr.search.stats.placements, n);
-    for ((task, rf), ft) in s.tasks.iter().zip(&rfs).zip(&fr.tasks) {
+    for ((task, rf), ft) in s.problem.tasks.iter().zip(&rfs).zip(&fr.tasks) {
         let fq = ft.optimum.as_ref().unwrap().q;
         let rq = rf.as_ref().unwrap().q;
         assert!(
@@ -222,13 +226,13 @@ fn bulb_refinement_gains_more_than_its_tolerance_explains_and_beats_a_finer_grid
 #[test]
 fn finer_grid_divides_every_step_evenly_over_the_same_ranges() {
     let s = scene("bulb.toml");
-    let set = &s.placement_sets[0];
+    let set = &s.problem.placement_sets[0];
     // 5 φ × 8 ψ × 8 θ; doubling every count of intervals: 9 × 16 × 16 = 2,304 (the bench's
     // grid with the steps halved).
     let (finer, n) = finer_grid(set, 2304).unwrap();
     assert_eq!(n, 2304);
     let count = finer
-        .placements(0, &s.hand.palm().point, &s.object)
+        .placements(0, &s.problem.hand.palm().point, &s.problem.object)
         .unwrap()
         .len();
     assert_eq!(count, 2304);
@@ -271,7 +275,7 @@ fn refine_settings_out_of_range_are_errors() {
             "refine.max_evaluations",
         ),
     ] {
-        match refine(&s, &r, &bad) {
+        match refine(&s.problem, &r, &bad) {
             Err(PlanError::BadSetting { name: n, .. }) => assert_eq!(n, name),
             other => panic!("{bad:?}: {other:?}"),
         }
@@ -286,7 +290,7 @@ fn one_start_and_a_small_budget_stop_early_but_never_do_worse() {
         max_evaluations: 20,
         ..RefineSettings::default()
     };
-    for rf in refine(&s, &r, &settings).unwrap() {
+    for rf in refine(&s.problem, &r, &settings).unwrap() {
         let rf = rf.unwrap();
         assert_eq!(rf.starts.len(), 1);
         assert!(!rf.starts[0].converged);
@@ -301,16 +305,19 @@ fn a_step_whose_palm_leaves_the_object_is_infeasible_not_an_error() {
     // The bottle with radii 0 and 6 mm only: the first steps (3 mm) from φ = 6 poll φ = 9,
     // beyond the upper face of E (radius 10 cos 30° = 8.66 mm).
     let mut s = scene("bottle.toml");
-    if let Patch::Disc { phi, .. } = &mut s.placement_sets[0].patch {
+    if let Patch::Disc { phi, .. } = &mut s.problem.placement_sets[0].patch {
         *phi = Grid::Values(vec![0.0, 6.0]);
     }
-    let r = plan(&s, PlanOptions::default(), &none).unwrap();
-    let off = s.placement_sets[0].at([9.0, 0.0, 0.0]);
+    let r = Planner::default()
+        .plan(&s.problem)
+        .map(|p| p.result)
+        .unwrap();
+    let off = s.problem.placement_sets[0].at([9.0, 0.0, 0.0]);
     assert!(matches!(
-        search_sets(&s, std::slice::from_ref(&off), &none),
+        search_sets(&s.problem, std::slice::from_ref(&off), &Silent),
         Err(PlanError::Feasible(_))
     ));
-    let rfs = refine(&s, &r, &RefineSettings::default()).unwrap();
+    let rfs = refine(&s.problem, &r, &RefineSettings::default()).unwrap();
     let mut from_the_rim = 0;
     for rf in rfs.iter().flatten() {
         for st in &rf.starts {

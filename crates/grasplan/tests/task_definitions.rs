@@ -42,6 +42,7 @@ fn the_bundled_bulb_files_state_the_papers_tasks() {
     let scene_tasks = |name: &str| {
         grasplan::files::scene::load_scene(&examples.join(name), &none)
             .unwrap()
+            .problem
             .tasks
     };
     let contacts =
@@ -223,5 +224,39 @@ fn bad_boxes_and_vertex_lists_are_errors() {
     assert_eq!(
         Task::from_vertices("v", vec![]).unwrap_err(),
         TaskError::Empty
+    );
+}
+
+#[test]
+fn samples_from_arrays_are_the_table_of_the_same_rows() {
+    let csv = "t,fx,fy,fz,mx,my,mz\n0,1,2,3,4,5,6\n0.5,-1,0,0,0,0,1e-3\n";
+    let table = Task::from_csv_str("lift", csv).unwrap();
+    let rows = vec![
+        (0.0, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0].into()),
+        (0.5, [-1.0, 0.0, 0.0, 0.0, 0.0, 1e-3].into()),
+    ];
+    let arrays = Task::from_samples("lift", rows).unwrap();
+    assert_eq!(arrays.samples(), table.samples());
+    assert!(matches!(arrays.kind(), TaskKind::Table));
+    assert_eq!(
+        Task::from_samples("x", vec![]).unwrap_err(),
+        TaskError::Empty
+    );
+    let nan = vec![
+        (0.0, [0.0; 6].into()),
+        (0.1, [0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0].into()),
+    ];
+    let e = Task::from_samples("x", nan).unwrap_err();
+    assert_eq!(
+        e,
+        TaskError::NonFinite {
+            component: "fz",
+            at: "sample 1 (t = 0.1)".into()
+        }
+    );
+    let e = Task::from_samples("x", vec![(f64::INFINITY, [0.0; 6].into())]).unwrap_err();
+    assert!(
+        matches!(e, TaskError::NonFinite { component: "t", .. }),
+        "{e}"
     );
 }

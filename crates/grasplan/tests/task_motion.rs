@@ -454,7 +454,7 @@ fn mug_formula_wrench(mass: f64, c: &Vector3<f64>, t: f64) -> Wrench {
 fn the_mugs_motion_gives_its_formulas_wrench_plus_the_rotational_inertia() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/mug.toml");
     let scene = grasplan::files::scene::load_scene(&path, &Default::default()).unwrap();
-    let task = &scene.tasks[0];
+    let task = &scene.problem.tasks[0];
     let grasplan::task::TaskKind::Motion { motion, .. } = task.kind() else {
         panic!("the mug's task is a motion")
     };
@@ -498,7 +498,7 @@ fn the_mugs_motion_gives_its_formulas_wrench_plus_the_rotational_inertia() {
     // What the formulas left out is small but not nothing.
     assert!(largest_inertial > 1e-3 && largest_inertial < 0.05);
     // The mass properties are the mesh's: its volume × 2400 kg/m³.
-    let volume = scene.meshes[0].volume.expect("the mug is closed");
+    let volume = scene.problem.meshes[0].volume.expect("the mug is closed");
     assert!((props.mass() - 2400e-9 * volume).abs() < 1e-12 * props.mass());
 }
 
@@ -539,26 +539,28 @@ rotation = ["0", "0", "0"]
 fn a_density_takes_the_parts_closed_forms_and_warns_of_their_overlap() {
     let (_dir, path) = bulb_with(&format!("{REST}mass = {{ density = 1000 }}\n"));
     let scene = load(&path).unwrap();
-    let grasplan::task::TaskKind::Motion { motion, .. } = scene.tasks[0].kind() else {
+    let grasplan::task::TaskKind::Motion { motion, .. } = scene.problem.tasks[0].kind() else {
         panic!()
     };
     // The parts' moments summed, each the closed form of its shape at its pose (mm³).
     let volume: f64 = scene
+        .problem
         .object
         .parts()
         .iter()
         .map(|p| p.shape.volume_moments().unwrap().volume)
         .sum();
     assert!((motion.mass().mass() - 1000.0 * 1e-9 * volume).abs() < 1e-15);
-    let weight = scene.tasks[0].samples()[0].wrench[2];
+    let weight = scene.problem.tasks[0].samples()[0].wrench[2];
     assert!((weight + motion.mass().mass() * 9.81).abs() < 1e-12);
     assert!(
         scene
+            .problem
             .warnings
             .iter()
             .any(|w| w.contains("held") && w.contains("part `sphere S`") && w.contains("overlap")),
         "{:?}",
-        scene.warnings
+        scene.problem.warnings
     );
 }
 
@@ -567,7 +569,7 @@ fn motion_fields_are_checked_with_errors_naming_them() {
     let given = "mass = { mass = 0.3, center = [0, 0, 25], inertia = [[60, 0, 0], [0, 60, 0], [0, 0, 40]] }\n";
     let (_dir, path) = bulb_with(&format!("{REST}{given}"));
     let scene = load(&path).unwrap();
-    assert_eq!(scene.tasks[0].samples().len(), 4);
+    assert_eq!(scene.problem.tasks[0].samples().len(), 4);
     let cases: Vec<(String, &str)> = vec![
         (format!("{REST}mass = {{ density = 1000, mass = 2 }}\n"), "`task[0] (`held`).mass`"),
         (format!("{REST}mass = {{ density = -1 }}\n"), "mass.density"),
@@ -634,7 +636,7 @@ rotation = [0, 90, 0]
 "#;
     let (_dir, path) = bulb_with(tasks);
     let scene = load(&path).unwrap();
-    let task = &scene.tasks[0];
+    let task = &scene.problem.tasks[0];
     assert_eq!(task.samples().len(), 20);
     // At t = 0, natural ends: no acceleration, no angular acceleration, and the spin about
     // y (a principal axis) needs no moment: the weight alone, through the pivot at the centre

@@ -5,9 +5,10 @@
 use crate::{print_out, Failure, Outcome};
 use anyhow::anyhow;
 use grasplan::contact::{ContactModel, TangentBasis};
-use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
+use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::{Report, REPORT_SCHEMA};
+use grasplan::problem::Problem;
 use grasplan::task::TaskKind;
 use grasplan_figures::model::SceneMeshes;
 use grasplan_figures::{render_all_with, Error, RenderOptions};
@@ -16,14 +17,14 @@ use std::path::{Path, PathBuf};
 /// Writes every figure of `report` into `dir`. A bad value of a report read from
 /// `report_path` is an error naming that file and the field.
 pub fn write(
-    scene: &Scene,
+    problem: &Problem,
     report: &Report,
     report_path: Option<&Path>,
     meshes: Option<SceneMeshes>,
     dir: &Path,
     options: &RenderOptions,
 ) -> Result<Vec<PathBuf>, Failure> {
-    render_all_with(scene, report, meshes, dir, options).map_err(|e| match e {
+    render_all_with(problem, report, meshes, dir, options).map_err(|e| match e {
         Error::Report { field, message } => match report_path {
             Some(path) => FileError::field(path, field, message).into(),
             None => Failure::Other(anyhow!(Error::Report { field, message })),
@@ -84,6 +85,7 @@ fn overrides_of(report: &Report) -> SceneOverrides {
             _ => None,
         },
         model,
+        edges: None,
         samples: None,
     }
 }
@@ -113,6 +115,7 @@ pub fn render(
     let mut scene = load_scene(&scene_path, &overrides)?;
     // `--samples K` of the plan: formula trajectories and motions sampled K times.
     let resampled: Vec<usize> = scene
+        .problem
         .tasks
         .iter()
         .zip(&report.tasks)
@@ -126,17 +129,26 @@ pub fn render(
         overrides.samples = Some(k);
         scene = load_scene(&scene_path, &overrides)?;
     }
-    if scene.name != report.scene {
+    if scene.problem.name != report.scene {
         return Err(Failure::Input(anyhow!(
             "{}: the report is of scene \"{}\", but {} is scene \"{}\"",
             report_path.display(),
             report.scene,
             scene_path.display(),
-            scene.name
+            scene.problem.name
         )));
     }
     let files = pool
-        .install(|| write(&scene, &report, Some(report_path), None, dir, options))
+        .install(|| {
+            write(
+                &scene.problem,
+                &report,
+                Some(report_path),
+                None,
+                dir,
+                options,
+            )
+        })
         .map_err(|f| match f {
             // A bad value of the report already names the report and the field.
             Failure::Input(e) if e.downcast_ref::<FileError>().is_some() => Failure::Input(e),

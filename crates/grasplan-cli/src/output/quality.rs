@@ -2,17 +2,16 @@
 
 use super::text::placement_text;
 use crate::{emit_json, load, thread_pool, Common, Failure, Outcome};
-use grasplan::contact::GraspContact;
 use grasplan::files::contacts::load_contacts;
 use grasplan::hand::placement::Patch;
-use grasplan::plan::report::{critical, grasp_report};
-use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
-use grasplan::quality::classical::{
-    classical_metrics, default_torque_scale, ClassicalMetrics, ClassicalSettings,
+use grasplan::plan::evaluate::{
+    evaluate_contacts, ContactClassical, GraspQuality, QualityReport, QualityUnits, TaskQuality,
+    TorqueScale, QUALITY_SCHEMA,
 };
-use grasplan::quality::{q, Quality, QualitySettings};
-use grasplan::task::Task;
-use serde_json::json;
+use grasplan::plan::report::grasp_report;
+use grasplan::plan::{grasp_contacts, quality_settings, search_scene, search_sets};
+use grasplan::quality::classical::default_torque_scale;
+use grasplan::quality::QualitySettings;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -20,97 +19,25 @@ fn input(msg: impl Into<String>) -> Failure {
     Failure::Input(anyhow::anyhow!(msg.into()))
 }
 
-fn quality_json(task: &Task, quality: &Quality) -> serde_json::Value {
-    match quality {
-        Quality::Holds {
-            q, critical_index, ..
-        } => {
-            json!({"task": task.name(), "holds": true, "q": q, "critical": critical(task, *critical_index)})
-        }
-        Quality::CannotHold {
-            first_failing_index,
-        } => {
-            json!({"task": task.name(), "holds": false, "q": null, "first_failing": critical(task, *first_failing_index)})
-        }
-    }
+fn failed(e: grasplan::plan::PlanError) -> Failure {
+    crate::classify(anyhow::Error::from(e))
 }
 
-fn quality_line(task: &Task, quality: &Quality) -> String {
-    match quality {
-        Quality::Holds {
-            q, critical_index, ..
-        } => format!(
-            "  task {:<10} Q = {q:.4} (critical sample k = {critical_index})",
-            task.name()
+fn quality_line(t: &TaskQuality) -> String {
+    match (&t.q, &t.critical, &t.first_failing) {
+        (Some(q), Some(c), _) => format!(
+            "  task {:<10} Q = {q:.4} (critical sample k = {})",
+            t.task, c.index
         ),
-        Quality::CannotHold {
-            first_failing_index,
-        } => format!(
-            "  task {:<10} cannot hold: sample k = {first_failing_index} cannot be equilibrated",
-            task.name()
+        (_, _, Some(f)) => format!(
+            "  task {:<10} cannot hold: sample k = {} cannot be equilibrated",
+            t.task, f.index
         ),
+        _ => format!("  task {:<10} (no result)", t.task),
     }
 }
 
-fn evaluate(
-    contacts: &[GraspContact],
-    settings: &QualitySettings,
-    tasks: &[Task],
-) -> Result<Vec<Quality>, Failure> {
-    tasks
-        .iter()
-        .map(|t| q(contacts, settings, t).map_err(|e| Failure::Other(e.into())))
-        .collect()
-}
-
-fn classical(
-    contacts: &[GraspContact],
-    settings: &QualitySettings,
-    rho: f64,
-) -> Result<ClassicalMetrics, Failure> {
-    classical_metrics(
-        contacts,
-        &settings.model,
-        settings.tangent_basis,
-        &ClassicalSettings::with_torque_scale(rho),
-    )
-    .map_err(|e| Failure::Other(e.into()))
-}
-
-/// A contact set's torque scale without an object: the largest distance from the contacts'
-/// centroid to a contact.
-fn contacts_torque_scale(contacts: &[GraspContact]) -> f64 {
-    let n = contacts.len().max(1) as f64;
-    let c = contacts
-        .iter()
-        .map(|c| c.position.coords)
-        .sum::<grasplan::geometry::Vector3>()
-        / n;
-    let r = contacts
-        .iter()
-        .map(|p| (p.position.coords - c).norm())
-        .fold(0.0, f64::max);
-    if r > 0.0 {
-        r
-    } else {
-        1.0
-    }
-}
-
-fn classical_json(m: &ClassicalMetrics, from: &str) -> serde_json::Value {
-    json!({
-        "force_closure": m.force_closure,
-        "force_closure_margin": m.force_closure_margin,
-        "eps_l1": m.eps_l1,
-        "eps_linf": m.eps_linf,
-        "gws_volume": m.gws_volume,
-        "torque_scale": m.torque_scale,
-        "torque_scale_from": from,
-        "edges": m.edges,
-    })
-}
-
-fn classical_text(m: &ClassicalMetrics, unit: &str) -> String {
+fn classical_text(m: &ContactClassical, unit: &str) -> String {
     let line = super::text::classical_line(&grasplan::plan::report::ClassicalGraspReport {
         grasp: 0,
         force_closure: m.force_closure,
@@ -168,24 +95,19 @@ pub fn run(
     let value = if let Some(cpath) = contacts {
         let set = load_contacts(cpath)?;
         let mut tasks = set.tasks.clone();
-        let mut rho = (torque_scale, "given");
+        let mut rho = torque_scale.map_or(TorqueScale::OfContacts, TorqueScale::Given);
         if let Some(sp) = scene {
             let sc = load(sp, common)?;
-            let k = sc.length_unit.to(set.length_unit);
-            tasks.extend(sc.tasks.iter().map(|t| t.scaled_lengths(k)));
-            if rho.0.is_none() {
-                rho = (
-                    Some(
-                        default_torque_scale(&sc.object).map_err(|e| Failure::Other(e.into()))? * k,
-                    ),
-                    "centroid_to_surface",
+            let k = sc.problem.length_unit.to(set.length_unit);
+            tasks.extend(sc.problem.tasks.iter().map(|t| t.scaled_lengths(k)));
+            if torque_scale.is_none() {
+                rho = TorqueScale::OfObject(
+                    default_torque_scale(&sc.problem.object)
+                        .map_err(|e| Failure::Other(e.into()))?
+                        * k,
                 );
             }
         }
-        let (rho, rho_from) = match rho {
-            (Some(r), from) => (r, from),
-            (None, _) => (contacts_torque_scale(&set.contacts), "contacts_centroid"),
-        };
         if tasks.is_empty() {
             return Err(input(format!(
                 "{}: no task: add `[[task]]` entries or give a scene",
@@ -196,10 +118,11 @@ pub fn run(
             model: set.model,
             tangent_basis: set.tangent_basis,
             record_sigmas: false,
-            parallel: false,
+            parallel: true,
         };
-        let qs = pool.install(|| evaluate(&set.contacts, &settings, &tasks))?;
-        let metrics = classical(&set.contacts, &settings, rho)?;
+        let r = pool
+            .install(|| evaluate_contacts(&set.contacts, &settings, &tasks, rho))
+            .map_err(failed)?;
         let _ = writeln!(
             text,
             "contacts   {} ({} contacts)",
@@ -209,35 +132,38 @@ pub fn run(
         let _ = writeln!(
             text,
             "{}",
-            classical_text(&metrics, set.length_unit.symbol())
+            classical_text(&r.classical, set.length_unit.symbol())
         );
-        for (t, qv) in tasks.iter().zip(&qs) {
-            any_cannot_hold |= qv.value().is_none();
-            let _ = writeln!(text, "{}", quality_line(t, qv));
+        for t in &r.tasks {
+            let _ = writeln!(text, "{}", quality_line(t));
         }
-        json!({
-            "schema": "grasplan-quality/1",
-            "contacts": cpath.display().to_string(),
-            "units": {"length": set.length_unit.symbol(), "force": "N"},
-            "tasks": tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
-            "classical": classical_json(&metrics, rho_from),
-        })
+        any_cannot_hold |= r.any_cannot_hold();
+        QualityReport {
+            schema: QUALITY_SCHEMA.to_string(),
+            contacts: Some(cpath.display().to_string()),
+            scene: None,
+            units: QualityUnits {
+                length: set.length_unit.symbol().to_string(),
+                angle: None,
+                force: "N".to_string(),
+            },
+            contact_set: Some(r),
+            grasps: None,
+        }
     } else {
         let sp = scene.ok_or_else(|| {
             input("give a scene (with --grasp or --placement) or --contacts FILE")
         })?;
         let sc = load(sp, common)?;
-        let (rho, rho_from) = match torque_scale {
-            Some(r) => (r, "given"),
-            None => (
-                default_torque_scale(&sc.object).map_err(|e| Failure::Other(e.into()))?,
-                "centroid_to_surface",
+        let rho = match torque_scale {
+            Some(r) => TorqueScale::Given(r),
+            None => TorqueScale::OfObject(
+                default_torque_scale(&sc.problem.object).map_err(|e| Failure::Other(e.into()))?,
             ),
         };
-        let no_progress = |_: grasplan::plan::Phase, _: usize, _: usize| {};
         let search = match (grasp, placement) {
             (Some(_), None) => pool
-                .install(|| search_scene(&sc, &no_progress))
+                .install(|| search_scene(&sc.problem, &grasplan::plan::Silent))
                 .map_err(|e| {
                     Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))
                 })?,
@@ -245,11 +171,12 @@ pub fn run(
                 let (set_name, vals) = parse_placement(p)?;
                 let base = match &set_name {
                     Some(n) => sc
+                        .problem
                         .placement_sets
                         .iter()
                         .find(|s| &s.name == n)
                         .ok_or_else(|| input(format!("--placement: no placement set `{n}`")))?,
-                    None => &sc.placement_sets[0],
+                    None => &sc.problem.placement_sets[0],
                 };
                 // φ is an angle on a sphere patch and a length (already in scene units) on a disc.
                 let angle = sc.angle_unit.radians();
@@ -275,10 +202,16 @@ pub fn run(
                     Ok(x * s)
                 };
                 let one = base.at([v(0, phi_scale)?, v(1, angle)?, v(2, angle)?]);
-                pool.install(|| search_sets(&sc, std::slice::from_ref(&one), &no_progress))
-                    .map_err(|e| {
-                        Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))
-                    })?
+                pool.install(|| {
+                    search_sets(
+                        &sc.problem,
+                        std::slice::from_ref(&one),
+                        &grasplan::plan::Silent,
+                    )
+                })
+                .map_err(|e| {
+                    Failure::Input(anyhow::Error::from(e).context(sp.display().to_string()))
+                })?
             }
             _ => {
                 return Err(input(
@@ -300,40 +233,44 @@ pub fn run(
         if ids.is_empty() {
             let _ = writeln!(text, "no feasible grasp at this placement");
         }
-        let settings = QualitySettings {
-            parallel: false,
-            ..quality_settings(&sc.contact)
-        };
+        let settings = quality_settings(&sc.problem.contact);
         let mut grasps = Vec::new();
         for id in ids {
             let g = &search.grasps[id];
-            let gr = grasp_report(&sc, &search, id, g);
-            let contacts = grasp_contacts(g, &sc.contact).map_err(|e| Failure::Other(e.into()))?;
-            let qs = pool.install(|| evaluate(&contacts, &settings, &sc.tasks))?;
-            let metrics = classical(&contacts, &settings, rho)?;
-            let _ = writeln!(text, "grasp {id}   {}", placement_text(&sc, &gr));
-            for (t, qv) in sc.tasks.iter().zip(&qs) {
-                any_cannot_hold |= qv.value().is_none();
-                let _ = writeln!(text, "{}", quality_line(t, qv));
+            let gr = grasp_report(&sc.problem, &search, id, g);
+            let contacts =
+                grasp_contacts(g, &sc.problem.contact).map_err(|e| Failure::Other(e.into()))?;
+            let r = pool
+                .install(|| evaluate_contacts(&contacts, &settings, &sc.problem.tasks, rho))
+                .map_err(failed)?;
+            let _ = writeln!(text, "grasp {id}   {}", placement_text(&sc.problem, &gr));
+            for t in &r.tasks {
+                let _ = writeln!(text, "{}", quality_line(t));
             }
+            any_cannot_hold |= r.any_cannot_hold();
             let _ = writeln!(
                 text,
                 "{}",
-                classical_text(&metrics, sc.length_unit.symbol())
+                classical_text(&r.classical, sc.problem.length_unit.symbol())
             );
-            grasps.push(json!({
-                "grasp": gr,
-                "tasks": sc.tasks.iter().zip(&qs).map(|(t, qv)| quality_json(t, qv)).collect::<Vec<_>>(),
-                "classical": classical_json(&metrics, rho_from),
-            }));
+            grasps.push(GraspQuality {
+                grasp: gr,
+                quality: r,
+            });
         }
         let empty = grasps.is_empty();
-        let value = json!({
-            "schema": "grasplan-quality/1",
-            "scene": sc.name,
-            "units": {"length": sc.length_unit.symbol(), "angle": "rad", "force": "N"},
-            "grasps": grasps,
-        });
+        let value = QualityReport {
+            schema: QUALITY_SCHEMA.to_string(),
+            contacts: None,
+            scene: Some(sc.problem.name.clone()),
+            units: QualityUnits {
+                length: sc.problem.length_unit.symbol().to_string(),
+                angle: Some("rad".to_string()),
+                force: "N".to_string(),
+            },
+            contact_set: None,
+            grasps: Some(grasps),
+        };
         if empty {
             emit_json(common, &value)?;
             if !common.json {

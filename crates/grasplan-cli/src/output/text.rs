@@ -3,6 +3,7 @@
 use grasplan::files::scene::Scene;
 use grasplan::plan::report::{ContactReport, GraspReport, ParamValue, RefinedReport, Report};
 use grasplan::plan::PlanResult;
+use grasplan::problem::Problem;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -15,18 +16,18 @@ fn ms(s: f64) -> String {
 }
 
 /// A placement in the scene's units: `sphere S: φ = 0°, ψ = 180°, θ = 0°`.
-pub fn placement_text(scene: &Scene, g: &GraspReport) -> String {
-    placement_map_text(scene, &g.placement)
+pub fn placement_text(problem: &Problem, g: &GraspReport) -> String {
+    placement_map_text(problem, &g.placement)
 }
 
 /// A placement given by its set and parameters by name, in the scene's units.
-fn placement_map_text(scene: &Scene, placement: &BTreeMap<String, ParamValue>) -> String {
+fn placement_map_text(problem: &Problem, placement: &BTreeMap<String, ParamValue>) -> String {
     use grasplan::plan::report::ParamValue as Value;
     let set = match placement.get("set") {
         Some(Value::Text(s)) => s.clone(),
         _ => String::new(),
     };
-    let is_disc = scene
+    let is_disc = problem
         .placement_sets
         .iter()
         .find(|s| s.name == set)
@@ -42,7 +43,10 @@ fn placement_map_text(scene: &Scene, placement: &BTreeMap<String, ParamValue>) -
     ] {
         if let Some(Value::Number(v)) = placement.get(name) {
             if name == "phi" && is_disc {
-                parts.push(format!("{symbol} = {v:.4} {}", scene.length_unit.symbol()));
+                parts.push(format!(
+                    "{symbol} = {v:.4} {}",
+                    problem.length_unit.symbol()
+                ));
             } else {
                 parts.push(format!("{symbol} = {:.4}°", v.to_degrees()));
             }
@@ -51,20 +55,24 @@ fn placement_map_text(scene: &Scene, placement: &BTreeMap<String, ParamValue>) -
     format!("{set}: {}", parts.join(", "))
 }
 
-fn grasp_block(out: &mut String, scene: &Scene, g: &GraspReport) {
-    contacts_block(out, scene, &g.placement, &g.joints, &g.contacts);
+fn grasp_block(out: &mut String, problem: &Problem, g: &GraspReport) {
+    contacts_block(out, problem, &g.placement, &g.joints, &g.contacts);
 }
 
 /// A grasp's placement, joints and contacts.
 fn contacts_block(
     out: &mut String,
-    scene: &Scene,
+    problem: &Problem,
     placement: &BTreeMap<String, ParamValue>,
     joints: &[Vec<f64>],
     contacts: &[ContactReport],
 ) {
-    let unit = scene.length_unit.symbol();
-    let _ = writeln!(out, "  placement  {}", placement_map_text(scene, placement));
+    let unit = problem.length_unit.symbol();
+    let _ = writeln!(
+        out,
+        "  placement  {}",
+        placement_map_text(problem, placement)
+    );
     let joints: Vec<String> = joints
         .iter()
         .map(|j| {
@@ -100,15 +108,21 @@ fn contacts_block(
 
 /// The summary.
 pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_only: bool) -> String {
+    let problem = &scene.problem;
     let mut out = String::new();
     let s = &report.search;
-    let _ = writeln!(out, "scene      {} ({})", scene.name, scene.path.display());
+    let _ = writeln!(
+        out,
+        "scene      {} ({})",
+        problem.name,
+        scene.path.display()
+    );
     let _ = writeln!(
         out,
         "hand       {} ({} fingers); object {} parts",
-        scene.hand.name(),
-        scene.hand.fingers().len(),
-        scene.object.parts().len()
+        problem.hand.name(),
+        problem.hand.fingers().len(),
+        problem.object.parts().len()
     );
     for m in &report.meshes {
         let volume = match (m.volume_error, m.covered_fraction, m.excess_fraction) {
@@ -186,7 +200,7 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
             if let Some(m) = &t.mass_properties {
                 let [x, y, z] = m.center;
                 let i = m.inertia;
-                let unit = scene.length_unit.symbol();
+                let unit = problem.length_unit.symbol();
                 let _ = writeln!(
                     out,
                     "  body       m = {:.6} kg, centre [{x:.4}, {y:.4}, {z:.4}] {unit}; about it \
@@ -213,7 +227,7 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
                         "  optimum    grasp {}: Q = {:.4} (critical sample k = {}, {at})",
                         o.grasp, o.q, o.critical.index
                     );
-                    grasp_block(&mut out, scene, &report.grasps[o.grasp]);
+                    grasp_block(&mut out, problem, &report.grasps[o.grasp]);
                     let pruned_by = match report.settings.search_order.as_str() {
                         "best-first" => "on their bounds",
                         _ => "at k̂",
@@ -232,7 +246,7 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
                         t.lp_solves
                     );
                     if let Some(r) = &t.refined {
-                        refined_block(&mut out, scene, r);
+                        refined_block(&mut out, problem, r);
                     }
                 }
             }
@@ -273,7 +287,7 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
 }
 
 /// A task's optimum refined off the grid: its Q beside the grid's, the grasp, the work.
-fn refined_block(out: &mut String, scene: &Scene, r: &RefinedReport) {
+fn refined_block(out: &mut String, problem: &Problem, r: &RefinedReport) {
     let at = match (r.critical.time, r.critical.vertex) {
         (Some(time), _) => format!("t = {time:.4} s"),
         (_, Some(v)) => format!("vertex {v}"),
@@ -287,7 +301,7 @@ fn refined_block(out: &mut String, scene: &Scene, r: &RefinedReport) {
         100.0 * r.improvement,
         r.critical.index
     );
-    contacts_block(out, scene, &r.placement, &r.joints, &r.contacts);
+    contacts_block(out, problem, &r.placement, &r.joints, &r.contacts);
     let starts: Vec<String> = r
         .starts
         .iter()
@@ -316,11 +330,11 @@ fn refined_block(out: &mut String, scene: &Scene, r: &RefinedReport) {
 /// The classical metrics beside Q: each reported grasp's line (the tasks' optima, or with
 /// `--all-q` those optima only, to keep the summary short) and the ranking by ε.
 pub fn classical(
-    scene: &Scene,
+    problem: &Problem,
     report: &Report,
     c: &grasplan::plan::report::ClassicalReport,
 ) -> String {
-    let unit = scene.length_unit.symbol();
+    let unit = problem.length_unit.symbol();
     let mut out = String::new();
     let edges = c
         .edges
@@ -385,4 +399,52 @@ pub fn classical_line(g: &grasplan::plan::report::ClassicalGraspReport) -> Strin
         g.eps_l1,
         g.gws_volume
     )
+}
+
+/// The end of `grasplan batch`: the counts, each item's line (its optima, or its error),
+/// and where the results are.
+pub fn batch_summary(
+    summary: &grasplan::files::batch::BatchSummary,
+    out: &std::path::Path,
+    seconds: f64,
+) -> String {
+    use grasplan::files::batch::ItemStatus;
+    let rows = &summary.rows;
+    let count = |s: ItemStatus| rows.iter().filter(|r| r.status == s).count();
+    let mut text = String::new();
+    for r in rows {
+        let mut line = format!("{:<20} {:<6}", r.item, r.status.as_str());
+        if let Some(n) = r.feasible {
+            line.push_str(&format!(" {n:>5} feasible"));
+        }
+        for t in &r.tasks {
+            match t.optimum {
+                Some((g, q)) => line.push_str(&format!("  {}: Q = {q:.4} (grasp {g})", t.task)),
+                None => line.push_str(&format!("  {}: no grasp holds", t.task)),
+            }
+        }
+        if let Some(e) = &r.error {
+            line.push_str(&format!("  {e}"));
+        }
+        if r.resumed {
+            line.push_str("  (done before)");
+        }
+        let _ = writeln!(text, "{}", line.trim_end());
+    }
+    let _ = writeln!(
+        text,
+        "batch      {} items: {} ok, {} empty, {} failed; {} done before; {seconds:.2} s wall",
+        rows.len(),
+        count(ItemStatus::Ok),
+        count(ItemStatus::Empty),
+        count(ItemStatus::Error),
+        rows.iter().filter(|r| r.resumed).count(),
+    );
+    let _ = writeln!(
+        text,
+        "results    {} (reports in {})",
+        out.join("results.csv").display(),
+        out.join("reports").display()
+    );
+    text
 }

@@ -126,6 +126,9 @@ pub enum FeasibleError {
         /// The smallest ρ seen over the search.
         closest: f64,
     },
+    /// The caller stopped the search ([`search_observed`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// One fingertip contact of a feasible grasp.
@@ -499,6 +502,28 @@ pub fn search(
     settings: &FeasibleSettings,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<SearchResult, FeasibleError> {
+    search_observed(
+        object,
+        hand,
+        placements,
+        set_names,
+        settings,
+        progress,
+        &|| false,
+    )
+}
+
+/// [`search`], asking `stop` before each placement: [`FeasibleError::Cancelled`] once it
+/// returns true.
+pub fn search_observed(
+    object: &Object,
+    hand: &HandModel,
+    placements: Vec<Placement>,
+    set_names: &[String],
+    settings: &FeasibleSettings,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<SearchResult, FeasibleError> {
     settings.validate()?;
     if placements.is_empty() {
         return Err(FeasibleError::NoPlacements);
@@ -522,6 +547,9 @@ pub fn search(
         .par_iter()
         .enumerate()
         .map(|(i, pl)| {
+            if stop() {
+                return Err(FeasibleError::Cancelled);
+            }
             let out = search_placement(object, hand, pl, i, settings);
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n);

@@ -2,6 +2,7 @@
 //! types with a versioned `schema` and `deny_unknown_fields`, converted into the model types
 //! once, at load time, with every length and angle converted to the caller's units.
 
+pub mod batch;
 pub mod contacts;
 mod document;
 pub mod hand;
@@ -80,64 +81,7 @@ pub fn read(path: &Path) -> Result<String, FileError> {
     std::fs::read_to_string(path).map_err(|e| FileError::file(path, format!("cannot read: {e}")))
 }
 
-/// A length unit of an input file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-pub enum LengthUnit {
-    /// Millimetres.
-    #[serde(rename = "mm")]
-    Millimetre,
-    /// Metres.
-    #[serde(rename = "m")]
-    Metre,
-}
-
-impl LengthUnit {
-    /// Metres per unit.
-    pub fn metres(self) -> f64 {
-        match self {
-            LengthUnit::Millimetre => 1e-3,
-            LengthUnit::Metre => 1.0,
-        }
-    }
-
-    /// The factor that converts a length in `self` to `target`.
-    pub fn to(self, target: LengthUnit) -> f64 {
-        if self == target {
-            1.0
-        } else {
-            self.metres() / target.metres()
-        }
-    }
-
-    /// "mm" or "m".
-    pub fn symbol(self) -> &'static str {
-        match self {
-            LengthUnit::Millimetre => "mm",
-            LengthUnit::Metre => "m",
-        }
-    }
-}
-
-/// An angle unit of an input file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
-pub enum AngleUnit {
-    /// Degrees.
-    #[serde(rename = "deg")]
-    Degree,
-    /// Radians.
-    #[serde(rename = "rad")]
-    Radian,
-}
-
-impl AngleUnit {
-    /// Radians per unit.
-    pub fn radians(self) -> f64 {
-        match self {
-            AngleUnit::Degree => std::f64::consts::PI / 180.0,
-            AngleUnit::Radian => 1.0,
-        }
-    }
-}
+pub use crate::units::{AngleUnit, LengthUnit};
 
 /// The `[units]` table of a file.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]

@@ -47,10 +47,11 @@ use crate::geometry::shapes::{
 };
 use crate::geometry::{ConvexShape, GeometryError, Isometry3, Point3, Vector3};
 use crate::mass::VolumeMoments;
+pub use crate::mesh::MeshStats;
 use crate::mesh::{load_decomposed, CacheOutcome, DecompositionSettings};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 /// The schema identifier of object files.
@@ -249,35 +250,6 @@ impl DecompositionFile {
             volume_grid: self.volume_grid.unwrap_or(d.volume_grid),
         }
     }
-}
-
-/// What loading one mesh of an object gave (for the summary and the report).
-#[derive(Debug, Clone, PartialEq)]
-pub struct MeshStats {
-    /// The entry's name.
-    pub name: String,
-    /// The mesh file.
-    pub file: PathBuf,
-    /// Vertices after welding.
-    pub vertices: usize,
-    /// Triangles after dropping the degenerate ones.
-    pub triangles: usize,
-    /// Whether the mesh was convex (one part, no V-HACD).
-    pub convex: bool,
-    /// Number of convex parts.
-    pub parts: usize,
-    /// The mesh's volume (length unit³, after scale); `None` if the mesh is not closed.
-    pub volume: Option<f64>,
-    /// The decomposition's volume error (see [`crate::mesh::VolumeError`]); `None` if the
-    /// mesh is not closed (it has no inside to compare with).
-    pub volume_error: Option<crate::mesh::VolumeError>,
-    /// Seconds spent on the parts in this load (decomposition, or reading the cache).
-    pub decomposition_s: f64,
-    /// Whether the parts came from the cache.
-    pub cached: bool,
-    /// The half-diagonal of the mesh's bounding box (length unit), its size for the units
-    /// check.
-    pub half_size: f64,
 }
 
 /// An object built from a file, with what its meshes gave.

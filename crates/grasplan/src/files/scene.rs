@@ -85,19 +85,18 @@
 
 use super::limits::{MAX_EDGES, MAX_NUMBER, MAX_PLACEMENTS, MAX_SAMPLES};
 use super::object::{
-    build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, MeshStats,
-    ObjectSolid, PartFile,
+    build_object, load_object, units_hint, BuiltObject, MeshContext, MeshEntryFile, ObjectSolid,
+    PartFile,
 };
 use super::placement::PlacementFile;
 use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::contact::ContactModel;
 use crate::contact::TangentBasis;
 use crate::feasible::FeasibleSettings;
-use crate::geometry::object::Object;
 use crate::geometry::{Point3, Vector3};
-use crate::hand::placement::PlacementSet;
-use crate::hand::HandModel;
 use crate::mass::{MassError, MassProperties};
+pub use crate::problem::ContactSettings;
+use crate::problem::Problem;
 use crate::quality::SearchOrder;
 use crate::task::motion::{FormulaPath, MotionPath, MotionPoint, PointPath, SplineEnds};
 use crate::task::{Motion, SampleAt, Task, TaskError};
@@ -265,21 +264,6 @@ impl TaskFile {
     }
 }
 
-/// How each contact transmits force, and the bounds.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactSettings {
-    /// The contact model of every contact (fingertips and palm).
-    pub model: ContactModel,
-    /// Coulomb friction coefficient μ of every contact.
-    pub mu: f64,
-    /// Force bound f^U of every contact \[N\].
-    pub f_max: f64,
-    /// The tangent basis of the fingertip contacts (the palm keeps its printed o_p, t_p).
-    pub tangent_basis: TangentBasis,
-    /// Whether the palm is a contact.
-    pub palm: bool,
-}
-
 /// Values given on the command line, which win over the scene's.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneOverrides {
@@ -289,43 +273,25 @@ pub struct SceneOverrides {
     pub tangent_basis: Option<TangentBasis>,
     /// `contact.model` (with its edges).
     pub model: Option<ContactModel>,
+    /// The edges of the linearised cones of the model (the scene's, or `model`): an error
+    /// for a model without edges (`exact`, `frictionless`).
+    pub edges: Option<usize>,
     /// `samples` of every trajectory task given by formulas and every motion task.
     pub samples: Option<usize>,
 }
 
-/// A loaded, validated scene: everything converted to the scene's length unit and radians.
+/// A loaded, validated scene: the [`Problem`] it describes (everything converted to the
+/// scene's length unit and radians), and where it came from.
 #[derive(Debug, Clone)]
 pub struct Scene {
     /// The scene file.
     pub path: PathBuf,
-    /// The scene's name.
-    pub name: String,
-    /// The length unit of everything in the scene (and of the report).
-    pub length_unit: LengthUnit,
     /// The angle unit the scene file was written in (values are stored in radians).
     pub angle_unit: super::AngleUnit,
-    /// The object.
-    pub object: Object,
     /// The hand file it was loaded from.
     pub hand_path: PathBuf,
-    /// The hand.
-    pub hand: HandModel,
-    /// The placement sets.
-    pub placement_sets: Vec<PlacementSet>,
-    /// Settings of Algorithm 1.
-    pub feasible: FeasibleSettings,
-    /// The contact model.
-    pub contact: ContactSettings,
-    /// The order in which Algorithm 3 takes the candidates (`search.order`; the optimum is
-    /// the same in both).
-    pub order: SearchOrder,
-    /// The tasks, in file order.
-    pub tasks: Vec<Task>,
-    /// What each mesh of the object gave (empty without meshes).
-    pub meshes: Vec<MeshStats>,
-    /// Non-fatal problems found while loading (repaired meshes, unusable caches, a mesh far
-    /// from the hand's size), each a sentence naming its file.
-    pub warnings: Vec<String>,
+    /// The problem.
+    pub problem: Problem,
 }
 
 /// The decomposition cache directory beside a scene file.
@@ -348,6 +314,37 @@ pub fn load_scene(path: &Path, overrides: &SceneOverrides) -> Result<Scene, File
     let text = read(path)?;
     let (file, doc) = parse_toml::<SceneFile>(path, &text)?;
     build_scene(path, file, overrides).map_err(|e| doc.locate(path, e))
+}
+
+/// Loads the scene file `template` with its object replaced by one mesh (`mesh`, its
+/// coordinates × `scale` in the template's length unit; relative to the working directory)
+/// and its name by `name`: every object of a dataset planned with one hand, placements,
+/// contact model and tasks ([`super::batch`]). The template's own object is ignored, but it
+/// must be valid TOML like the rest.
+pub fn load_scene_with_mesh(
+    template: &Path,
+    name: &str,
+    mesh: &Path,
+    scale: f64,
+    overrides: &SceneOverrides,
+) -> Result<Scene, FileError> {
+    let text = read(template)?;
+    let (mut file, doc) = parse_toml::<SceneFile>(template, &text)?;
+    let mesh_file = std::path::absolute(mesh).unwrap_or_else(|_| mesh.to_path_buf());
+    file.name = name.to_string();
+    file.object = ObjectSection {
+        file: None,
+        part: Vec::new(),
+        mesh: vec![MeshEntryFile {
+            name: name.to_string(),
+            file: mesh_file.display().to_string(),
+            scale,
+            pose: Default::default(),
+            rounding: 0.0,
+            decomposition: Default::default(),
+        }],
+    };
+    build_scene(template, file, overrides).map_err(|e| doc.locate(template, e))
 }
 
 fn build_scene(
@@ -499,7 +496,27 @@ fn build_scene(
             "only for `soft_finger`",
         ));
     }
-    let model = overrides.model.unwrap_or(model);
+    let mut model = overrides.model.unwrap_or(model);
+    if let Some(n) = overrides.edges {
+        match &mut model {
+            ContactModel::LinearizedFriction { edges } | ContactModel::SoftFinger { edges, .. } => {
+                *edges = n
+            }
+            ContactModel::ExactCone | ContactModel::Frictionless => {
+                return Err(field_err(
+                    path,
+                    "contact.edges",
+                    format!(
+                        "cannot set {n} edges: the contact model `{}` has no linearised cone",
+                        match model {
+                            ContactModel::ExactCone => "exact",
+                            _ => "frictionless",
+                        }
+                    ),
+                ))
+            }
+        }
+    }
     model
         .validate()
         .map_err(|e| field_err(path, "contact.model", e.to_string()))?;
@@ -548,19 +565,21 @@ fn build_scene(
 
     Ok(Scene {
         path: path.to_path_buf(),
-        name: file.name,
-        length_unit: unit,
         angle_unit: file.units.angle,
-        object,
         hand_path,
-        hand,
-        placement_sets,
-        feasible,
-        contact,
-        order: file.search.order,
-        tasks,
-        meshes,
-        warnings,
+        problem: Problem {
+            name: file.name,
+            length_unit: unit,
+            object,
+            meshes,
+            hand,
+            placement_sets,
+            feasible,
+            contact,
+            order: file.search.order,
+            tasks,
+            warnings,
+        },
     })
 }
 

@@ -736,3 +736,32 @@ pub fn load_decomposed(
         warnings,
     })
 }
+
+/// What loading one mesh of an object gave (for the summary and the report).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshStats {
+    /// The entry's name.
+    pub name: String,
+    /// The mesh's source: its file (or, for a mesh built in code, the path its maker gives).
+    pub file: PathBuf,
+    /// Vertices after welding.
+    pub vertices: usize,
+    /// Triangles after dropping the degenerate ones.
+    pub triangles: usize,
+    /// Whether the mesh was convex (one part, no V-HACD).
+    pub convex: bool,
+    /// Number of convex parts.
+    pub parts: usize,
+    /// The mesh's volume (length unit³, after scale); `None` if the mesh is not closed.
+    pub volume: Option<f64>,
+    /// The decomposition's volume error (see [`VolumeError`]); `None` if the
+    /// mesh is not closed (it has no inside to compare with).
+    pub volume_error: Option<VolumeError>,
+    /// Seconds spent on the parts in this load (decomposition, or reading the cache).
+    pub decomposition_s: f64,
+    /// Whether the parts came from the cache.
+    pub cached: bool,
+    /// The half-diagonal of the mesh's bounding box (length unit), its size for the units
+    /// check.
+    pub half_size: f64,
+}

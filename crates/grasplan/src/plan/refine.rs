@@ -39,8 +39,8 @@
 
 use super::{every_grasp_contacts, grasp_contacts, quality_settings, PlanError, PlanResult};
 use crate::feasible::{search, FeasibleGrasp};
-use crate::files::scene::Scene;
 use crate::hand::placement::{Directions, Grid, Patch, Placement, PlacementError, PlacementSet};
+use crate::problem::Problem;
 use crate::quality::{
     optimal_grasp_with, Bounded, GraspEvaluator, Quality, QualitySettings, SearchOrder,
 };
@@ -174,27 +174,27 @@ impl Refinement {
 /// Bad settings ([`PlanError::BadSetting`]); a solver failure while computing Q. A
 /// placement that cannot be made is an infeasible step, not an error.
 pub fn refine(
-    scene: &Scene,
+    problem: &Problem,
     plan: &PlanResult,
     settings: &RefineSettings,
 ) -> Result<Vec<Option<Refinement>>, PlanError> {
     settings.validate()?;
-    let candidates = every_grasp_contacts(&plan.search.grasps, &scene.contact)?;
-    let names: Vec<String> = scene
+    let candidates = every_grasp_contacts(&plan.search.grasps, &problem.contact)?;
+    let names: Vec<String> = problem
         .placement_sets
         .iter()
         .map(|s| s.name.clone())
         .collect();
     plan.tasks
         .iter()
-        .zip(&scene.tasks)
+        .zip(&problem.tasks)
         .map(|(tr, task)| {
             let Some(optimum) = &tr.optimum else {
                 return Ok(None);
             };
             let start_time = Instant::now();
             let starts = start_grasps(
-                scene,
+                problem,
                 plan,
                 &candidates,
                 task,
@@ -204,7 +204,7 @@ pub fn refine(
             let mut outcomes = Vec::with_capacity(starts.len());
             for &(grasp, grid_q) in &starts {
                 outcomes.push(refine_start(
-                    scene, &names, plan, task, grasp, grid_q, settings,
+                    problem, &names, plan, task, grasp, grid_q, settings,
                 )?);
             }
             // The smallest Q over the starts, ties to the earlier start.
@@ -237,7 +237,7 @@ pub fn refine(
 /// placement of the same hand pose are taken together), until `count` starts or no grasp
 /// is left that holds the task.
 fn start_grasps(
-    scene: &Scene,
+    problem: &Problem,
     plan: &PlanResult,
     candidates: &[Vec<crate::contact::GraspContact>],
     task: &Task,
@@ -249,7 +249,7 @@ fn start_grasps(
         let p = search.grasps[grasp].placement;
         search.duplicate_of[p].unwrap_or(p)
     };
-    let settings = quality_settings(&scene.contact);
+    let settings = quality_settings(&problem.contact);
     let mut starts = vec![optimum];
     let mut taken = vec![pose_of(optimum.0)];
     while starts.len() < count {
@@ -384,7 +384,7 @@ fn axes(set: &PlacementSet) -> Result<[Axis; 3], PlacementError> {
 
 /// f(p) at one placement of a set, for one task.
 struct Objective<'a> {
-    scene: &'a Scene,
+    problem: &'a Problem,
     names: &'a [String],
     set: &'a PlacementSet,
     set_index: usize,
@@ -396,10 +396,10 @@ impl Objective<'_> {
     /// The grasp with the smallest Q below `bound` at the placement `params` (ties to the
     /// first grasp), or `None` (infeasible, or nothing below `bound`).
     fn below(&self, params: [f64; 3], bound: f64) -> Result<Option<Found>, PlanError> {
-        let scene = self.scene;
+        let problem = self.problem;
         let one = self.set.at(params);
         let Ok(enumeration) =
-            one.enumerate(self.set_index, &scene.hand.palm().point, &scene.object)
+            one.enumerate(self.set_index, &problem.hand.palm().point, &problem.object)
         else {
             return Ok(None);
         };
@@ -409,11 +409,11 @@ impl Objective<'_> {
         // An error here is about this placement only (the palm off the object, a finger
         // that reaches nothing from it): an infeasible step.
         let Ok(result) = search(
-            &scene.object,
-            &scene.hand,
+            &problem.object,
+            &problem.hand,
             enumeration.placements,
             self.names,
-            &scene.feasible,
+            &problem.feasible,
             &|_| {},
         ) else {
             return Ok(None);
@@ -421,7 +421,7 @@ impl Objective<'_> {
         let mut best: Option<Found> = None;
         let mut bound = bound;
         for grasp in result.grasps {
-            let contacts = grasp_contacts(&grasp, &scene.contact)?;
+            let contacts = grasp_contacts(&grasp, &problem.contact)?;
             let mut ev = GraspEvaluator::new(&contacts, &self.settings)?;
             if let Bounded::Done(Quality::Holds {
                 q, critical_index, ..
@@ -442,7 +442,7 @@ impl Objective<'_> {
 
 /// The compass search from one start (see the module documentation).
 fn refine_start(
-    scene: &Scene,
+    problem: &Problem,
     names: &[String],
     plan: &PlanResult,
     task: &Task,
@@ -453,17 +453,17 @@ fn refine_start(
     let grid_grasp = &plan.search.grasps[grasp];
     let grid_placement = &plan.search.placements[grid_grasp.placement];
     let set_index = grid_placement.set;
-    let set = &scene.placement_sets[set_index];
+    let set = &problem.placement_sets[set_index];
     let axes = axes(set)?;
     let objective = Objective {
-        scene,
+        problem,
         names,
         set,
         set_index,
         task,
         settings: QualitySettings {
             parallel: false,
-            ..quality_settings(&scene.contact)
+            ..quality_settings(&problem.contact)
         },
     };
     let mut x = grid_placement.params.map(|(_, v)| v);
@@ -475,7 +475,7 @@ fn refine_start(
         Some(f) if f.q <= grid_q => f,
         _ => Found {
             q: grid_q,
-            critical_index: grid_critical(scene, grid_grasp, task)?,
+            critical_index: grid_critical(problem, grid_grasp, task)?,
             placement: grid_placement.clone(),
             grasp: FeasibleGrasp {
                 placement: 0,
@@ -549,11 +549,15 @@ fn refine_start(
 
 /// The critical sample of a grid grasp whose Q is `grid_q` (a fresh evaluation, as
 /// Algorithm 3 evaluates its optimum).
-fn grid_critical(scene: &Scene, grasp: &FeasibleGrasp, task: &Task) -> Result<usize, PlanError> {
-    let contacts = grasp_contacts(grasp, &scene.contact)?;
+fn grid_critical(
+    problem: &Problem,
+    grasp: &FeasibleGrasp,
+    task: &Task,
+) -> Result<usize, PlanError> {
+    let contacts = grasp_contacts(grasp, &problem.contact)?;
     let settings = QualitySettings {
         parallel: false,
-        ..quality_settings(&scene.contact)
+        ..quality_settings(&problem.contact)
     };
     Ok(match crate::quality::q(&contacts, &settings, task)? {
         Quality::Holds { critical_index, .. } => critical_index,

@@ -5,8 +5,8 @@
 use super::{PlanResult, Timing};
 use crate::contact::ContactModel;
 use crate::feasible::{FeasibleGrasp, SearchResult};
-use crate::files::scene::Scene;
 use crate::hand::placement::Placement;
+use crate::problem::Problem;
 use crate::quality::classical::{
     classical_metrics, default_torque_scale, ClassicalError, ClassicalMetrics, ClassicalSettings,
 };
@@ -248,17 +248,21 @@ pub struct RefineStartReport {
 }
 
 /// The report of a refinement of `task` (in `scene`).
-pub fn refined_report(scene: &Scene, task: &Task, r: &super::refine::Refinement) -> RefinedReport {
+pub fn refined_report(
+    problem: &Problem,
+    task: &Task,
+    r: &super::refine::Refinement,
+) -> RefinedReport {
     RefinedReport {
         grid_grasp: r.grid_grasp,
         grid_q: r.grid_q,
         q: r.q,
         improvement: r.improvement(),
         critical: critical(task, r.critical_index),
-        placement: placement_map(scene, &r.placement),
+        placement: placement_map(problem, &r.placement),
         hand_pose: PoseReport::from_isometry(&r.placement.object_from_hand),
         joints: r.grasp.fingers.iter().map(|f| f.joints.clone()).collect(),
-        contacts: contact_reports(scene, &r.grasp),
+        contacts: contact_reports(problem, &r.grasp),
         start: r.start,
         starts: r
             .starts
@@ -332,7 +336,7 @@ pub struct Report {
     /// The scene's name.
     pub scene: String,
     /// The scene file, as an absolute path when it could be resolved (`grasplan render`
-    /// reloads the object, hand and tasks from it).
+    /// reloads the object, hand and tasks from it); empty for a problem built in code.
     #[serde(default)]
     pub scene_file: String,
     /// Units.
@@ -452,7 +456,7 @@ pub struct ClassicalOptions {
 /// feasible grasp with `all_grasps` or `rank_by` (in parallel on rayon's pool; the result
 /// does not depend on the number of threads).
 pub fn classical_report(
-    scene: &Scene,
+    problem: &Problem,
     result: &PlanResult,
     options: &ClassicalOptions,
 ) -> Result<ClassicalReport, super::PlanError> {
@@ -460,7 +464,7 @@ pub fn classical_report(
     let (rho, from) = match options.torque_scale {
         Some(r) => (r, "given"),
         None => (
-            default_torque_scale(&scene.object).map_err(classical_error)?,
+            default_torque_scale(&problem.object).map_err(classical_error)?,
             "centroid_to_surface",
         ),
     };
@@ -483,17 +487,17 @@ pub fn classical_report(
     let metrics = ids
         .par_iter()
         .map(|&id| {
-            let contacts = super::grasp_contacts(&result.search.grasps[id], &scene.contact)?;
+            let contacts = super::grasp_contacts(&result.search.grasps[id], &problem.contact)?;
             classical_metrics(
                 &contacts,
-                &scene.contact.model,
-                scene.contact.tangent_basis,
+                &problem.contact.model,
+                problem.contact.tangent_basis,
                 &settings,
             )
             .map_err(classical_error)
         })
         .collect::<Result<Vec<ClassicalMetrics>, super::PlanError>>()?;
-    let edges = match scene.contact.model {
+    let edges = match problem.contact.model {
         ContactModel::Frictionless => None,
         ContactModel::ExactCone => Some(settings.exact_cone_edges),
         ContactModel::LinearizedFriction { edges } | ContactModel::SoftFinger { edges, .. } => {
@@ -531,9 +535,9 @@ pub fn classical_report(
             let q = match best {
                 Some(g) => {
                     let contacts =
-                        super::grasp_contacts(&result.search.grasps[g.grasp], &scene.contact)?;
-                    let qs = super::quality_settings(&scene.contact);
-                    scene
+                        super::grasp_contacts(&result.search.grasps[g.grasp], &problem.contact)?;
+                    let qs = super::quality_settings(&problem.contact);
+                    problem
                         .tasks
                         .iter()
                         .map(|t| {
@@ -564,7 +568,7 @@ pub fn classical_report(
     })
 }
 
-fn classical_error(e: ClassicalError) -> super::PlanError {
+pub(crate) fn classical_error(e: ClassicalError) -> super::PlanError {
     match e {
         ClassicalError::Contact(c) => super::PlanError::Contact(c),
         e => super::PlanError::Quality(crate::quality::QualityError::Solver(e.to_string())),
@@ -651,7 +655,7 @@ pub fn critical(task: &Task, k: usize) -> CriticalReport {
 
 /// One grasp as reported.
 pub fn grasp_report(
-    scene: &Scene,
+    problem: &Problem,
     search: &SearchResult,
     id: usize,
     g: &FeasibleGrasp,
@@ -659,21 +663,21 @@ pub fn grasp_report(
     let pl = &search.placements[g.placement];
     GraspReport {
         id,
-        placement: placement_map(scene, pl),
+        placement: placement_map(problem, pl),
         placement_index: g.placement,
         hand_pose: PoseReport::from_isometry(&pl.object_from_hand),
         same_pose_as_placement: search.duplicate_of[g.placement],
         joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
-        contacts: contact_reports(scene, g),
+        contacts: contact_reports(problem, g),
     }
 }
 
 /// A placement as reported: its set's name and its parameters by name.
-pub fn placement_map(scene: &Scene, pl: &Placement) -> BTreeMap<String, ParamValue> {
+pub fn placement_map(problem: &Problem, pl: &Placement) -> BTreeMap<String, ParamValue> {
     let mut placement = BTreeMap::new();
     placement.insert(
         "set".to_string(),
-        ParamValue::Text(scene.placement_sets[pl.set].name.clone()),
+        ParamValue::Text(problem.placement_sets[pl.set].name.clone()),
     );
     for (name, v) in pl.params {
         placement.insert(name.to_string(), ParamValue::Number(v));
@@ -682,19 +686,19 @@ pub fn placement_map(scene: &Scene, pl: &Placement) -> BTreeMap<String, ParamVal
 }
 
 /// A grasp's contacts as reported: the fingers', then the palm's if it is a contact.
-pub fn contact_reports(scene: &Scene, g: &FeasibleGrasp) -> Vec<ContactReport> {
+pub fn contact_reports(problem: &Problem, g: &FeasibleGrasp) -> Vec<ContactReport> {
     let mut contacts: Vec<ContactReport> = g
         .fingers
         .iter()
         .map(|f| ContactReport {
-            by: scene.hand.fingers()[f.finger].name().to_string(),
+            by: problem.hand.fingers()[f.finger].name().to_string(),
             position: f.position.coords.into(),
             normal: f.inward_normal.into_inner().into(),
-            part: Some(scene.object.parts()[f.part].name.clone()),
+            part: Some(problem.object.parts()[f.part].name.clone()),
             tangents: None,
         })
         .collect();
-    if scene.contact.palm {
+    if problem.contact.palm {
         contacts.push(ContactReport {
             by: "palm".into(),
             position: g.palm.position.coords.into(),
@@ -710,19 +714,24 @@ pub fn contact_reports(scene: &Scene, g: &FeasibleGrasp) -> Vec<ContactReport> {
 /// task, in order).
 pub fn attach_refinements(
     report: &mut Report,
-    scene: &Scene,
+    problem: &Problem,
     refinements: &[Option<super::refine::Refinement>],
 ) {
-    for ((tr, task), r) in report.tasks.iter_mut().zip(&scene.tasks).zip(refinements) {
-        tr.refined = r.as_ref().map(|r| refined_report(scene, task, r));
+    for ((tr, task), r) in report.tasks.iter_mut().zip(&problem.tasks).zip(refinements) {
+        tr.refined = r.as_ref().map(|r| refined_report(problem, task, r));
     }
 }
 
 impl Report {
-    /// Builds the report of `result` for `scene`.
-    pub fn new(scene: &Scene, result: &PlanResult) -> Report {
-        let unit = scene.length_unit.symbol();
-        let (contact_model, edges) = model_name(&scene.contact.model);
+    /// Builds the report of `result` for `problem`, read from `scene_file` (its absolute
+    /// path when it resolves; `scene_file` is empty for a problem built in code).
+    pub fn new(
+        problem: &Problem,
+        scene_file: Option<&std::path::Path>,
+        result: &PlanResult,
+    ) -> Report {
+        let unit = problem.length_unit.symbol();
+        let (contact_model, edges) = model_name(&problem.contact.model);
         let s = &result.search.stats;
         let Timing {
             feasible,
@@ -732,11 +741,15 @@ impl Report {
         } = result.timing;
         Report {
             schema: REPORT_SCHEMA.to_string(),
-            scene: scene.name.clone(),
-            scene_file: std::fs::canonicalize(&scene.path)
-                .unwrap_or_else(|_| scene.path.clone())
-                .display()
-                .to_string(),
+            scene: problem.name.clone(),
+            scene_file: scene_file
+                .map(|p| {
+                    std::fs::canonicalize(p)
+                        .unwrap_or_else(|_| p.to_path_buf())
+                        .display()
+                        .to_string()
+                })
+                .unwrap_or_default(),
             units: UnitsReport {
                 length: unit.to_string(),
                 angle: "rad".to_string(),
@@ -744,18 +757,18 @@ impl Report {
                 moment: format!("N·{unit}"),
             },
             settings: SettingsReport {
-                coupling_tolerance: scene.feasible.coupling_tolerance,
+                coupling_tolerance: problem.feasible.coupling_tolerance,
                 contact_model: contact_model.to_string(),
                 edges,
-                tangent_basis: match scene.contact.tangent_basis {
+                tangent_basis: match problem.contact.tangent_basis {
                     crate::contact::TangentBasis::Paper => "paper",
                     crate::contact::TangentBasis::Centroid => "centroid",
                 }
                 .to_string(),
-                mu: scene.contact.mu,
-                f_max: scene.contact.f_max,
-                palm_contact: scene.contact.palm,
-                search_order: match scene.order {
+                mu: problem.contact.mu,
+                f_max: problem.contact.f_max,
+                palm_contact: problem.contact.palm,
+                search_order: match problem.order {
                     crate::quality::SearchOrder::Paper => "paper",
                     crate::quality::SearchOrder::BestFirst => "best-first",
                 }
@@ -776,12 +789,12 @@ impl Report {
                 .grasps
                 .iter()
                 .enumerate()
-                .map(|(id, g)| grasp_report(scene, &result.search, id, g))
+                .map(|(id, g)| grasp_report(problem, &result.search, id, g))
                 .collect(),
             tasks: result
                 .tasks
                 .iter()
-                .zip(&scene.tasks)
+                .zip(&problem.tasks)
                 .map(|(tr, task)| TaskReport {
                     name: tr.name.clone(),
                     kind: task_kind(task).to_string(),
@@ -793,8 +806,8 @@ impl Report {
                     }),
                     full_evaluations: tr.report.full_evaluations,
                     pruned: tr.report.pruned,
-                    lp_solves: tr.report.solves.lp_solves(&scene.contact.model),
-                    cone_solves: tr.report.solves.cone_solves(&scene.contact.model),
+                    lp_solves: tr.report.solves.lp_solves(&problem.contact.model),
+                    cone_solves: tr.report.solves.cone_solves(&problem.contact.model),
                     q_by_grasp: tr
                         .q_by_grasp
                         .as_ref()
@@ -810,7 +823,7 @@ impl Report {
                 .map(|(tr, row)| CrossReport {
                     optimum_of: tr.name.clone(),
                     grasp: tr.optimum.as_ref().map(|o| o.grasp),
-                    q: scene
+                    q: problem
                         .tasks
                         .iter()
                         .zip(row)
@@ -824,7 +837,7 @@ impl Report {
                 cross_s: cross,
                 total_s: total,
             },
-            meshes: scene
+            meshes: problem
                 .meshes
                 .iter()
                 .map(|m| MeshReport {
@@ -843,7 +856,7 @@ impl Report {
                     cached: m.cached,
                 })
                 .collect(),
-            warnings: scene.warnings.clone(),
+            warnings: problem.warnings.clone(),
             classical: None,
         }
     }

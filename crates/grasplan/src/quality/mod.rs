@@ -30,8 +30,9 @@ pub use evaluator::{
     CONE_CURVE_EDGES, CONE_FINE_EDGES,
 };
 pub use optimum::{
-    optimal_grasp, optimal_grasp_from_scans, optimal_grasp_from_scans_with, optimal_grasp_with,
-    optimal_grasps_with, Optimum, OptimumReport, SearchOrder, REPLAY_MARGIN,
+    optimal_grasp, optimal_grasp_from_scans, optimal_grasp_from_scans_with, optimal_grasp_observed,
+    optimal_grasp_with, optimal_grasps_observed, optimal_grasps_with, Optimum, OptimumReport,
+    SearchOrder, REPLAY_MARGIN,
 };
 
 use crate::contact::{ContactError, ContactModel, GraspContact, TangentBasis, Wrench};
@@ -114,6 +115,9 @@ pub enum QualityError {
     /// The interior-point solver failed (neither optimal nor infeasible).
     #[error("conic solver: {0}")]
     Solver(String),
+    /// The caller stopped the search ([`optimal_grasp_observed`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// σ_min for one external wrench `w_ext` (cold solve): the contacts apply −w_ext.

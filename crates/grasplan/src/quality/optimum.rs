@@ -102,12 +102,29 @@ pub fn optimal_grasp_with(
     task: &Task,
     order: SearchOrder,
 ) -> Result<OptimumReport, QualityError> {
+    optimal_grasp_observed(grasps, settings, task, order, &|| false)
+}
+
+/// [`optimal_grasp_with`], asking `stop` before each candidate's evaluation (and each block
+/// of best-first's bounds): [`QualityError::Cancelled`] once it returns true.
+pub fn optimal_grasp_observed(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    order: SearchOrder,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<OptimumReport, QualityError> {
     let evaluate = |_: usize, bound: f64, ev: &mut Slot<'_>| ev.get()?.quality_bounded(task, bound);
     match order {
-        SearchOrder::Paper => search(grasps, settings, task, evaluate, |_, w, inc, ev| {
-            ev.get()?.sigma_below(w, inc.q)
-        }),
-        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate),
+        SearchOrder::Paper => search(
+            grasps,
+            settings,
+            task,
+            evaluate,
+            |_, w, inc, ev| ev.get()?.sigma_below(w, inc.q),
+            stop,
+        ),
+        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate, stop),
     }
 }
 
@@ -122,7 +139,19 @@ pub fn optimal_grasps_with(
     tasks: &[&Task],
     order: SearchOrder,
 ) -> Result<Vec<OptimumReport>, QualityError> {
-    let one = |task: &&Task| optimal_grasp_with(grasps, settings, task, order);
+    optimal_grasps_observed(grasps, settings, tasks, order, &|| false)
+}
+
+/// [`optimal_grasps_with`], each task's search asking `stop` as
+/// [`optimal_grasp_observed`] does.
+pub fn optimal_grasps_observed(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    tasks: &[&Task],
+    order: SearchOrder,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<OptimumReport>, QualityError> {
+    let one = |task: &&Task| optimal_grasp_observed(grasps, settings, task, order, stop);
     if settings.parallel {
         tasks.par_iter().map(one).collect()
     } else {
@@ -193,15 +222,17 @@ pub fn optimal_grasp_from_scans_with(
         Ok(replay_evaluation(&scans[idx], bound))
     };
     let mut report = match order {
-        SearchOrder::Paper => search(grasps, settings, task, evaluate, |j, w, inc, ev| {
-            let s = scans[j].sigmas[inc.critical_index];
-            if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
-                Ok(s < inc.q)
-            } else {
-                ev.get()?.sigma_below(w, inc.q)
-            }
-        })?,
-        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate)?,
+        SearchOrder::Paper => {
+            search_unstoppable(grasps, settings, task, evaluate, |j, w, inc, ev| {
+                let s = scans[j].sigmas[inc.critical_index];
+                if s.is_finite() && (s - inc.q).abs() > REPLAY_MARGIN * inc.q.abs() {
+                    Ok(s < inc.q)
+                } else {
+                    ev.get()?.sigma_below(w, inc.q)
+                }
+            })?
+        }
+        SearchOrder::BestFirst => search_best_first(grasps, settings, task, evaluate, &|| false)?,
     };
     report.solves += scans.iter().map(|s| s.solves).sum();
     Ok(report)
@@ -247,12 +278,28 @@ impl Slot<'_> {
 /// given. The evaluator argument builds the candidate's evaluator (with `settings`, σ's not
 /// recorded)
 /// on its first call and returns it; it is kept for later steps.
+fn search_unstoppable<E, K>(
+    grasps: &[Vec<GraspContact>],
+    settings: &QualitySettings,
+    task: &Task,
+    evaluate: E,
+    keep: K,
+) -> Result<OptimumReport, QualityError>
+where
+    E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
+    K: Fn(usize, &Wrench, &Optimum, &mut Slot<'_>) -> Result<bool, QualityError> + Sync,
+{
+    search(grasps, settings, task, evaluate, keep, &|| false)
+}
+
+/// [`search_unstoppable`], asking `stop` before each candidate.
 fn search<E, K>(
     grasps: &[Vec<GraspContact>],
     settings: &QualitySettings,
     task: &Task,
     mut evaluate: E,
     keep: K,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<OptimumReport, QualityError>
 where
     E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
@@ -279,6 +326,9 @@ where
     let mut evaluators: Vec<Option<GraspEvaluator>> = (0..grasps.len()).map(|_| None).collect();
     let mut incumbent: Option<Optimum> = None;
     while !remaining.is_empty() {
+        if stop() {
+            return Err(QualityError::Cancelled);
+        }
         // Steps 2 / 5: evaluate the next remaining candidate in index order.
         let idx = remaining.remove(0);
         let bound = incumbent.as_ref().map_or(f64::INFINITY, |o| o.q);
@@ -453,6 +503,7 @@ fn search_best_first<E>(
     settings: &QualitySettings,
     task: &Task,
     mut evaluate: E,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<OptimumReport, QualityError>
 where
     E: FnMut(usize, f64, &mut Slot<'_>) -> Result<Bounded, QualityError>,
@@ -492,6 +543,9 @@ where
     };
     let mut serial_workspace = BoundWorkspace::default();
     while let Some(&top) = heap.peek() {
+        if stop() {
+            return Err(QualityError::Cancelled);
+        }
         if pruned_by(&incumbent, top.bound) {
             // The smallest bound left proves Q ≥ Q̂: so do all the others.
             report.pruned += heap.len();

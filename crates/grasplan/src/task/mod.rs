@@ -220,6 +220,45 @@ impl Task {
         })
     }
 
+    /// A trajectory from its samples: (t_k in s, w_k), in the given order (a table's
+    /// samples, from arrays: a simulator's wrenches over time).
+    ///
+    /// # Errors
+    /// No samples, or a time or wrench component that is not finite, naming the sample.
+    pub fn from_samples(
+        name: impl Into<String>,
+        samples: Vec<(f64, Wrench)>,
+    ) -> Result<Task, TaskError> {
+        if samples.is_empty() {
+            return Err(TaskError::Empty);
+        }
+        for (k, (t, w)) in samples.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(TaskError::NonFinite {
+                    component: "t",
+                    at: format!("sample {k}"),
+                });
+            }
+            if let Some(c) = w.iter().position(|x| !x.is_finite()) {
+                return Err(TaskError::NonFinite {
+                    component: COMPONENTS[c],
+                    at: format!("sample {k} (t = {t})"),
+                });
+            }
+        }
+        Ok(Task {
+            name: name.into(),
+            kind: TaskKind::Table,
+            samples: samples
+                .into_iter()
+                .map(|(t, wrench)| TaskSample {
+                    wrench,
+                    at: SampleAt::Time(t),
+                })
+                .collect(),
+        })
+    }
+
     /// [`Task::from_csv_reader`] on a string.
     pub fn from_csv_str(name: impl Into<String>, text: &str) -> Result<Task, TaskError> {
         Task::from_csv_reader(name, text.as_bytes())

@@ -81,8 +81,12 @@ fn bulb_scene_tasks() -> &'static [Task] {
             &grasplan::files::scene::SceneOverrides::default(),
         )
         .expect("examples/bulb.toml loads");
-        assert_eq!(scene.tasks.len(), 2, "the bulb scene has tasks a and b");
-        scene.tasks
+        assert_eq!(
+            scene.problem.tasks.len(),
+            2,
+            "the bulb scene has tasks a and b"
+        );
+        scene.problem.tasks
     })
 }
 
