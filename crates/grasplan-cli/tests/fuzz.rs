@@ -43,6 +43,8 @@ enum Kind {
     Contacts,
     /// A plan report (JSON): rendered with its scene.
     Report,
+    /// A batch file: loaded, every item's scene loaded (the binary plans them).
+    Batch,
 }
 
 /// How a file kind writes values of each type (the engine's replacements).
@@ -305,6 +307,16 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
             }
             Ok(Ending::Ran)
         }
+        Kind::Batch => match grasplan::files::batch::Batch::load(path) {
+            // An item that cannot be loaded is that item's outcome, in its row.
+            Ok(batch) => {
+                for item in &batch.items {
+                    let _ = item.load(&SceneOverrides::default());
+                }
+                Ok(Ending::Ran)
+            }
+            Err(e) => input_error(path, &e, None),
+        },
         Kind::Report => {
             let text = std::fs::read_to_string(path).unwrap();
             let report: Report = match serde_json::from_str(&text) {
@@ -385,6 +397,8 @@ fn targets() -> Vec<(&'static str, Kind, usize)> {
         ("hands/paper_hand.toml", Kind::Hand, 190),
         ("contacts/bulb_grasp_a.toml", Kind::Contacts, 160),
         ("bulb.report.json", Kind::Report, 130),
+        ("batch/template.toml", Kind::Scene, 60),
+        ("batch/fuzz.toml", Kind::Batch, 60),
     ]
 }
 
@@ -405,6 +419,13 @@ fn fixture() -> Fixture {
     let with_hand = bulb_text.replace("hands/paper_hand.toml", "hands/mutant.toml");
     assert_ne!(with_hand, bulb_text, "the bulb scene names its hand file");
     std::fs::write(dir.join("bulb_with_mutant_hand.toml"), with_hand).unwrap();
+    // A batch of two items: a mesh in the template and a scene.
+    std::fs::write(
+        dir.join("batch/fuzz.toml"),
+        "schema = \"grasplan-batch/1\"\ntemplate = \"template.toml\"\n\n[[item]]\nname = \"box\"\n\
+         mesh = \"meshes/box_0.obj\"\nscale = 1\n\n[[item]]\nname = \"bulb\"\nscene = \"../bulb.toml\"\n",
+    )
+    .unwrap();
     let bulb = load_scene(&dir.join("bulb.toml"), &SceneOverrides::default()).unwrap();
     // The report of the bulb's plan, with Q of every grasp (as `plan --all-q` writes it).
     let result = grasplan::plan::Planner::new(grasplan::plan::PlannerSettings {
@@ -538,6 +559,11 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             .arg("--contacts")
             .arg(&s.path)
             .arg("--json"),
+        Kind::Batch => cmd
+            .arg("batch")
+            .arg(&s.path)
+            .arg("--out")
+            .arg(s.path.with_extension("out")),
         Kind::Report => cmd
             .arg("render")
             .arg(&s.path)
@@ -564,8 +590,14 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             s.what
         );
     } else {
+        // A batch that loads may still have items that fail on their own files (exit 2).
+        let ran = if s.kind == Kind::Batch {
+            matches!(code, Some(0 | 2 | 3))
+        } else {
+            matches!(code, Some(0 | 3))
+        };
         assert!(
-            matches!(code, Some(0 | 3)),
+            ran,
             "{} ({}): the library ran it, the binary exits {code:?}: {stderr}",
             s.path.display(),
             s.what
@@ -579,5 +611,6 @@ fn kind_name(kind: Kind) -> &'static str {
         Kind::Hand => "hand",
         Kind::Contacts => "contacts",
         Kind::Report => "report",
+        Kind::Batch => "batch",
     }
 }
