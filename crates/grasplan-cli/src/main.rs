@@ -98,6 +98,18 @@ enum Command {
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
     },
+    /// Print a hand as grasplan understood it: a grasplan hand file, a hand manifest, or a
+    /// robot file (URDF) with its manifest beside it.
+    Hand {
+        /// The hand file.
+        file: PathBuf,
+        /// The length unit to show lengths in.
+        #[arg(long, value_enum, default_value = "mm")]
+        unit: UnitArg,
+        /// Write the description as JSON to stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Find every feasible grasp (Algorithm 1) only.
     Feasible {
         /// The scene file.
@@ -246,6 +258,15 @@ enum BasisArg {
     Paper,
     /// Frame-independent: o towards the contacts' centroid.
     Centroid,
+}
+
+/// A length unit on the command line.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
+enum UnitArg {
+    /// Millimetres.
+    Mm,
+    /// Metres.
+    M,
 }
 
 /// A contact model given on the command line.
@@ -658,6 +679,22 @@ fn run() -> Result<Outcome, Failure> {
                 out,
                 &pool,
             )
+        }
+        Command::Hand { file, unit, json } => {
+            let unit = match unit {
+                UnitArg::Mm => grasplan::files::LengthUnit::Millimetre,
+                UnitArg::M => grasplan::files::LengthUnit::Metre,
+            };
+            let summary = grasplan::files::hand::describe_hand(file, unit)?;
+            if *json {
+                let text = serde_json::to_string_pretty(&summary)
+                    .context("cannot serialise the hand")?
+                    + "\n";
+                print_out(&text)?;
+            } else {
+                print_out(&output::text::hand(&summary))?;
+            }
+            Ok(Outcome::Found)
         }
         Command::Render {
             report,

@@ -448,3 +448,59 @@ pub fn batch_summary(
     );
     text
 }
+
+/// `grasplan hand`: the hand as grasplan understood it.
+pub fn hand(h: &grasplan::files::hand::HandSummary) -> String {
+    let mut t = String::new();
+    let u = &h.length_unit;
+    let _ = writeln!(t, "hand       {} ({})", h.name, h.file);
+    if let Some(m) = &h.manifest {
+        let _ = writeln!(t, "manifest   {m}");
+    }
+    let _ = writeln!(
+        t,
+        "coupling   {}; palm contact [{:.3}, {:.3}, {:.3}] {u}; approach +z; reach {:.3} {u}",
+        h.coupling, h.palm_point[0], h.palm_point[1], h.palm_point[2], h.reach
+    );
+    for f in &h.fingers {
+        let _ = writeln!(
+            t,
+            "finger     {}: {} joints, s in [{:.4}, {:.4}], {} tip (radius {:.3} {u}), d = [{:.3}, {:.3}, {:.3}]",
+            f.name,
+            f.joints.len(),
+            f.closing_range[0],
+            f.closing_range[1],
+            f.tip,
+            f.tip_radius,
+            f.direction[0],
+            f.direction[1],
+            f.direction[2]
+        );
+        for j in &f.joints {
+            let motion = if j.ratio == 0.0 {
+                format!("held at {:.4}", j.offset)
+            } else {
+                format!("q = {:.4} + {:.4}·s", j.offset, j.ratio)
+            };
+            let _ = writeln!(
+                t,
+                "  joint    {:<24} {:<9} limits [{:.4}, {:.4}]  {motion}",
+                j.name, j.kind, j.limits[0], j.limits[1]
+            );
+        }
+        let _ = writeln!(
+            t,
+            "  tip      open [{:.3}, {:.3}, {:.3}] {u}, closed [{:.3}, {:.3}, {:.3}] {u}",
+            f.tip_open[0],
+            f.tip_open[1],
+            f.tip_open[2],
+            f.tip_closed[0],
+            f.tip_closed[1],
+            f.tip_closed[2]
+        );
+    }
+    for w in &h.warnings {
+        let _ = writeln!(t, "warning    {w}");
+    }
+    t
+}

@@ -122,6 +122,32 @@ pub fn load_hand(path: &Path, length_unit: LengthUnit) -> Result<HandModel, File
     parse_hand(path, &text, length_unit)
 }
 
+/// A hand of any kind a scene's `hand` may name, told apart by content: a grasplan hand
+/// file (`grasplan-hand/1`), a hand manifest (`grasplan-hand-manifest/1`, naming its robot
+/// file), or a robot file (URDF) with its manifest beside it
+/// ([`super::robot::manifest_path`]). Returns the hand and the warnings of loading it.
+///
+/// # Errors
+/// As [`load_hand`], [`super::robot::load_manifest`] and [`super::robot::load_robot`].
+pub fn load_any_hand(
+    path: &Path,
+    length_unit: LengthUnit,
+) -> Result<(HandModel, Vec<String>), FileError> {
+    let text = read(path)?;
+    if super::robot::is_xml(&text) {
+        let r = super::robot::load_robot(path, length_unit)?;
+        return Ok((r.hand, r.warnings));
+    }
+    let schema = toml::from_str::<toml::Table>(&text)
+        .ok()
+        .and_then(|t| t.get("schema").and_then(|s| s.as_str().map(String::from)));
+    if schema.as_deref() == Some(super::robot::MANIFEST_SCHEMA) {
+        let r = super::robot::load_manifest(path, length_unit)?;
+        return Ok((r.hand, r.warnings));
+    }
+    Ok((parse_hand(path, &text, length_unit)?, Vec::new()))
+}
+
 /// Parses the text of a hand file (`path` is used in errors only).
 pub fn parse_hand(
     path: &Path,
@@ -258,4 +284,152 @@ fn build_hand(
     };
     HandModel::new(file.name, palm, fingers, coupling)
         .map_err(|e| FileError::file(path, e.to_string()))
+}
+
+/// A hand as grasplan understood it (`grasplan hand`): fingers, joints with limits and
+/// couplings, the closing range, fingertips, the palm, the reach, warnings. Lengths in the
+/// unit it was loaded in, angles in radians.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct HandSummary {
+    /// The file read (the robot file for a robot hand).
+    pub file: String,
+    /// The manifest, for a robot hand.
+    pub manifest: Option<String>,
+    /// The hand's name.
+    pub name: String,
+    /// "mm" or "m".
+    pub length_unit: String,
+    /// `shared` (one actuator) or `independent`.
+    pub coupling: String,
+    /// The palm contact point in the hand frame.
+    pub palm_point: [f64; 3],
+    /// The approach axis in the hand frame (+z).
+    pub approach_axis: [f64; 3],
+    /// The largest fingertip reach from the hand origin.
+    pub reach: f64,
+    /// The fingers.
+    pub fingers: Vec<FingerSummary>,
+    /// Non-fatal findings.
+    pub warnings: Vec<String>,
+}
+
+/// One finger of a [`HandSummary`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FingerSummary {
+    /// Its name.
+    pub name: String,
+    /// Its joints, palm first.
+    pub joints: Vec<JointSummary>,
+    /// The range of its closing variable s.
+    pub closing_range: [f64; 2],
+    /// `ball` or `shape`.
+    pub tip: String,
+    /// The tip's bounding radius.
+    pub tip_radius: f64,
+    /// The fingertip direction d in its link's frame.
+    pub direction: [f64; 3],
+    /// The tip's reference point in the hand frame, open and closed.
+    pub tip_open: [f64; 3],
+    /// See `tip_open`.
+    pub tip_closed: [f64; 3],
+}
+
+/// One joint of a [`FingerSummary`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct JointSummary {
+    /// Its name (the robot file's; `joint i` for a grasplan hand file).
+    pub name: String,
+    /// `revolute` or `prismatic`.
+    pub kind: String,
+    /// Its limits.
+    pub limits: [f64; 2],
+    /// q = offset + ratio · s.
+    pub ratio: f64,
+    /// See `ratio`.
+    pub offset: f64,
+}
+
+/// Loads any hand ([`load_any_hand`]) and describes it.
+///
+/// # Errors
+/// As [`load_any_hand`].
+pub fn describe_hand(path: &Path, length_unit: LengthUnit) -> Result<HandSummary, FileError> {
+    let text = read(path)?;
+    let (hand, names, manifest, warnings) =
+        if super::robot::is_xml(&text) || text.contains(super::robot::MANIFEST_SCHEMA) {
+            let r = if super::robot::is_xml(&text) {
+                super::robot::load_robot(path, length_unit)?
+            } else {
+                super::robot::load_manifest(path, length_unit)?
+            };
+            (
+                r.hand,
+                Some(r.joint_names),
+                Some(r.manifest_path.display().to_string()),
+                r.warnings,
+            )
+        } else {
+            (
+                parse_hand(path, &text, length_unit)?,
+                None,
+                None,
+                Vec::new(),
+            )
+        };
+    let v = |p: &crate::geometry::Point3| [p.x, p.y, p.z];
+    let fingers = hand
+        .fingers()
+        .iter()
+        .enumerate()
+        .map(|(fi, f)| {
+            let (lo, hi) = f.s_range();
+            FingerSummary {
+                name: f.name().to_string(),
+                joints: f
+                    .joints()
+                    .iter()
+                    .enumerate()
+                    .map(|(ji, j)| JointSummary {
+                        name: names
+                            .as_ref()
+                            .map_or_else(|| format!("joint {ji}"), |n| n[fi][ji].clone()),
+                        kind: match j.kind {
+                            JointKind::Revolute => "revolute",
+                            JointKind::Prismatic => "prismatic",
+                        }
+                        .to_string(),
+                        limits: [j.lower, j.upper],
+                        ratio: j.ratio,
+                        offset: j.offset,
+                    })
+                    .collect(),
+                closing_range: [lo, hi],
+                tip: match f.tip() {
+                    Fingertip::Ball { .. } => "ball",
+                    Fingertip::Shape { .. } => "shape",
+                }
+                .to_string(),
+                tip_radius: f.tip().bounding_radius(),
+                direction: f.direction().into_inner().into(),
+                tip_open: v(&f.tip_point(lo)),
+                tip_closed: v(&f.tip_point(hi)),
+            }
+        })
+        .collect();
+    Ok(HandSummary {
+        file: path.display().to_string(),
+        manifest,
+        name: hand.name().to_string(),
+        length_unit: length_unit.symbol().to_string(),
+        coupling: match hand.coupling() {
+            Coupling::SharedActuator => "shared",
+            Coupling::Independent => "independent",
+        }
+        .to_string(),
+        palm_point: v(&hand.palm().point),
+        approach_axis: [0.0, 0.0, 1.0],
+        reach: hand.reach(),
+        fingers,
+        warnings,
+    })
 }

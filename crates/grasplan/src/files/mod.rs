@@ -9,6 +9,7 @@ pub mod hand;
 pub mod limits;
 pub mod object;
 pub mod placement;
+pub mod robot;
 pub mod scene;
 
 use std::path::{Path, PathBuf};

@@ -372,7 +372,7 @@ fn build_scene(
             format!("hand file {} does not exist", hand_path.display()),
         ));
     }
-    let hand = super::hand::load_hand(&hand_path, unit)?;
+    let (hand, hand_warnings) = super::hand::load_any_hand(&hand_path, unit)?;
 
     // Object.
     let cache = cache_dir(path);
@@ -421,6 +421,7 @@ fn build_scene(
             ))
         }
     };
+    warnings.extend(hand_warnings);
     let reach = hand.reach();
     warnings.extend(meshes.iter().filter_map(|m| units_hint(m, reach, unit)));
 
