@@ -529,3 +529,37 @@ fn plan_refine_reports_each_task_refined_optimum_and_plan_without_it_has_none() 
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("refine.starts"));
 }
+
+/// `grasplan hand` prints every bundled hand's fingers and joints by the file's names, as
+/// text and JSON; a robot file without its manifest exits 2 naming the manifest.
+#[test]
+fn hand_prints_every_bundled_hand() {
+    for (file, joint) in [
+        ("examples/hands/paper_hand.toml", "joint 0"),
+        ("examples/hands/paper_hand.urdf", "hinge_1"),
+        ("examples/hands/paper_hand.grasplan.toml", "hinge_2"),
+        ("hands/barrett_bh280/derived/bh_alone.urdf", "bh_j33_joint"),
+    ] {
+        let out = grasplan()
+            .arg("hand")
+            .arg(root().join(file))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{file}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("finger     finger 1"), "{file}: {text}");
+        assert!(text.contains(joint), "{file}: {text}");
+        let v = json_of(grasplan().arg("hand").arg(root().join(file)).arg("--json"));
+        assert_eq!(v["fingers"].as_array().unwrap().len(), 3, "{file}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let alone = dir.path().join("alone.urdf");
+    std::fs::copy(root().join("examples/hands/paper_hand.urdf"), &alone).unwrap();
+    let out = grasplan().arg("hand").arg(&alone).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("alone.grasplan.toml does not exist"));
+}

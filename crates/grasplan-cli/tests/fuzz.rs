@@ -45,6 +45,9 @@ enum Kind {
     Report,
     /// A batch file: loaded, every item's scene loaded (the binary plans them).
     Batch,
+    /// A URDF robot file: the bulb scene with this hand (and the paper hand's manifest
+    /// naming it), loaded and planned.
+    Robot,
 }
 
 /// How a file kind writes values of each type (the engine's replacements).
@@ -62,6 +65,13 @@ const TOML: Syntax = Syntax {
     boolean: "true",
 };
 
+const XML: Syntax = Syntax {
+    string: "\"x\"",
+    array: "\"1 2\"",
+    table: "<a/>",
+    boolean: "\"true\"",
+};
+
 const JSON: Syntax = Syntax {
     string: "\"x\"",
     array: "[1, 2]",
@@ -73,6 +83,7 @@ impl Kind {
     fn syntax(self) -> &'static Syntax {
         match self {
             Kind::Report => &JSON,
+            Kind::Robot => &XML,
             _ => &TOML,
         }
     }
@@ -156,7 +167,7 @@ fn value_spans(text: &str) -> Vec<(usize, usize)> {
             i += 1;
         } else {
             for word in ["true", "false"] {
-                if text[i..].starts_with(word) {
+                if text.is_char_boundary(i) && text[i..].starts_with(word) {
                     out.push((i, i + word.len()));
                 }
             }
@@ -307,6 +318,14 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
             }
             Ok(Ending::Ran)
         }
+        Kind::Robot => {
+            let scene = fx.dir.join("bulb_with_mutant_urdf.toml");
+            let manifest = fx.dir.join("hands/mutant.grasplan.toml");
+            match load_scene(&scene, &SceneOverrides::default()) {
+                Ok(scene) => plan_scene(&scene),
+                Err(e) => input_error(path, &e, Some(&manifest)),
+            }
+        }
         Kind::Batch => match grasplan::files::batch::Batch::load(path) {
             // An item that cannot be loaded is that item's outcome, in its row.
             Ok(batch) => {
@@ -399,6 +418,8 @@ fn targets() -> Vec<(&'static str, Kind, usize)> {
         ("bulb.report.json", Kind::Report, 130),
         ("batch/template.toml", Kind::Scene, 60),
         ("batch/fuzz.toml", Kind::Batch, 60),
+        ("hands/paper_hand.urdf", Kind::Robot, 120),
+        ("hands/paper_hand.grasplan.toml", Kind::Hand, 80),
     ]
 }
 
@@ -419,6 +440,13 @@ fn fixture() -> Fixture {
     let with_hand = bulb_text.replace("hands/paper_hand.toml", "hands/mutant.toml");
     assert_ne!(with_hand, bulb_text, "the bulb scene names its hand file");
     std::fs::write(dir.join("bulb_with_mutant_hand.toml"), with_hand).unwrap();
+    // The bulb with the URDF mutant, and the paper hand's manifest naming it.
+    let with_urdf = bulb_text.replace("hands/paper_hand.toml", "hands/mutant.urdf");
+    std::fs::write(dir.join("bulb_with_mutant_urdf.toml"), with_urdf).unwrap();
+    let manifest = std::fs::read_to_string(dir.join("hands/paper_hand.grasplan.toml")).unwrap();
+    let for_mutant = manifest.replace("robot = \"paper_hand.urdf\"", "robot = \"mutant.urdf\"");
+    assert_ne!(manifest, for_mutant, "the manifest names its robot file");
+    std::fs::write(dir.join("hands/mutant.grasplan.toml"), for_mutant).unwrap();
     // A batch of two items: a mesh in the template and a scene.
     std::fs::write(
         dir.join("batch/fuzz.toml"),
@@ -559,6 +587,22 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             .arg("--contacts")
             .arg(&s.path)
             .arg("--json"),
+        Kind::Robot => {
+            let stem = name.trim_end_matches(".urdf");
+            let manifest = std::fs::read_to_string(fx.dir.join("hands/paper_hand.grasplan.toml"))
+                .unwrap()
+                .replace(
+                    "robot = \"paper_hand.urdf\"",
+                    &format!("robot = \"{name}\""),
+                );
+            std::fs::write(fx.dir.join(format!("hands/{stem}.grasplan.toml")), manifest).unwrap();
+            let scene = fx.dir.join(format!("bulb-with-{stem}.toml"));
+            let text = std::fs::read_to_string(fx.dir.join("bulb.toml"))
+                .unwrap()
+                .replace("hands/paper_hand.toml", &format!("hands/{name}"));
+            std::fs::write(&scene, text).unwrap();
+            cmd.arg("plan").arg(scene).arg("--json")
+        }
         Kind::Batch => cmd
             .arg("batch")
             .arg(&s.path)
@@ -584,7 +628,9 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             s.what
         );
         assert!(
-            stderr.contains(&name) || (s.kind == Kind::Hand && stderr.contains("bulb-with-")),
+            stderr.contains(&name)
+                || (s.kind == Kind::Hand && stderr.contains("bulb-with-"))
+                || (s.kind == Kind::Robot && stderr.contains(".grasplan.toml")),
             "{} ({}): the message does not name the file: {stderr}",
             s.path.display(),
             s.what
@@ -612,5 +658,6 @@ fn kind_name(kind: Kind) -> &'static str {
         Kind::Contacts => "contacts",
         Kind::Report => "report",
         Kind::Batch => "batch",
+        Kind::Robot => "robot",
     }
 }

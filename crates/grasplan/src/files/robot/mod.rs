@@ -243,7 +243,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             format!("the robot has no link `{palm_link}`"),
         ));
     }
-    for (name, _) in &file.packages {
+    for name in file.packages.keys() {
         if name.is_empty() {
             return Err(field("packages".into(), "an empty package name".into()));
         }

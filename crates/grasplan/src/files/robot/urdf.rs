@@ -440,7 +440,7 @@ impl Ctx<'_, '_> {
                 let v = self.numbers::<3>(a, "xyz", self.required(a, "xyz")?)?;
                 let v = Vector3::from(v);
                 let norm = v.norm();
-                if !(norm > 1e-12) && kind != UrdfJointKind::Fixed {
+                if norm <= 1e-12 && kind != UrdfJointKind::Fixed {
                     return Err(self.err(a, "the axis must be a non-zero vector"));
                 }
                 if norm > 1e-12 {
