@@ -539,6 +539,10 @@ fn hand_prints_every_bundled_hand() {
         ("examples/hands/paper_hand.urdf", "hinge_1"),
         ("examples/hands/paper_hand.grasplan.toml", "hinge_2"),
         ("hands/barrett_bh280/derived/bh_alone.urdf", "bh_j33_joint"),
+        (
+            "hands/wonik_allegro/allegro_hand_ros_v4/src/allegro_hand_description/allegro_hand_description_right.urdf",
+            "joint_15.0",
+        ),
     ] {
         let out = grasplan()
             .arg("hand")
@@ -551,10 +555,11 @@ fn hand_prints_every_bundled_hand() {
             String::from_utf8_lossy(&out.stderr)
         );
         let text = String::from_utf8_lossy(&out.stdout);
-        assert!(text.contains("finger     finger 1"), "{file}: {text}");
+        assert!(text.contains("\nfinger     "), "{file}: {text}");
         assert!(text.contains(joint), "{file}: {text}");
         let v = json_of(grasplan().arg("hand").arg(root().join(file)).arg("--json"));
-        assert_eq!(v["fingers"].as_array().unwrap().len(), 3, "{file}");
+        let fingers = v["fingers"].as_array().unwrap().len();
+        assert!(fingers == 3 || (fingers == 4 && file.contains("allegro")), "{file}");
     }
     let dir = tempfile::tempdir().unwrap();
     let alone = dir.path().join("alone.urdf");

@@ -583,3 +583,40 @@ fn the_urdf_reader_agrees_with_urdf_rs_on_the_bundled_files() {
         }
     }
 }
+
+/// The Allegro hand (four fingers, 16 joints, spheres on fixed tip links) loads with its
+/// held and closing joints as its manifest says, and grasps a ball.
+#[test]
+fn the_allegro_hand_loads_and_grasps_a_ball() {
+    let file = root().join(
+        "hands/wonik_allegro/allegro_hand_ros_v4/src/allegro_hand_description/allegro_hand_description_right.urdf",
+    );
+    let d = describe_hand(&file, LengthUnit::Millimetre).unwrap();
+    assert_eq!(d.fingers.len(), 4);
+    assert_eq!(d.fingers.iter().map(|f| f.joints.len()).sum::<usize>(), 16);
+    let thumb = &d.fingers[3];
+    assert_eq!(
+        (thumb.joints[0].ratio, thumb.joints[0].offset),
+        (0.0, 1.396)
+    );
+    assert_eq!(thumb.tip, "ball");
+    assert!((thumb.tip_radius - 12.0).abs() < 1e-12);
+    // The palm's +x is the approach axis: the palm point is 11.1 mm along it.
+    assert!((d.palm_point[2] - 11.1).abs() < 1e-9, "{:?}", d.palm_point);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("ball.toml");
+    let text = format!(
+        "schema = \"grasplan-scene/1\"\nname = \"ball\"\nunits = {{ length = \"mm\", angle = \"deg\" }}\n\
+         hand = {:?}\n[[object.part]]\nname = \"ball\"\nshape = {{ kind = \"ball\", radius = 40 }}\n\
+         [[placements]]\nname = \"around\"\npatch = {{ kind = \"approach\", directions = \"fibonacci\", count = 10 }}\n\
+         theta = {{ start = 0, stop = 360, step = 90 }}\n[contact]\nmodel = \"linearized\"\nedges = 8\n\
+         mu = 0.5\nf_max = 10\ntangent_basis = \"centroid\"\n[[task]]\nname = \"hold\"\nkind = \"box\"\n\
+         lower = [-1, -1, -1, -10, -10, -10]\nupper = [1, 1, 1, 10, 10, 10]\n",
+        file.display().to_string()
+    );
+    std::fs::write(&scene, text).unwrap();
+    let s = load_scene(&scene, &SceneOverrides::default()).unwrap();
+    let plan = Planner::default().plan(&s.problem).unwrap();
+    assert!(!plan.result.search.grasps.is_empty());
+    assert!(plan.result.tasks[0].optimum.is_some());
+}
