@@ -543,6 +543,10 @@ fn hand_prints_every_bundled_hand() {
             "hands/wonik_allegro/allegro_hand_ros_v4/src/allegro_hand_description/allegro_hand_description_right.urdf",
             "joint_15.0",
         ),
+        (
+            "hands/franka_panda_hand/dex-urdf/robots/hands/panda_gripper/panda_gripper_glb.urdf",
+            "panda_finger_joint2",
+        ),
     ] {
         let out = grasplan()
             .arg("hand")
@@ -559,7 +563,14 @@ fn hand_prints_every_bundled_hand() {
         assert!(text.contains(joint), "{file}: {text}");
         let v = json_of(grasplan().arg("hand").arg(root().join(file)).arg("--json"));
         let fingers = v["fingers"].as_array().unwrap().len();
-        assert!(fingers == 3 || (fingers == 4 && file.contains("allegro")), "{file}");
+        let expected = if file.contains("allegro") {
+            4
+        } else if file.contains("panda") {
+            2
+        } else {
+            3
+        };
+        assert_eq!(fingers, expected, "{file}");
     }
     let dir = tempfile::tempdir().unwrap();
     let alone = dir.path().join("alone.urdf");

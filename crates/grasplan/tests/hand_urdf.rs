@@ -159,13 +159,18 @@ fn barrett_kinematics_agree_with_the_files_transforms_composed_step_by_step() {
             }
         }
     }
-    // The summary names the file's joints and the cross-chain mimic.
+    // The summary names the file's joints.
     let d = describe_hand(&barrett(), LengthUnit::Millimetre).unwrap();
     assert_eq!(d.fingers.len(), 3);
     assert_eq!(d.fingers[2].joints[1].name, "bh_j33_joint");
     assert_eq!(d.fingers[2].joints[1].ratio, m);
     assert_eq!(d.fingers[0].joints[0].ratio, 0.0);
-    assert!(d.warnings.iter().any(|w| w.contains("bh_j21_joint")));
+    // bh_j21_joint follows bh_j11_joint of finger 1, held open: held too.
+    assert_eq!(
+        (d.fingers[1].joints[0].ratio, d.fingers[1].joints[0].offset),
+        (0.0, 0.0)
+    );
+    assert!(d.warnings.is_empty(), "{:?}", d.warnings);
 }
 
 /// A robot file and its manifest written into `dir`: the paper hand's, with `urdf` and
@@ -523,7 +528,12 @@ fn a_robot_file_needs_its_manifest_and_lines_are_those_of_the_element() {
 /// joint of the bundled URDF files: kind, parent, child, origin, axis, limits and mimic.
 #[test]
 fn the_urdf_reader_agrees_with_urdf_rs_on_the_bundled_files() {
-    for file in [root().join("examples/hands/paper_hand.urdf"), barrett()] {
+    for file in [
+        root().join("examples/hands/paper_hand.urdf"),
+        barrett(),
+        root().join("hands/franka_panda_hand/dex-urdf/robots/hands/panda_gripper/panda_gripper_glb.urdf"),
+        root().join("hands/wonik_allegro/allegro_hand_ros_v4/src/allegro_hand_description/allegro_hand_description_right.urdf"),
+    ] {
         let text = std::fs::read_to_string(&file).unwrap();
         let ours = parse_urdf(&file, &text).unwrap();
         let theirs = urdf_rs::read_from_string(&text).unwrap();
@@ -618,5 +628,50 @@ fn the_allegro_hand_loads_and_grasps_a_ball() {
     let s = load_scene(&scene, &SceneOverrides::default()).unwrap();
     let plan = Planner::default().plan(&s.problem).unwrap();
     assert!(!plan.result.search.grasps.is_empty());
+    assert!(plan.result.tasks[0].optimum.is_some());
+}
+
+/// The Franka hand (URDF twin): two prismatic jaws, the second following the first by
+/// `<mimic>` across chains, closing from 40 mm open at one shared rate in millimetres, the
+/// pads (a chosen collision box) as fingertips; it grasps a box between its jaws.
+#[test]
+fn the_franka_hand_closes_both_jaws_together_and_grasps_a_box() {
+    let file = root()
+        .join("hands/franka_panda_hand/dex-urdf/robots/hands/panda_gripper/panda_gripper_glb.urdf");
+    let d = describe_hand(&file, LengthUnit::Millimetre).unwrap();
+    assert_eq!(d.coupling, "shared");
+    for f in &d.fingers {
+        assert_eq!(f.joints[0].kind, "prismatic");
+        assert_eq!((f.joints[0].ratio, f.joints[0].offset), (-1.0, 40.0));
+        assert_eq!(f.closing_range[1], 40.0);
+        assert_eq!(f.tip, "shape");
+    }
+    // Open, the pads' reference points are 2 × (40 + 7.58) mm apart; closed, 2 × 7.58 mm.
+    let gap = |a: [f64; 3], b: [f64; 3]| (a[1] - b[1]).abs();
+    assert!((gap(d.fingers[0].tip_open, d.fingers[1].tip_open) - 95.16).abs() < 1e-9);
+    assert!((gap(d.fingers[0].tip_closed, d.fingers[1].tip_closed) - 15.16).abs() < 1e-9);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("box.toml");
+    let text = format!(
+        "schema = \"grasplan-scene/1\"\nname = \"box\"\nunits = {{ length = \"mm\", angle = \"deg\" }}\n\
+         hand = {:?}\n[[object.part]]\nname = \"box\"\nshape = {{ kind = \"box\", half_extents = [15, 15, 40] }}\n\
+         [[placements]]\nname = \"around\"\npatch = {{ kind = \"approach\", directions = \"fibonacci\", count = 40 }}\n\
+         theta = {{ start = 0, stop = 360, step = 30 }}\n[contact]\nmodel = \"linearized\"\nedges = 8\n\
+         mu = 0.5\nf_max = 10\ntangent_basis = \"centroid\"\n[[task]]\nname = \"hold\"\nkind = \"box\"\n\
+         lower = [-1, -1, -1, -10, -10, -10]\nupper = [1, 1, 1, 10, 10, 10]\n",
+        file.display().to_string()
+    );
+    std::fs::write(&scene, text).unwrap();
+    let s = load_scene(&scene, &SceneOverrides::default()).unwrap();
+    let plan = Planner::default().plan(&s.problem).unwrap();
+    let grasps = &plan.result.search.grasps;
+    assert!(!grasps.is_empty());
+    for g in grasps {
+        // Both jaws at one opening, on opposite faces of the box.
+        let (a, b) = (&g.fingers[0], &g.fingers[1]);
+        assert!((a.s - b.s).abs() <= 1e-6, "{} and {}", a.s, b.s);
+        assert!(a.inward_normal.dot(&b.inward_normal) < -1.0 + 1e-9);
+        assert!(((a.position - b.position).norm() - 30.0).abs() < 30.0 * 0.5);
+    }
     assert!(plan.result.tasks[0].optimum.is_some());
 }

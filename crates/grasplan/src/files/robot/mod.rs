@@ -28,7 +28,8 @@
 //! ```
 //!
 //! The finger's joints become the joints of a [`Finger`]: a closing joint's value is
-//! open + rate·s toward its closed limit, a `<mimic>` joint follows its joint (multiplier,
+//! open + rate·s toward its closed limit (s in radians, or in the scene's length unit when
+//! the finger's first closing joint is prismatic), a `<mimic>` joint follows its joint (multiplier,
 //! offset), any other joint of the chain stays at its open value (default: its lower limit,
 //! 0 if that is in range). Fixed joints are folded into the next origin. Lengths are
 //! converted from metres to the scene's unit. The fingertip is the distal link's collision
@@ -268,9 +269,9 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             "a hand needs at least one finger".into(),
         ));
     }
-    let mut fingers = Vec::with_capacity(file.finger.len());
-    let mut joint_names = Vec::with_capacity(file.finger.len());
-    let mut warnings = Vec::new();
+    // First the chains and closing motions of every finger (a <mimic> may follow a joint
+    // of another finger's chain).
+    let mut plans: Vec<ChainPlan> = Vec::with_capacity(file.finger.len());
     for (fi, f) in file.finger.iter().enumerate() {
         let ff = |s: &str| format!("finger[{fi}].{s}");
         if urdf.link(&f.distal).is_none() {
@@ -338,31 +339,46 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 ));
             }
         }
-        // Each movable joint's (ratio, offset) in s; in the robot's units (rad or m).
-        let affine = |name: &str| -> Result<(f64, f64), String> {
-            let j = urdf.joint(name).expect("checked");
-            let (lo, hi) = limits_of(j);
-            if let Some((_, toward, rate)) = closing.iter().find(|c| c.0 == name) {
-                let open = f.open.get(name).copied().unwrap_or(match toward {
-                    Toward::Upper => lo,
-                    Toward::Lower => hi,
-                });
-                let sign = if *toward == Toward::Upper { 1.0 } else { -1.0 };
-                return Ok((sign * rate, open));
+        plans.push(ChainPlan {
+            chain,
+            closing,
+            open: &f.open,
+        });
+    }
+    let coupling = match file.coupling {
+        CouplingFile::Shared => Coupling::SharedActuator,
+        CouplingFile::Independent => Coupling::Independent,
+    };
+    let mut fingers = Vec::with_capacity(file.finger.len());
+    let mut joint_names = Vec::with_capacity(file.finger.len());
+    let mut warnings = Vec::new();
+    for (fi, f) in file.finger.iter().enumerate() {
+        let ff = |s: &str| format!("finger[{fi}].{s}");
+        let chain = &plans[fi].chain;
+        // The closing variable s is in the unit of the finger's first closing joint: radians,
+        // or the scene's length unit for a prismatic one (a parallel jaw's opening); a finger
+        // that only follows another's joints takes that finger's unit.
+        let s_unit = |g: usize| -> f64 {
+            let first = plans[g].closing.first().map(|c| c.0.clone()).or_else(|| {
+                plans[g].chain.iter().find_map(|j| {
+                    let m = j.mimic.as_ref()?;
+                    let owner = plans
+                        .iter()
+                        .find(|p| p.chain.iter().any(|c| c.name == m.joint))?;
+                    owner.closing.first().map(|c| c.0.clone())
+                })
+            });
+            match first.and_then(|n| urdf.joint(&n)).map(|j| j.kind) {
+                Some(UrdfJointKind::Prismatic) => k,
+                _ => 1.0,
             }
-            Ok((
-                0.0,
-                f.open
-                    .get(name)
-                    .copied()
-                    .unwrap_or(if lo <= 0.0 && 0.0 <= hi { 0.0 } else { lo }),
-            ))
         };
+        let s_unit = s_unit(fi);
         let mut joints = Vec::new();
         let mut names = Vec::new();
         // The scaled origins of fixed joints not yet folded into a movable one.
         let mut pending: Option<Isometry3> = None;
-        for j in &chain {
+        for j in chain {
             let scaled = Isometry3::from_parts(
                 Translation3::from(j.origin.translation.vector * k),
                 j.origin.rotation,
@@ -373,26 +389,39 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 continue;
             }
             let (ratio, offset) = match &j.mimic {
-                Some(m) if chain_names.contains(&m.joint.as_str()) => {
-                    let (r, o) = affine(&m.joint).map_err(|e| field(ff("close"), e))?;
+                Some(m) => {
+                    let owner = plans
+                        .iter()
+                        .position(|p| p.chain.iter().any(|c| c.name == m.joint));
+                    let (r, o) = match owner {
+                        Some(g) => plans[g].affine(&urdf, &m.joint),
+                        // A joint on no finger's chain stays at its open value.
+                        None => ChainPlan::held(&urdf, &m.joint),
+                    };
+                    if owner != Some(fi) && r != 0.0 && coupling == Coupling::Independent {
+                        return Err(field(
+                            ff("distal"),
+                            format!(
+                                "joint `{}` mimics `{}` of another finger, which closes: the \
+                                 fingers move together (`coupling = \"shared\"`)",
+                                j.name, m.joint
+                            ),
+                        ));
+                    }
+                    if owner.is_none() {
+                        warnings.push(format!(
+                            "{}: finger `{}`: joint `{}` mimics `{}`, on no finger's chain; it \
+                             stays at {}",
+                            path.display(),
+                            f.name,
+                            j.name,
+                            m.joint,
+                            m.multiplier * o + m.offset
+                        ));
+                    }
                     (m.multiplier * r, m.multiplier * o + m.offset)
                 }
-                Some(m) => {
-                    // Mimics a joint of another chain: it stays where that joint's open value
-                    // puts it.
-                    let (_, o) = affine(&m.joint).map_err(|e| field(ff("close"), e))?;
-                    warnings.push(format!(
-                        "{}: finger `{}`: joint `{}` mimics `{}` of another chain; it stays at {} \
-                         (that joint's open value)",
-                        path.display(),
-                        f.name,
-                        j.name,
-                        m.joint,
-                        m.multiplier * o + m.offset
-                    ));
-                    (0.0, m.multiplier * o + m.offset)
-                }
-                None => affine(&j.name).map_err(|e| field(ff("close"), e))?,
+                None => plans[fi].affine(&urdf, &j.name),
             };
             let (lo, hi) = limits_of(j);
             let (kind, s) = match j.kind {
@@ -405,7 +434,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 axis: Unit::new_normalize(j.axis),
                 lower: lo * s,
                 upper: hi * s,
-                ratio: ratio * s,
+                ratio: ratio * s / s_unit,
                 offset: offset * s,
             });
             names.push(j.name.clone());
@@ -464,10 +493,6 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
         fingers.push(finger);
         joint_names.push(names);
     }
-    let coupling = match file.coupling {
-        CouplingFile::Shared => Coupling::SharedActuator,
-        CouplingFile::Independent => Coupling::Independent,
-    };
     let name = file.name.clone().unwrap_or_else(|| urdf.name.clone());
     let hand = HandModel::new(name, Palm { point: palm_point }, fingers, coupling)
         .map_err(|e| FileError::file(path, e.to_string()))?;
@@ -479,6 +504,42 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
         joint_names,
         warnings,
     })
+}
+
+/// A finger's chain (palm first), its closing joints (name, direction, rate) and the open
+/// values its manifest gives.
+struct ChainPlan<'a> {
+    chain: Vec<&'a urdf::UrdfJoint>,
+    closing: Vec<(String, Toward, f64)>,
+    open: &'a BTreeMap<String, f64>,
+}
+
+impl ChainPlan<'_> {
+    /// The joint's (ratio, offset) in the finger's closing variable s, in the robot's units
+    /// (rad or m): a closing joint from its open value toward its closed limit; any other
+    /// joint held at its open value.
+    fn affine(&self, urdf: &Urdf, name: &str) -> (f64, f64) {
+        let j = urdf.joint(name).expect("checked");
+        let (lo, hi) = limits_of(j);
+        if let Some((_, toward, rate)) = self.closing.iter().find(|c| c.0 == name) {
+            let open = self.open.get(name).copied().unwrap_or(match toward {
+                Toward::Upper => lo,
+                Toward::Lower => hi,
+            });
+            let sign = if *toward == Toward::Upper { 1.0 } else { -1.0 };
+            return (sign * rate, open);
+        }
+        match self.open.get(name) {
+            Some(&v) => (0.0, v),
+            None => Self::held(urdf, name),
+        }
+    }
+
+    /// A joint no manifest moves: held at 0 if its limits allow, else at its lower limit.
+    fn held(urdf: &Urdf, name: &str) -> (f64, f64) {
+        let (lo, hi) = limits_of(urdf.joint(name).expect("checked"));
+        (0.0, if lo <= 0.0 && 0.0 <= hi { 0.0 } else { lo })
+    }
 }
 
 fn limits_of(j: &urdf::UrdfJoint) -> (f64, f64) {
