@@ -352,6 +352,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
     let mut fingers = Vec::with_capacity(file.finger.len());
     let mut joint_names = Vec::with_capacity(file.finger.len());
     let mut warnings = Vec::new();
+    let mut hulls = HullCache::new();
     for (fi, f) in file.finger.iter().enumerate() {
         let ff = |s: &str| format!("finger[{fi}].{s}");
         let chain = &plans[fi].chain;
@@ -479,15 +480,17 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             g.origin.rotation,
         );
         let pose = pending.map_or(g_origin, |p| p * g_origin);
-        let tip = fingertip(&robot_path, dir, &file, &g.shape, pose, k).map_err(|e| match e {
-            TipError::File(e) => e,
-            TipError::Msg(m) => FileError {
-                path: robot_path.clone(),
-                line: Some(g.line),
-                field: Some(format!("<link name=\"{}\"> <collision>", f.distal)),
-                message: m,
+        let tip = fingertip(&robot_path, dir, &file, &g.shape, pose, k, &mut hulls).map_err(
+            |e| match e {
+                TipError::File(e) => e,
+                TipError::Msg(m) => FileError {
+                    path: robot_path.clone(),
+                    line: Some(g.line),
+                    field: Some(format!("<link name=\"{}\"> <collision>", f.distal)),
+                    message: m,
+                },
             },
-        })?;
+        )?;
         let finger = Finger::new(f.name.clone(), joints, tip, Vector3::from(f.direction))
             .map_err(|e| field(format!("finger[{fi}]"), e.to_string()))?;
         fingers.push(finger);
@@ -555,6 +558,10 @@ enum TipError {
     Msg(String),
 }
 
+/// The hulls of the fingertip meshes loaded so far, by file and scale (fingers with the
+/// same tip mesh share one hull).
+type HullCache = std::collections::HashMap<(PathBuf, u64), Arc<dyn ConvexShape>>;
+
 /// The fingertip of collision `shape` at `pose` (link_from_shape, scaled).
 fn fingertip(
     robot: &Path,
@@ -563,6 +570,7 @@ fn fingertip(
     shape: &UrdfShape,
     pose: Isometry3,
     k: f64,
+    hulls: &mut HullCache,
 ) -> Result<Fingertip, TipError> {
     let msg = |e: crate::geometry::GeometryError| TipError::Msg(e.to_string());
     let shape: Arc<dyn ConvexShape> = match shape {
@@ -589,10 +597,20 @@ fn fingertip(
                 )));
             }
             let file = resolve_mesh(robot, manifest_dir, manifest, filename)?;
-            let (mesh, _) = crate::mesh::TriMesh::load(&file, scale[0] * k).map_err(|e| {
-                TipError::File(FileError::file(&file, format!("fingertip mesh: {e}")))
-            })?;
-            Arc::new(ConvexPolytope::from_points(&mesh.vertices).map_err(msg)?)
+            let key = (file.clone(), (scale[0] * k).to_bits());
+            match hulls.get(&key) {
+                Some(hull) => hull.clone(),
+                None => {
+                    let (mesh, _) =
+                        crate::mesh::TriMesh::load(&file, scale[0] * k).map_err(|e| {
+                            TipError::File(FileError::file(&file, format!("fingertip mesh: {e}")))
+                        })?;
+                    let hull: Arc<dyn ConvexShape> =
+                        Arc::new(ConvexPolytope::from_points(&mesh.vertices).map_err(msg)?);
+                    hulls.insert(key, hull.clone());
+                    hull
+                }
+            }
         }
     };
     Ok(Fingertip::Shape { shape, pose })
