@@ -73,16 +73,33 @@ fn contacts_block(
         "  placement  {}",
         placement_map_text(problem, placement)
     );
+    // Revolute joints in rad (and as a multiple of π), prismatic ones in the length unit.
+    let fingers = problem.hand.fingers();
+    let mut prismatic = false;
     let joints: Vec<String> = joints
         .iter()
-        .map(|j| {
+        .enumerate()
+        .map(|(fi, j)| {
             j.iter()
-                .map(|q| format!("{q:.6} ({:.4}π)", q / std::f64::consts::PI))
+                .enumerate()
+                .map(|(ji, q)| {
+                    let kind = fingers
+                        .get(fi)
+                        .and_then(|f| f.joints().get(ji))
+                        .map(|j| j.kind);
+                    if kind == Some(grasplan::hand::JointKind::Prismatic) {
+                        prismatic = true;
+                        format!("{q:.6} {unit}")
+                    } else {
+                        format!("{q:.6} ({:.4}π)", q / std::f64::consts::PI)
+                    }
+                })
                 .collect::<Vec<_>>()
                 .join(" ")
         })
         .collect();
-    let _ = writeln!(out, "  joints     {} [rad]", joints.join(", "));
+    let units = if prismatic { "" } else { " [rad]" };
+    let _ = writeln!(out, "  joints     {}{units}", joints.join(", "));
     let _ = writeln!(
         out,
         "  contacts   {:<10} {:>28}   {:>26}   part",
