@@ -594,6 +594,30 @@ fn the_urdf_reader_agrees_with_urdf_rs_on_the_bundled_files() {
     }
 }
 
+/// A scene in `dir` of `hand` holding one part of `shape`, approached from `directions`
+/// directions rolled in steps of `step` degrees, with a wrench box to hold.
+fn scene_with(
+    dir: &Path,
+    hand: &Path,
+    name: &str,
+    shape: &str,
+    directions: usize,
+    step: usize,
+) -> PathBuf {
+    let scene = dir.join(format!("{name}.toml"));
+    let text = format!(
+        "schema = \"grasplan-scene/1\"\nname = \"{name}\"\nunits = {{ length = \"mm\", angle = \"deg\" }}\n\
+         hand = {:?}\n[[object.part]]\nname = \"{name}\"\nshape = {shape}\n\
+         [[placements]]\nname = \"around\"\npatch = {{ kind = \"approach\", directions = \"fibonacci\", count = {directions} }}\n\
+         theta = {{ start = 0, stop = 360, step = {step} }}\n[contact]\nmodel = \"linearized\"\nedges = 8\n\
+         mu = 0.5\nf_max = 10\ntangent_basis = \"centroid\"\n[[task]]\nname = \"hold\"\nkind = \"box\"\n\
+         lower = [-1, -1, -1, -10, -10, -10]\nupper = [1, 1, 1, 10, 10, 10]\n",
+        hand.display().to_string()
+    );
+    std::fs::write(&scene, text).unwrap();
+    scene
+}
+
 /// The Allegro hand (four fingers, 16 joints, spheres on fixed tip links) loads with its
 /// held and closing joints as its manifest says, and grasps a ball.
 #[test]
@@ -614,17 +638,14 @@ fn the_allegro_hand_loads_and_grasps_a_ball() {
     // The palm's +x is the approach axis: the palm point is 11.1 mm along it.
     assert!((d.palm_point[2] - 11.1).abs() < 1e-9, "{:?}", d.palm_point);
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("ball.toml");
-    let text = format!(
-        "schema = \"grasplan-scene/1\"\nname = \"ball\"\nunits = {{ length = \"mm\", angle = \"deg\" }}\n\
-         hand = {:?}\n[[object.part]]\nname = \"ball\"\nshape = {{ kind = \"ball\", radius = 40 }}\n\
-         [[placements]]\nname = \"around\"\npatch = {{ kind = \"approach\", directions = \"fibonacci\", count = 10 }}\n\
-         theta = {{ start = 0, stop = 360, step = 90 }}\n[contact]\nmodel = \"linearized\"\nedges = 8\n\
-         mu = 0.5\nf_max = 10\ntangent_basis = \"centroid\"\n[[task]]\nname = \"hold\"\nkind = \"box\"\n\
-         lower = [-1, -1, -1, -10, -10, -10]\nupper = [1, 1, 1, 10, 10, 10]\n",
-        file.display().to_string()
+    let scene = scene_with(
+        dir.path(),
+        &file,
+        "ball",
+        "{ kind = \"ball\", radius = 40 }",
+        10,
+        90,
     );
-    std::fs::write(&scene, text).unwrap();
     let s = load_scene(&scene, &SceneOverrides::default()).unwrap();
     let plan = Planner::default().plan(&s.problem).unwrap();
     assert!(!plan.result.search.grasps.is_empty());
@@ -651,17 +672,8 @@ fn the_franka_hand_closes_both_jaws_together_and_grasps_a_box() {
     assert!((gap(d.fingers[0].tip_open, d.fingers[1].tip_open) - 95.16).abs() < 1e-9);
     assert!((gap(d.fingers[0].tip_closed, d.fingers[1].tip_closed) - 15.16).abs() < 1e-9);
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("box.toml");
-    let text = format!(
-        "schema = \"grasplan-scene/1\"\nname = \"box\"\nunits = {{ length = \"mm\", angle = \"deg\" }}\n\
-         hand = {:?}\n[[object.part]]\nname = \"box\"\nshape = {{ kind = \"box\", half_extents = [15, 15, 40] }}\n\
-         [[placements]]\nname = \"around\"\npatch = {{ kind = \"approach\", directions = \"fibonacci\", count = 40 }}\n\
-         theta = {{ start = 0, stop = 360, step = 30 }}\n[contact]\nmodel = \"linearized\"\nedges = 8\n\
-         mu = 0.5\nf_max = 10\ntangent_basis = \"centroid\"\n[[task]]\nname = \"hold\"\nkind = \"box\"\n\
-         lower = [-1, -1, -1, -10, -10, -10]\nupper = [1, 1, 1, 10, 10, 10]\n",
-        file.display().to_string()
-    );
-    std::fs::write(&scene, text).unwrap();
+    let box_shape = "{ kind = \"box\", half_extents = [15, 15, 40] }";
+    let scene = scene_with(dir.path(), &file, "box", box_shape, 40, 30);
     let s = load_scene(&scene, &SceneOverrides::default()).unwrap();
     let plan = Planner::default().plan(&s.problem).unwrap();
     let grasps = &plan.result.search.grasps;

@@ -51,11 +51,21 @@ struct HandFile {
     finger: Vec<FingerFile>,
 }
 
+/// A hand's `coupling` (hand files and hand manifests).
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "lowercase")]
-enum CouplingFile {
+pub(crate) enum CouplingFile {
     Shared,
     Independent,
+}
+
+impl CouplingFile {
+    pub(crate) fn coupling(self) -> Coupling {
+        match self {
+            CouplingFile::Shared => Coupling::SharedActuator,
+            CouplingFile::Independent => Coupling::Independent,
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -278,10 +288,7 @@ fn build_hand(
     let palm = Palm {
         point: Point3::from(v3(file.palm.point, k)),
     };
-    let coupling = match file.coupling {
-        CouplingFile::Shared => Coupling::SharedActuator,
-        CouplingFile::Independent => Coupling::Independent,
-    };
+    let coupling = file.coupling.coupling();
     HandModel::new(file.name, palm, fingers, coupling)
         .map_err(|e| FileError::file(path, e.to_string()))
 }

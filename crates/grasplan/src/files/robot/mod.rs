@@ -38,11 +38,13 @@
 
 pub mod urdf;
 
+use super::hand::CouplingFile;
+use super::object::PoseFile;
 use super::{parse_toml, read, FileError, LengthUnit};
 use crate::geometry::shapes::{Capsule, ConvexPolytope, Cuboid, Cylinder};
 use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Palm};
-use nalgebra::{Translation3, Unit, UnitQuaternion};
+use nalgebra::{Translation3, Unit};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -68,27 +70,11 @@ struct ManifestFile {
     finger: Vec<FingerFile>,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "snake_case")]
-enum CouplingFile {
-    Shared,
-    Independent,
-}
-
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PalmFile {
     link: String,
     point: [f64; 3],
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PoseFile {
-    #[serde(default)]
-    xyz: [f64; 3],
-    #[serde(default)]
-    rpy: [f64; 3],
 }
 
 #[derive(Debug, Deserialize)]
@@ -251,13 +237,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
     }
     let scale = |v: [f64; 3]| Vector3::new(v[0] * k, v[1] * k, v[2] * k);
     // palm_link_from_hand, and its inverse applied to every first joint.
-    let hand_from_palm = file.hand_frame.as_ref().map(|p| {
-        Isometry3::from_parts(
-            Translation3::from(scale(p.xyz)),
-            UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
-        )
-        .inverse()
-    });
+    let hand_from_palm = file.hand_frame.map(|p| p.to_isometry(k, 1.0).inverse());
     let palm_point = Point3::from(scale(file.palm.point));
     let palm_point = match &hand_from_palm {
         Some(t) => t * palm_point,
@@ -345,10 +325,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             open: &f.open,
         });
     }
-    let coupling = match file.coupling {
-        CouplingFile::Shared => Coupling::SharedActuator,
-        CouplingFile::Independent => Coupling::Independent,
-    };
+    let coupling = file.coupling.coupling();
     let mut fingers = Vec::with_capacity(file.finger.len());
     let mut joint_names = Vec::with_capacity(file.finger.len());
     let mut warnings = Vec::new();
