@@ -14,6 +14,17 @@ fn grasplan() -> Command {
     Command::cargo_bin("grasplan").unwrap()
 }
 
+/// `grasplan batch FILE --out OUT`, run to its end.
+fn batch(file: &Path, out: &Path) -> std::process::Output {
+    grasplan()
+        .arg("batch")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 /// A dataset in a fresh folder: the batch example's template (its hand by absolute path),
 /// three of its meshes, a mesh that is not a mesh, and the bulb's scene.
 fn dataset() -> tempfile::TempDir {
@@ -60,13 +71,7 @@ fn a_broken_item_is_reported_and_the_others_finish_then_a_rerun_plans_nothing_ag
     let data = dataset();
     let d = data.path();
     let out = d.join("out");
-    let first = grasplan()
-        .arg("batch")
-        .arg(d.join("batch.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let first = batch(&d.join("batch.toml"), &out);
     // A broken item is bad input: exit 2, after every other item was planned.
     assert_eq!(first.status.code(), Some(2));
     let stdout = String::from_utf8_lossy(&first.stdout);
@@ -118,13 +123,7 @@ fn a_broken_item_is_reported_and_the_others_finish_then_a_rerun_plans_nothing_ag
         .unwrap();
     std::fs::remove_file(out.join("reports/sphere_1.json")).unwrap();
     std::fs::remove_file(out.join("results.csv")).unwrap();
-    let second = grasplan()
-        .arg("batch")
-        .arg(d.join("batch.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let second = batch(&d.join("batch.toml"), &out);
     assert_eq!(second.status.code(), Some(2));
     let stdout = String::from_utf8_lossy(&second.stdout);
     assert!(stdout.contains("1 failed; 3 done before"), "{stdout}");
@@ -175,13 +174,7 @@ fn the_folder_form_gives_the_batch_files_rows() {
     assert_eq!(items, ["box_0", "lblock_0", "sphere_1"]);
     // The same items from the batch file: the same rows but for the times.
     let by_file = d.join("by_file");
-    let _ = grasplan()
-        .arg("batch")
-        .arg(d.join("batch.toml"))
-        .arg("--out")
-        .arg(&by_file)
-        .output()
-        .unwrap();
+    let _ = batch(&d.join("batch.toml"), &by_file);
     let f = table(&by_file);
     for row in &t[1..] {
         let other = f.iter().find(|r| r[0] == row[0]).unwrap();
@@ -205,13 +198,7 @@ fn a_bad_batch_file_names_its_field_and_line() {
                 [[item]]\nname = \"a\"\nmesh = \"meshes/box_0.obj\"\n\
                 [[item]]\nname = \"a\"\nmesh = \"meshes/lblock_0.obj\"\n";
     std::fs::write(d.join("twice.toml"), text).unwrap();
-    let out = grasplan()
-        .arg("batch")
-        .arg(d.join("twice.toml"))
-        .arg("--out")
-        .arg(d.join("o"))
-        .output()
-        .unwrap();
+    let out = batch(&d.join("twice.toml"), &d.join("o"));
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -220,13 +207,7 @@ fn a_bad_batch_file_names_its_field_and_line() {
     );
     let text = "schema = \"grasplan-batch/1\"\n[[item]]\nname = \"x\"\nmesh = \"m.obj\"\n";
     std::fs::write(d.join("untemplated.toml"), text).unwrap();
-    let out = grasplan()
-        .arg("batch")
-        .arg(d.join("untemplated.toml"))
-        .arg("--out")
-        .arg(d.join("o"))
-        .output()
-        .unwrap();
+    let out = batch(&d.join("untemplated.toml"), &d.join("o"));
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
