@@ -367,11 +367,16 @@ fn print_out(text: &str) -> Result<(), Failure> {
 
 fn emit_json(common: &Common, value: &impl serde::Serialize) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).context("cannot serialise the report")? + "\n";
+    emit_json_text(common, &text)
+}
+
+/// Writes a JSON report's `text` to `--out` and, with `--json`, to stdout.
+fn emit_json_text(common: &Common, text: &str) -> Result<(), Failure> {
     if let Some(out) = &common.out {
-        write_atomically(out, &text)?;
+        write_atomically(out, text)?;
     }
     if common.json {
-        print_out(&text)?;
+        print_out(text)?;
     }
     Ok(())
 }
@@ -475,7 +480,9 @@ fn run_plan(
         report.classical = Some(c);
     }
     if common.json || common.out.is_some() {
-        emit_json(common, &output::json::shown_report(&report, all_q))?;
+        let text = grasplan::plan::report::report_json(&report, all_q)
+            .context("cannot serialise the report")?;
+        emit_json_text(common, &text)?;
     }
     if !common.json {
         print_out(&output::text::summary(

@@ -1,7 +1,7 @@
-//! Output formats: a readable text summary and the JSON report; the `quality` command; the
-//! figures (`plan --figures`, `render`).
+//! Output formats: a readable text summary (the JSON report is the library's
+//! `plan::report::report_json`); the `quality` command; the figures (`plan --figures`,
+//! `render`).
 
 pub mod figures;
-pub mod json;
 pub mod quality;
 pub mod text;

@@ -13,6 +13,7 @@ use crate::quality::classical::{
 use crate::quality::Quality;
 use crate::task::{SampleAt, Task, TaskKind};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 /// The report's schema identifier.
@@ -847,4 +848,27 @@ impl Report {
             classical: None,
         }
     }
+}
+
+/// The report as `plan` writes it: Q of every grasp (`q_by_grasp`, which `plan --figures`
+/// computes for its Q maps) only with `all_q`. (A feasible-only report has no task
+/// sections: they are empty, and empty ones are not written.)
+pub fn shown_report(report: &Report, all_q: bool) -> Cow<'_, Report> {
+    if all_q || report.tasks.iter().all(|t| t.q_by_grasp.is_none()) {
+        return Cow::Borrowed(report);
+    }
+    let mut shown = report.clone();
+    for t in &mut shown.tasks {
+        t.q_by_grasp = None;
+    }
+    Cow::Owned(shown)
+}
+
+/// The JSON text of [`shown_report`] as `plan --json` prints it (pretty, with a final
+/// newline): the CLI and the Python package write it through this one function.
+///
+/// # Errors
+/// Only if serialisation fails (it does not for a report built by [`Report::new`]).
+pub fn report_json(report: &Report, all_q: bool) -> Result<String, serde_json::Error> {
+    Ok(serde_json::to_string_pretty(&shown_report(report, all_q))? + "\n")
 }

@@ -1,0 +1,168 @@
+"""Type stubs of the extension module ``grasplan._grasplan`` (re-exported by ``grasplan``)."""
+
+import os
+from typing import Dict, List, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class Error(Exception):
+    """The base of every error grasplan raises."""
+
+class InputError(Error, ValueError):
+    """Bad input: a file, an array or an argument.
+
+    ``file`` is the file the error is in, ``line`` its 1-based line, ``field`` the field of
+    the file or the argument of the call (``None`` where unknown).
+    """
+
+    file: Optional[str]
+    line: Optional[int]
+    field: Optional[str]
+
+class PlanError(Error):
+    """A computation that failed on valid input (a solver failure)."""
+
+class Optimum:
+    """The optimum of one task: the grasp of least Q among the feasible grasps."""
+
+    @property
+    def task(self) -> str:
+        """The task's name."""
+    @property
+    def grasp(self) -> int:
+        """The optimal grasp's id (index into ``Plan.grasps``)."""
+    @property
+    def q(self) -> float:
+        """Its Q = max_k σ_min,k (at most 1 holds the task within the force bounds)."""
+    @property
+    def critical_index(self) -> int:
+        """The critical sample k̂ (0-based; the lowest k with σ_min,k = Q)."""
+    @property
+    def critical_time(self) -> Optional[float]:
+        """The critical sample's time (s) for a trajectory, ``None`` for a polytope."""
+
+class Grasp:
+    """One feasible grasp's contacts: the fingertips, then the palm if it is a contact."""
+
+    @property
+    def id(self) -> int:
+        """The grasp's id."""
+    @property
+    def contact_names(self) -> List[str]:
+        """Who makes each contact: a finger's name, or ``"palm"``."""
+    @property
+    def positions(self) -> npt.NDArray[np.float64]:
+        """Contact positions r_i, shape (n, 3), object frame, the scene's length unit."""
+    @property
+    def normals(self) -> npt.NDArray[np.float64]:
+        """Unit inward normals n_i, shape (n, 3)."""
+    @property
+    def tangents(self) -> npt.NDArray[np.float64]:
+        """Explicit tangents (o_i, t_i), shape (n, 2, 3); NaN rows where the scene's basis applies."""
+
+class Plan:
+    """The result of :func:`plan_scene`."""
+
+    def report_json(self) -> str:
+        """The JSON report, the same text as ``grasplan plan --json`` (``--all-q`` with ``all_q``)."""
+    @property
+    def feasible_count(self) -> int:
+        """The number of feasible grasps (every placement counted)."""
+    @property
+    def scene(self) -> str:
+        """The scene's name."""
+    @property
+    def task_names(self) -> List[str]:
+        """The tasks' names, in scene order."""
+    @property
+    def optima(self) -> Dict[str, Optional[Optimum]]:
+        """Each task's optimum by name (``None``: no feasible grasp holds the task)."""
+    def optimum(self, task: str) -> Optional[Optimum]:
+        """The optimum of ``task`` (``None``: no feasible grasp holds it)."""
+    def q_by_grasp(self, task: str) -> npt.NDArray[np.float64]:
+        """Q of every feasible grasp under ``task``, NaN where it cannot hold it (needs ``all_q``)."""
+    def wrenches(self, task: str) -> npt.NDArray[np.float64]:
+        """The external wrenches w_k of ``task``, shape (K, 6)."""
+    def sample_times(self, task: str) -> npt.NDArray[np.float64]:
+        """The sample times t_k (s) of ``task``, shape (K,); NaN for a polytope's vertices."""
+    @property
+    def grasps(self) -> List[Grasp]:
+        """The feasible grasps, by id."""
+    @property
+    def settings(self) -> Dict[str, object]:
+        """The settings of the run (contact model, edges, μ, f_max, tangent basis, ...)."""
+    @property
+    def timing(self) -> Dict[str, float]:
+        """Wall times of the phases (s): feasible, optimum, cross, total."""
+
+def plan_scene(
+    path: Union[str, "os.PathLike[str]"],
+    *,
+    threads: Optional[int] = None,
+    all_q: bool = False,
+) -> Plan:
+    """Loads a scene file and plans it as ``grasplan plan`` does (the GIL released)."""
+
+class Quality:
+    """Q of a contact set along a task, with σ_min of every sample."""
+
+    @property
+    def holds(self) -> bool:
+        """Whether every sample can be equilibrated."""
+    @property
+    def q(self) -> Optional[float]:
+        """Q = max_k σ_min,k, or ``None`` when some sample cannot be equilibrated."""
+    @property
+    def critical_index(self) -> Optional[int]:
+        """The critical sample k̂, or ``None``."""
+    @property
+    def first_failing_index(self) -> Optional[int]:
+        """The first sample that cannot be equilibrated, or ``None``."""
+    @property
+    def sigmas(self) -> npt.NDArray[np.float64]:
+        """σ_min of every sample, shape (K,), NaN where it cannot be equilibrated."""
+
+def evaluate_contacts(
+    positions: npt.ArrayLike,
+    normals: npt.ArrayLike,
+    wrenches: npt.ArrayLike,
+    *,
+    mu: Union[float, npt.ArrayLike],
+    f_max: Union[float, npt.ArrayLike],
+    model: str = "linearized",
+    edges: Optional[int] = None,
+    torsion_coefficient: Optional[float] = None,
+    tangent_basis: str = "centroid",
+    tangents: Optional[npt.ArrayLike] = None,
+) -> Quality:
+    """Q of the contacts (n, 3) with inward normals (n, 3) along the wrenches (K, 6)."""
+
+class Mesh:
+    """A triangle mesh from arrays, validated as the library validates a mesh file."""
+
+    def __init__(
+        self, vertices: npt.ArrayLike, faces: npt.ArrayLike, *, allow_open: bool = False
+    ) -> None: ...
+    @classmethod
+    def from_trimesh(cls, mesh: object, *, allow_open: bool = False) -> "Mesh":
+        """The mesh of a ``trimesh.Trimesh`` (its ``vertices`` and ``faces``)."""
+    @property
+    def volume(self) -> Optional[float]:
+        """The enclosed volume, or ``None`` for a mesh that does not bound a solid."""
+    @property
+    def is_closed(self) -> bool:
+        """Whether the mesh bounds a solid."""
+    @property
+    def vertices(self) -> npt.NDArray[np.float64]:
+        """The validated vertices, shape (V, 3)."""
+    @property
+    def faces(self) -> npt.NDArray[np.int64]:
+        """The validated faces, shape (F, 3)."""
+    @property
+    def notes(self) -> Dict[str, Union[int, bool]]:
+        """What validation repaired and found."""
+    def convex_parts(self) -> List[npt.NDArray[np.float64]]:
+        """The convex parts of the mesh as the library decomposes it for planning."""
