@@ -2,6 +2,8 @@
 
 import json
 import math
+import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -37,9 +39,17 @@ def test_bulb_report_with_all_q_is_the_clis_with_all_q(cli, bulb_all_q):
     assert without_timing(json.loads(bulb_all_q.report_json())) == without_timing(cli_report)
 
 
-def test_report_text_is_plan_json_text(bulb, cli_bulb):
-    text = bulb.report_json()
-    assert text.endswith("}\n") and text.startswith('{\n  "schema": "grasplan-report/1"')
+def _timing_blanked(text: str) -> str:
+    # The phase times are the only values that differ between runs.
+    return re.sub(r'("(feasible|optimum|cross|total)_s": )[0-9.e+-]+', r"\1T", text)
+
+
+def test_report_text_is_plan_json_text_byte_for_byte(cli, bulb):
+    out = subprocess.run(
+        [str(cli), "plan", str(BULB), "--json"], check=True, capture_output=True, text=True
+    ).stdout
+    assert _timing_blanked(bulb.report_json()) == _timing_blanked(out)
+    assert _timing_blanked(out) != out
 
 
 def test_bulb_optimum_q_equals_the_clis_exactly(bulb, cli_bulb):
