@@ -91,12 +91,13 @@ pub fn model_of(
         ));
     }
     let m = parse_model(model, edges, torsion_coefficient).map_err(|e| {
-        let field = if e.contains("edges") {
-            "edges"
-        } else if e.contains("torsion") {
+        // The argument at fault: the name, else the parameter without which it parses.
+        let field = if parse_model(model, None, None).is_err() {
+            "model"
+        } else if parse_model(model, edges, None).is_ok() {
             "torsion_coefficient"
         } else {
-            "model"
+            "edges"
         };
         argument_error(py, field, e)
     })?;

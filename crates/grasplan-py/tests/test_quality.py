@@ -73,6 +73,19 @@ def test_the_exact_cone_reaches_mu_in_every_direction():
     assert squeeze(model="exact").q == pytest.approx(W / (2 * MU * F_MAX), rel=1e-7)
 
 
+def test_soft_fingers_twist_by_their_torsion_coefficient():
+    # A moment M about the squeeze axis: each contact twists by at most γ f_n, so
+    # f_n = M / (2γ); point contacts cannot make it at all.
+    m, gamma = 0.3, 0.5
+    w = np.array([[0, 0, 0, m, 0, 0]], float)
+    soft = grasplan.evaluate_contacts(
+        POS, NRM, w, mu=MU, f_max=F_MAX, model="soft_finger", torsion_coefficient=gamma
+    )
+    assert soft.q == pytest.approx(m / (2 * gamma * F_MAX), rel=1e-12)
+    point = grasplan.evaluate_contacts(POS, NRM, w, mu=MU, f_max=F_MAX)
+    assert not point.holds and point.first_failing_index == 0
+
+
 def test_mu_and_f_max_may_be_given_per_contact():
     w = np.array([[0, 0, -W, 0, 0, 0]], float)
     one = squeeze(edges=4)
@@ -135,6 +148,9 @@ GOOD = dict(positions=POS, normals=NRM, wrenches=np.zeros((3, 6)))
         (dict(edges=2), "edges", "at least 3 edges"),
         (dict(edges=100_000), "edges", "limit"),
         (dict(tangent_basis="world"), "tangent_basis", "paper or centroid"),
+        (dict(model="soft_finger", torsion_coefficient=-1.0), "torsion_coefficient", "torsion"),
+        (dict(model="soft_finger", edges=2, torsion_coefficient=1.0), "edges", "3 edges"),
+        (dict(torsion_coefficient=1.0), "torsion_coefficient", "soft_finger"),
         (dict(mu=-0.1), "mu", "friction"),
         (dict(mu=[0.1, 0.2, 0.3]), "mu", r"shape \(2,\)"),
         (dict(f_max=0.0), "f_max", "positive"),
