@@ -120,8 +120,8 @@ pub fn plan_error(py: Python<'_>, scene: &std::path::Path, e: &RustPlanError) ->
     }
 }
 
-/// A mesh given as arrays that the library's validation rejects, naming the argument at
-/// fault (`vertices` or `faces`).
+/// A mesh given as arrays that the library's validation or decomposition rejects (a flat
+/// sheet has no convex parts), naming the argument at fault (`vertices` or `faces`).
 pub fn mesh_error(py: Python<'_>, e: &MeshError) -> PyErr {
     // The library names the mesh by a path; arrays have none, so the message is rebuilt
     // from the variant's data.
@@ -144,6 +144,9 @@ pub fn mesh_error(py: Python<'_>, e: &MeshError) -> PyErr {
             "faces",
             format!("the mesh encloses no volume (signed volume {volume:e})"),
         ),
+        MeshError::Decomposition { message, .. } => {
+            ("faces", format!("convex decomposition failed: {message}"))
+        }
         other => ("faces", other.to_string()),
     };
     argument_error(py, field, message)

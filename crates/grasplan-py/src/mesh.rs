@@ -142,7 +142,8 @@ impl Mesh {
 
     /// The convex parts of the mesh as the library decomposes it for planning (one part,
     /// the hull, for a convex mesh; V-HACD with the default settings otherwise): for each
-    /// part, the points (m, 3) it is the convex hull of.
+    /// part, the points (m, 3) it is the convex hull of. A mesh with no part of any volume
+    /// (a flat sheet) raises :class:`InputError`.
     fn convex_parts<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
         let d = py
             .detach(|| {
@@ -152,7 +153,7 @@ impl Mesh {
                     &DecompositionSettings::default(),
                 )
             })
-            .map_err(|e| crate::errors::PlanError::new_err(e.to_string()))?;
+            .map_err(|e| mesh_error(py, &e))?;
         d.part_points
             .iter()
             .map(|pts| {

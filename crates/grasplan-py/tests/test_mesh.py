@@ -39,6 +39,15 @@ def test_a_box_is_one_convex_part():
     assert sorted(map(tuple, parts[0])) == sorted(map(tuple, v))
 
 
+def test_a_flat_sheet_has_no_convex_parts():
+    m = grasplan.Mesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 1, 2], [0, 2, 3]],
+                      allow_open=True)
+    assert m.notes["boundary_edges"] == 4
+    with pytest.raises(grasplan.InputError, match="convex decomposition failed") as e:
+        m.convex_parts()
+    assert e.value.field == "faces"
+
+
 def test_a_mesh_with_a_hole_raises_unless_allowed():
     v, f = box()
     with pytest.raises(grasplan.InputError, match="not closed: 3 boundary edges") as e:

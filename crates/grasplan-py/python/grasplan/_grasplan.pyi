@@ -165,4 +165,5 @@ class Mesh:
     def notes(self) -> Dict[str, Union[int, bool]]:
         """What validation repaired and found."""
     def convex_parts(self) -> List[npt.NDArray[np.float64]]:
-        """The convex parts of the mesh as the library decomposes it for planning."""
+        """The convex parts of the mesh as the library decomposes it for planning (the points
+        each part is the hull of); a flat sheet raises :class:`InputError`."""
