@@ -203,6 +203,22 @@ impl Plan {
         ))
     }
 
+    /// The cross table: ``cross[i][j]`` is Q of task ``i``'s optimum under task ``j`` (by
+    /// name; ``None`` where it cannot hold task ``j``, or task ``i`` has no optimum), as at the
+    /// end of the paper's Section 5.
+    #[getter]
+    fn cross<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for row in &self.report.cross {
+            let r = PyDict::new(py);
+            for (task, q) in &row.q {
+                r.set_item(task, *q)?;
+            }
+            d.set_item(&row.optimum_of, r)?;
+        }
+        Ok(d)
+    }
+
     /// The feasible grasps, by id.
     #[getter]
     fn grasps(&self, py: Python<'_>) -> Vec<Py<Grasp>> {

@@ -70,6 +70,14 @@ def test_bulb_optima_are_the_papers_placements(bulb, cli_bulb):
     assert bulb.feasible_count == 216 == len(bulb.grasps)
 
 
+def test_the_cross_table_is_the_reports(bulb, cli_bulb):
+    want = {row["optimum_of"]: row["q"] for row in cli_bulb["cross"]}
+    assert bulb.cross == want
+    # Each task's own optimum on the diagonal; task b's optimum exceeds the bounds under a.
+    assert bulb.cross["a"]["a"] == bulb.optimum("a").q
+    assert bulb.cross["b"]["a"] > 1 > bulb.cross["a"]["a"]
+
+
 def test_the_result_does_not_depend_on_the_threads(bulb):
     one = grasplan.plan_scene(BULB, threads=1)
     assert without_timing(json.loads(one.report_json())) == without_timing(

@@ -89,6 +89,9 @@ class Plan:
     def sample_times(self, task: str) -> npt.NDArray[np.float64]:
         """The sample times t_k (s) of ``task``, shape (K,); NaN for a polytope's vertices."""
     @property
+    def cross(self) -> Dict[str, Dict[str, Optional[float]]]:
+        """Q of each task's optimum (outer key) under every task (inner key)."""
+    @property
     def grasps(self) -> List[Grasp]:
         """The feasible grasps, by id."""
     @property
