@@ -17,7 +17,7 @@ use grasplan::files::contacts::load_contacts;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::Report;
-use grasplan::plan::{plan, PlanError, PlanOptions};
+use grasplan::plan::PlanError;
 use grasplan::quality::{q, QualitySettings};
 use grasplan_figures::model::{scene_meshes, SceneMeshes};
 use grasplan_figures::{render_all_with, RenderOptions};
@@ -43,6 +43,8 @@ enum Kind {
     Contacts,
     /// A plan report (JSON): rendered with its scene.
     Report,
+    /// A batch file: loaded, every item's scene loaded (the binary plans them).
+    Batch,
 }
 
 /// How a file kind writes values of each type (the engine's replacements).
@@ -258,12 +260,18 @@ fn input_error(path: &Path, e: &FileError, or: Option<&Path>) -> Result<Ending, 
 }
 
 fn plan_scene(scene: &Scene) -> Result<Ending, Defect> {
-    match plan(scene, PlanOptions { all_q: false }, &|_, _, _| {}) {
+    match grasplan::plan::Planner::default()
+        .plan(&scene.problem)
+        .map(|p| p.result)
+    {
         Ok(_) => Ok(Ending::Ran),
         // The CLI reports these as bad input (exit 2) with the scene's path.
-        Err(PlanError::Feasible(_) | PlanError::Placement(_) | PlanError::Contact(_)) => {
-            Ok(Ending::Rejected)
-        }
+        Err(
+            PlanError::Feasible(_)
+            | PlanError::Placement(_)
+            | PlanError::Contact(_)
+            | PlanError::Problem(_),
+        ) => Ok(Ending::Rejected),
         Err(e) => Err(format!("plan failed (exit 1, not bad input): {e}")),
     }
 }
@@ -299,6 +307,16 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
             }
             Ok(Ending::Ran)
         }
+        Kind::Batch => match grasplan::files::batch::Batch::load(path) {
+            // An item that cannot be loaded is that item's outcome, in its row.
+            Ok(batch) => {
+                for item in &batch.items {
+                    let _ = item.load(&SceneOverrides::default());
+                }
+                Ok(Ending::Ran)
+            }
+            Err(e) => input_error(path, &e, None),
+        },
         Kind::Report => {
             let text = std::fs::read_to_string(path).unwrap();
             let report: Report = match serde_json::from_str(&text) {
@@ -312,7 +330,7 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
                 ..RenderOptions::default()
             };
             match render_all_with(
-                &fx.bulb,
+                &fx.bulb.problem,
                 &report,
                 Some(fx.bulb_meshes.clone()),
                 &out,
@@ -379,6 +397,8 @@ fn targets() -> Vec<(&'static str, Kind, usize)> {
         ("hands/paper_hand.toml", Kind::Hand, 190),
         ("contacts/bulb_grasp_a.toml", Kind::Contacts, 160),
         ("bulb.report.json", Kind::Report, 130),
+        ("batch/template.toml", Kind::Scene, 60),
+        ("batch/fuzz.toml", Kind::Batch, 60),
     ]
 }
 
@@ -399,17 +419,30 @@ fn fixture() -> Fixture {
     let with_hand = bulb_text.replace("hands/paper_hand.toml", "hands/mutant.toml");
     assert_ne!(with_hand, bulb_text, "the bulb scene names its hand file");
     std::fs::write(dir.join("bulb_with_mutant_hand.toml"), with_hand).unwrap();
+    // A batch of two items: a mesh in the template and a scene.
+    std::fs::write(
+        dir.join("batch/fuzz.toml"),
+        "schema = \"grasplan-batch/1\"\ntemplate = \"template.toml\"\n\n[[item]]\nname = \"box\"\n\
+         mesh = \"meshes/box_0.obj\"\nscale = 1\n\n[[item]]\nname = \"bulb\"\nscene = \"../bulb.toml\"\n",
+    )
+    .unwrap();
     let bulb = load_scene(&dir.join("bulb.toml"), &SceneOverrides::default()).unwrap();
     // The report of the bulb's plan, with Q of every grasp (as `plan --all-q` writes it).
-    let result = plan(&bulb, PlanOptions { all_q: true }, &|_, _, _| {}).unwrap();
-    let mut report = Report::new(&bulb, &result);
+    let result = grasplan::plan::Planner::new(grasplan::plan::PlannerSettings {
+        all_q: true,
+        ..Default::default()
+    })
+    .plan(&bulb.problem)
+    .map(|p| p.result)
+    .unwrap();
+    let mut report = Report::new(&bulb.problem, Some(&bulb.path), &result);
     report.scene_file = dir.join("bulb.toml").display().to_string();
     std::fs::write(
         dir.join("bulb.report.json"),
         serde_json::to_string_pretty(&report).unwrap(),
     )
     .unwrap();
-    let bulb_meshes = scene_meshes(&bulb).unwrap();
+    let bulb_meshes = scene_meshes(&bulb.problem).unwrap();
     Fixture {
         dir,
         bulb,
@@ -526,6 +559,11 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             .arg("--contacts")
             .arg(&s.path)
             .arg("--json"),
+        Kind::Batch => cmd
+            .arg("batch")
+            .arg(&s.path)
+            .arg("--out")
+            .arg(s.path.with_extension("out")),
         Kind::Report => cmd
             .arg("render")
             .arg(&s.path)
@@ -552,8 +590,14 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             s.what
         );
     } else {
+        // A batch that loads may still have items that fail on their own files (exit 2).
+        let ran = if s.kind == Kind::Batch {
+            matches!(code, Some(0 | 2 | 3))
+        } else {
+            matches!(code, Some(0 | 3))
+        };
         assert!(
-            matches!(code, Some(0 | 3)),
+            ran,
             "{} ({}): the library ran it, the binary exits {code:?}: {stderr}",
             s.path.display(),
             s.what
@@ -567,5 +611,6 @@ fn kind_name(kind: Kind) -> &'static str {
         Kind::Hand => "hand",
         Kind::Contacts => "contacts",
         Kind::Report => "report",
+        Kind::Batch => "batch",
     }
 }

@@ -113,6 +113,7 @@ pub fn plan_error(py: Python<'_>, scene: &std::path::Path, e: &RustPlanError) ->
         RustPlanError::Feasible(_)
         | RustPlanError::Placement(_)
         | RustPlanError::Contact(_)
+        | RustPlanError::Problem(_)
         | RustPlanError::BadSetting { .. } => {
             input_error(py, message, Some(scene.display().to_string()), None, None)
         }

@@ -4,13 +4,16 @@ use crate::arrays::{matrix, vector};
 use crate::errors::{argument_error, file_error, plan_error, PlanError};
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::report::{report_json, Report};
-use grasplan::plan::{grasp_contacts, plan, PlanOptions};
+use grasplan::plan::{grasp_contacts, Observer, Planner, PlannerSettings};
 use grasplan::task::SampleAt;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 /// The optimum of one task: the grasp of least Q among the feasible grasps (Algorithm 3).
 #[pyclass(frozen, module = "grasplan")]
@@ -267,12 +270,28 @@ impl Plan {
     }
 }
 
+/// Cancels a plan once `stop` is set: the thread that called `plan_scene` sets it when
+/// Python reports a signal (Ctrl-C).
+struct StopFlag {
+    stop: AtomicBool,
+}
+
+impl Observer for StopFlag {
+    fn cancelled(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+}
+
+/// How often the calling thread checks for Python signals while a plan runs.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
 /// Loads the scene file ``path`` (``grasplan-scene/1``, with everything it names) and plans
 /// it as ``grasplan plan`` does: Algorithm 1 (every feasible grasp), then Algorithm 3 for
 /// every task (its optimum), and the cross table. The GIL is released while it runs, on a
 /// pool of ``threads`` threads (default: every core); the result but for its timing is the
 /// same for any number. ``all_q`` also gives Q of every feasible grasp under every task
-/// (:meth:`Plan.q_by_grasp`).
+/// (:meth:`Plan.q_by_grasp`). Ctrl-C (any signal whose handler raises) stops the plan within
+/// a fraction of a second and raises its exception (``KeyboardInterrupt``).
 ///
 /// Raises :class:`InputError` for a bad scene (with ``file``, ``line`` and ``field``), and
 /// :class:`PlanError` if a solver fails. The scene's warnings (a repaired mesh, an unusable
@@ -293,36 +312,68 @@ pub fn plan_scene(
                 format!("must be at least 1, got {n}"),
             ))
         }
-        Some(n) => Some(usize::try_from(n).map_err(|e| argument_error(py, "threads", e))?),
+        Some(n) => Some(
+            usize::try_from(n)
+                .ok()
+                .and_then(NonZeroUsize::new)
+                .ok_or_else(|| argument_error(py, "threads", format!("{n} is too many")))?,
+        ),
         None => None,
     };
     let scene = py
         .detach(|| load_scene(&path, &SceneOverrides::default()))
         .map_err(|e| file_error(py, &e))?;
-    for w in &scene.warnings {
-        PyErr::warn(
-            py,
-            &py.get_type::<PyUserWarning>(),
-            &std::ffi::CString::new(w.replace('\0', " "))?,
-            1,
-        )?;
+    let problem = &scene.problem;
+    for w in &problem.warnings {
+        let text = std::ffi::CString::new(w.replace('\0', " "))?;
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 1)?;
     }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        builder = builder.num_threads(n);
+    let planner = Planner::new(PlannerSettings {
+        all_q,
+        threads,
+        ..PlannerSettings::default()
+    });
+    let flag = StopFlag {
+        stop: AtomicBool::new(false),
+    };
+    // The plan runs on a thread of its own; this one, the caller's, waits with the GIL
+    // released (woken when the plan ends) and checks for signals every SIGNAL_POLL
+    // (Python runs signal handlers on its main thread only).
+    let (result, signal) = std::thread::scope(|scope| {
+        let caller = std::thread::current();
+        let flag = &flag;
+        let planner = &planner;
+        let worker = scope.spawn(move || {
+            let result = planner.plan_observed(problem, flag);
+            caller.unpark();
+            result
+        });
+        let mut signal = None;
+        while !worker.is_finished() {
+            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
+            if signal.is_none() && !worker.is_finished() {
+                if let Err(e) = py.check_signals() {
+                    flag.stop.store(true, Ordering::Relaxed);
+                    signal = Some(e);
+                }
+            }
+        }
+        // A panic in the library is a bug; it surfaces as a PlanError, not a crash.
+        let result = worker.join().map_err(|_| {
+            PlanError::new_err("the planner panicked (a bug: please report it with the scene)")
+        });
+        (result, signal)
+    });
+    if let Some(e) = signal {
+        return Err(e);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| PlanError::new_err(format!("cannot start the thread pool: {e}")))?;
-    let no_progress = |_: grasplan::plan::Phase, _: usize, _: usize| {};
-    let result = py
-        .detach(|| pool.install(|| plan(&scene, PlanOptions { all_q }, &no_progress)))
-        .map_err(|e| plan_error(py, &path, &e))?;
-    let report = Report::new(&scene, &result);
+    let plan = result?.map_err(|e| plan_error(py, &path, &e))?;
+    let result = &plan.result;
+    let report = plan.report(problem, Some(&scene.path));
     let tasks = result
         .tasks
         .iter()
-        .zip(&scene.tasks)
+        .zip(&problem.tasks)
         .map(|(tr, task)| TaskData {
             name: tr.name.clone(),
             optimum: tr.optimum.as_ref().map(|o| Optimum {
@@ -360,7 +411,7 @@ pub fn plan_scene(
         .iter()
         .zip(&report.grasps)
         .map(|(g, gr)| {
-            let contacts = grasp_contacts(g, &scene.contact)
+            let contacts = grasp_contacts(g, &problem.contact)
                 .map_err(|e| plan_error(py, &path, &grasplan::plan::PlanError::Contact(e)))?;
             Py::new(
                 py,

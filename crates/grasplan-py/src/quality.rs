@@ -193,8 +193,10 @@ fn quality_error(e: QualityError) -> PyErr {
 /// external wrenches `wrenches` (K, 6): [f_x, f_y, f_z, m_x, m_y, m_z] in the contacts'
 /// frame, forces in N, moments in N·(length unit of the positions) about its origin, the
 /// wrench the grasp resists (the contacts apply −w_k). Q = max_k σ_min,k over the rows,
-/// solved in order with warm starts as along a trajectory (eq. 23; the same maximum as over
-/// the vertices of a wrench polytope, eq. 24).
+/// solved in order with warm starts (eq. 23 along a trajectory, eq. 24 over the vertices of
+/// a wrench polytope: the same maximum). ``times`` (K,), the samples' times in s, makes the
+/// rows a trajectory, along which the exact cone skips the samples its bounds prove below
+/// Q (with the same Q).
 ///
 /// ``mu`` (friction coefficient) and ``f_max`` (normal force bound, N) are one number or one
 /// per contact. ``model``: ``"linearized"`` (the friction cone as a pyramid of ``edges``
@@ -206,7 +208,7 @@ fn quality_error(e: QualityError) -> PyErr {
 /// Returns a :class:`Quality` with Q and σ_min of every sample. Raises :class:`InputError`
 /// for bad arrays or settings, naming the argument.
 #[pyfunction]
-#[pyo3(signature = (positions, normals, wrenches, *, mu, f_max, model = "linearized", edges = None, torsion_coefficient = None, tangent_basis = "centroid", tangents = None))]
+#[pyo3(signature = (positions, normals, wrenches, *, mu, f_max, model = "linearized", edges = None, torsion_coefficient = None, tangent_basis = "centroid", tangents = None, times = None))]
 #[allow(clippy::too_many_arguments)] // The keywords of the Python call.
 pub fn evaluate_contacts(
     py: Python<'_>,
@@ -220,6 +222,7 @@ pub fn evaluate_contacts(
     torsion_coefficient: Option<f64>,
     tangent_basis: &str,
     tangents: Option<&Bound<'_, PyAny>>,
+    times: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Quality> {
     let model = model_of(py, model, edges, torsion_coefficient)?;
     let tangent_basis = basis_of(py, tangent_basis)?;
@@ -235,8 +238,15 @@ pub fn evaluate_contacts(
             format!("{} rows exceed the limit of {MAX_SAMPLES} samples", w.len()),
         ));
     }
-    let task = Task::from_vertices("wrenches", w.into_iter().map(Wrench::from).collect())
-        .map_err(|e| argument_error(py, "wrenches", e))?;
+    let wrenches: Vec<Wrench> = w.into_iter().map(Wrench::from).collect();
+    let task = match times {
+        Some(t) if !t.is_none() => {
+            let t = float_vector(py, t, "times", wrenches.len())?;
+            Task::from_samples("wrenches", t.into_iter().zip(wrenches).collect())
+        }
+        _ => Task::from_vertices("wrenches", wrenches),
+    }
+    .map_err(|e| argument_error(py, "wrenches", e))?;
     let settings = QualitySettings {
         model,
         tangent_basis,

@@ -18,16 +18,17 @@ def _target_dir() -> Path:
 
 @pytest.fixture(scope="session")
 def cli() -> Path:
-    """The `grasplan` binary of this checkout: the one cargo built (the workspace's tests
-    build it), or built now with `cargo build -p grasplan-cli`."""
+    """The `grasplan` binary of this checkout, built by `cargo build -p grasplan-cli` (the
+    workspace's tests build the same one)."""
     exe = _target_dir() / "debug" / "grasplan"
-    if not exe.is_file():
-        cargo = shutil.which("cargo")
-        if cargo is None:
-            pytest.skip("no grasplan binary and no cargo to build it")
+    cargo = shutil.which("cargo")
+    if cargo is not None:
+        # Brings a binary of older sources up to date (a no-op after the workspace's tests).
         subprocess.run(
-            [cargo, "build", "-p", "grasplan-cli", "--locked"], cwd=REPO, check=True
+            [cargo, "build", "-q", "-p", "grasplan-cli", "--locked"], cwd=REPO, check=True
         )
+    elif not exe.is_file():
+        pytest.skip("no grasplan binary and no cargo to build it")
     return exe
 
 

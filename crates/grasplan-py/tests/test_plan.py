@@ -155,6 +155,21 @@ def test_the_optimums_contacts_evaluated_again_give_its_q(bulb):
         assert np.nanmax(got.sigmas) == got.q
 
 
+def test_the_exact_cone_along_the_trajectory_gives_the_q_of_every_sample(bulb):
+    # With the times, the rows are a trajectory and the exact cone skips samples proven
+    # below Q; without, every sample is solved.
+    g = bulb.grasps[bulb.optimum("a").grasp]
+    kw = dict(mu=0.2, f_max=10.0, model="exact", tangent_basis="paper", tangents=g.tangents)
+    along = grasplan.evaluate_contacts(
+        g.positions, g.normals, bulb.wrenches("a"), times=bulb.sample_times("a"), **kw
+    )
+    every = grasplan.evaluate_contacts(g.positions, g.normals, bulb.wrenches("a"), **kw)
+    assert along.q == pytest.approx(every.q, rel=1e-9)
+    assert along.critical_index == every.critical_index
+    # The exact cone holds more than its inscribed pyramid.
+    assert along.q < bulb.optimum("a").q
+
+
 def test_threads_must_be_positive():
     with pytest.raises(grasplan.InputError) as e:
         grasplan.plan_scene(BULB, threads=0)

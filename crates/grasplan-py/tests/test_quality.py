@@ -156,6 +156,8 @@ GOOD = dict(positions=POS, normals=NRM, wrenches=np.zeros((3, 6)))
         (dict(f_max=0.0), "f_max", "positive"),
         (dict(tangents=np.zeros((2, 2, 3))), "tangents", "unit"),
         (dict(tangents=np.zeros((2, 3))), "tangents", r"shape \(2, 2, 3\)"),
+        (dict(times=np.zeros(2)), "times", r"shape \(3,\)"),
+        (dict(times=[0, np.nan, 1]), "times", "non-finite"),
     ],
 )
 def test_bad_input_raises_input_error_naming_the_argument(change, field, message):

@@ -140,6 +140,7 @@ def evaluate_contacts(
     torsion_coefficient: Optional[float] = None,
     tangent_basis: str = "centroid",
     tangents: Optional[npt.ArrayLike] = None,
+    times: Optional[npt.ArrayLike] = None,
 ) -> Quality:
     """Q of the contacts (n, 3) with inward normals (n, 3) along the wrenches (K, 6)."""
 
