@@ -352,7 +352,7 @@ pub struct TaskResult {
     pub optimum: Option<TaskOptimum>,
     /// Algorithm 3's counts.
     pub report: OptimumReport,
-    /// Q of every feasible grasp, with `PlanOptions::all_q`.
+    /// Q of every feasible grasp, with [`PlannerSettings::all_q`].
     pub q_by_grasp: Option<Vec<Quality>>,
 }
 
@@ -521,7 +521,7 @@ fn run(problem: &Problem, all_q: bool, observer: &dyn Observer) -> Result<PlanRe
 }
 
 /// Fills in Q of every feasible grasp under every task (`q_by_grasp`) of a plan made
-/// without [`PlanOptions::all_q`], leaving its optima, counts and times as they are: the
+/// without [`PlannerSettings::all_q`], leaving its optima, counts and times as they are: the
 /// figures' Q maps need every Q, the report keeps Algorithm 3's own cost.
 pub fn fill_q_by_grasp(problem: &Problem, result: &mut PlanResult) -> Result<(), PlanError> {
     if result.tasks.iter().all(|t| t.q_by_grasp.is_some()) {
