@@ -107,7 +107,8 @@ def plan_scene(
     threads: Optional[int] = None,
     all_q: bool = False,
 ) -> Plan:
-    """Loads a scene file and plans it as ``grasplan plan`` does (the GIL released)."""
+    """Loads a scene file and plans it as ``grasplan plan`` does (the GIL released; Ctrl-C
+    stops it and raises ``KeyboardInterrupt``)."""
 
 class Quality:
     """Q of a contact set along a task, with σ_min of every sample."""
