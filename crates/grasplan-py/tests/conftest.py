@@ -18,17 +18,18 @@ def _target_dir() -> Path:
 
 @pytest.fixture(scope="session")
 def cli() -> Path:
-    """The `grasplan` binary of this checkout, built by `cargo build -p grasplan-cli` (the
-    workspace's tests build the same one)."""
+    """The `grasplan` binary of this checkout: the one `cargo test --workspace` built (in
+    `scripts/test.sh`, just before), or built now with `cargo build -p grasplan-cli`. (Not
+    rebuilt when present: a build of the CLI alone resolves other features than the
+    workspace's tests and would compile the library and its dependencies once more.)"""
     exe = _target_dir() / "debug" / "grasplan"
-    cargo = shutil.which("cargo")
-    if cargo is not None:
-        # Brings a binary of older sources up to date (a no-op after the workspace's tests).
+    if not exe.is_file():
+        cargo = shutil.which("cargo")
+        if cargo is None:
+            pytest.skip("no grasplan binary and no cargo to build it")
         subprocess.run(
-            [cargo, "build", "-q", "-p", "grasplan-cli", "--locked"], cwd=REPO, check=True
+            [cargo, "build", "-p", "grasplan-cli", "--locked"], cwd=REPO, check=True
         )
-    elif not exe.is_file():
-        pytest.skip("no grasplan binary and no cargo to build it")
     return exe
 
 
