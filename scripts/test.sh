@@ -28,8 +28,10 @@ start=$SECONDS
 # The build backend in the environment itself (on its PATH), so that pip does not set up a
 # fresh one per build; then the package from source with its test extra (pip builds and
 # reinstalls it on every run). maturin builds in cargo's dev profile into the workspace's
-# target directory, which the tests above filled: only the binding crate and pyo3 are
-# compiled, not the library's dependencies again, as a release build would.
+# target directory: the first build compiles the library and its dependencies for the
+# binding's own feature resolution (cargo builds one package there, without the other
+# members and the dev-dependencies), later ones only what changed. A release build would
+# take longer and share nothing with the tests' builds.
 export PATH="$venv/bin:$PATH"
 "${pip[@]}" install --quiet 'maturin>=1.9,<2'
 MATURIN_PEP517_ARGS="--profile dev" "${pip[@]}" install --quiet --no-build-isolation \
