@@ -28,7 +28,8 @@
 //! ```
 //!
 //! The finger's joints become the joints of a [`Finger`]: a closing joint's value is
-//! open + rate·s toward its closed limit, a `<mimic>` joint follows its joint (multiplier,
+//! open + rate·s toward its closed limit (s in radians, or in the scene's length unit when
+//! the finger's first closing joint is prismatic), a `<mimic>` joint follows its joint (multiplier,
 //! offset), any other joint of the chain stays at its open value (default: its lower limit,
 //! 0 if that is in range). Fixed joints are folded into the next origin. Lengths are
 //! converted from metres to the scene's unit. The fingertip is the distal link's collision
@@ -37,11 +38,13 @@
 
 pub mod urdf;
 
+use super::hand::CouplingFile;
+use super::object::PoseFile;
 use super::{parse_toml, read, FileError, LengthUnit};
 use crate::geometry::shapes::{Capsule, ConvexPolytope, Cuboid, Cylinder};
 use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Palm};
-use nalgebra::{Translation3, Unit, UnitQuaternion};
+use nalgebra::{Translation3, Unit};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -67,27 +70,11 @@ struct ManifestFile {
     finger: Vec<FingerFile>,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "snake_case")]
-enum CouplingFile {
-    Shared,
-    Independent,
-}
-
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PalmFile {
     link: String,
     point: [f64; 3],
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PoseFile {
-    #[serde(default)]
-    xyz: [f64; 3],
-    #[serde(default)]
-    rpy: [f64; 3],
 }
 
 #[derive(Debug, Deserialize)]
@@ -250,13 +237,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
     }
     let scale = |v: [f64; 3]| Vector3::new(v[0] * k, v[1] * k, v[2] * k);
     // palm_link_from_hand, and its inverse applied to every first joint.
-    let hand_from_palm = file.hand_frame.as_ref().map(|p| {
-        Isometry3::from_parts(
-            Translation3::from(scale(p.xyz)),
-            UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
-        )
-        .inverse()
-    });
+    let hand_from_palm = file.hand_frame.map(|p| p.to_isometry(k, 1.0).inverse());
     let palm_point = Point3::from(scale(file.palm.point));
     let palm_point = match &hand_from_palm {
         Some(t) => t * palm_point,
@@ -268,9 +249,9 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             "a hand needs at least one finger".into(),
         ));
     }
-    let mut fingers = Vec::with_capacity(file.finger.len());
-    let mut joint_names = Vec::with_capacity(file.finger.len());
-    let mut warnings = Vec::new();
+    // First the chains and closing motions of every finger (a <mimic> may follow a joint
+    // of another finger's chain).
+    let mut plans: Vec<ChainPlan> = Vec::with_capacity(file.finger.len());
     for (fi, f) in file.finger.iter().enumerate() {
         let ff = |s: &str| format!("finger[{fi}].{s}");
         if urdf.link(&f.distal).is_none() {
@@ -338,31 +319,44 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 ));
             }
         }
-        // Each movable joint's (ratio, offset) in s; in the robot's units (rad or m).
-        let affine = |name: &str| -> Result<(f64, f64), String> {
-            let j = urdf.joint(name).expect("checked");
-            let (lo, hi) = limits_of(j);
-            if let Some((_, toward, rate)) = closing.iter().find(|c| c.0 == name) {
-                let open = f.open.get(name).copied().unwrap_or(match toward {
-                    Toward::Upper => lo,
-                    Toward::Lower => hi,
-                });
-                let sign = if *toward == Toward::Upper { 1.0 } else { -1.0 };
-                return Ok((sign * rate, open));
+        plans.push(ChainPlan {
+            chain,
+            closing,
+            open: &f.open,
+        });
+    }
+    let coupling = file.coupling.coupling();
+    let mut fingers = Vec::with_capacity(file.finger.len());
+    let mut joint_names = Vec::with_capacity(file.finger.len());
+    let mut warnings = Vec::new();
+    let mut hulls = HullCache::new();
+    for (fi, f) in file.finger.iter().enumerate() {
+        let ff = |s: &str| format!("finger[{fi}].{s}");
+        let chain = &plans[fi].chain;
+        // The closing variable s is in the unit of the finger's first closing joint: radians,
+        // or the scene's length unit for a prismatic one (a parallel jaw's opening); a finger
+        // that only follows another's joints takes that finger's unit.
+        let s_unit = |g: usize| -> f64 {
+            let first = plans[g].closing.first().map(|c| c.0.clone()).or_else(|| {
+                plans[g].chain.iter().find_map(|j| {
+                    let m = j.mimic.as_ref()?;
+                    let owner = plans
+                        .iter()
+                        .find(|p| p.chain.iter().any(|c| c.name == m.joint))?;
+                    owner.closing.first().map(|c| c.0.clone())
+                })
+            });
+            match first.and_then(|n| urdf.joint(&n)).map(|j| j.kind) {
+                Some(UrdfJointKind::Prismatic) => k,
+                _ => 1.0,
             }
-            Ok((
-                0.0,
-                f.open
-                    .get(name)
-                    .copied()
-                    .unwrap_or(if lo <= 0.0 && 0.0 <= hi { 0.0 } else { lo }),
-            ))
         };
+        let s_unit = s_unit(fi);
         let mut joints = Vec::new();
         let mut names = Vec::new();
         // The scaled origins of fixed joints not yet folded into a movable one.
         let mut pending: Option<Isometry3> = None;
-        for j in &chain {
+        for j in chain {
             let scaled = Isometry3::from_parts(
                 Translation3::from(j.origin.translation.vector * k),
                 j.origin.rotation,
@@ -373,26 +367,39 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 continue;
             }
             let (ratio, offset) = match &j.mimic {
-                Some(m) if chain_names.contains(&m.joint.as_str()) => {
-                    let (r, o) = affine(&m.joint).map_err(|e| field(ff("close"), e))?;
+                Some(m) => {
+                    let owner = plans
+                        .iter()
+                        .position(|p| p.chain.iter().any(|c| c.name == m.joint));
+                    let (r, o) = match owner {
+                        Some(g) => plans[g].affine(&urdf, &m.joint),
+                        // A joint on no finger's chain stays at its open value.
+                        None => ChainPlan::held(&urdf, &m.joint),
+                    };
+                    if owner != Some(fi) && r != 0.0 && coupling == Coupling::Independent {
+                        return Err(field(
+                            ff("distal"),
+                            format!(
+                                "joint `{}` mimics `{}` of another finger, which closes: the \
+                                 fingers move together (`coupling = \"shared\"`)",
+                                j.name, m.joint
+                            ),
+                        ));
+                    }
+                    if owner.is_none() {
+                        warnings.push(format!(
+                            "{}: finger `{}`: joint `{}` mimics `{}`, on no finger's chain; it \
+                             stays at {}",
+                            path.display(),
+                            f.name,
+                            j.name,
+                            m.joint,
+                            m.multiplier * o + m.offset
+                        ));
+                    }
                     (m.multiplier * r, m.multiplier * o + m.offset)
                 }
-                Some(m) => {
-                    // Mimics a joint of another chain: it stays where that joint's open value
-                    // puts it.
-                    let (_, o) = affine(&m.joint).map_err(|e| field(ff("close"), e))?;
-                    warnings.push(format!(
-                        "{}: finger `{}`: joint `{}` mimics `{}` of another chain; it stays at {} \
-                         (that joint's open value)",
-                        path.display(),
-                        f.name,
-                        j.name,
-                        m.joint,
-                        m.multiplier * o + m.offset
-                    ));
-                    (0.0, m.multiplier * o + m.offset)
-                }
-                None => affine(&j.name).map_err(|e| field(ff("close"), e))?,
+                None => plans[fi].affine(&urdf, &j.name),
             };
             let (lo, hi) = limits_of(j);
             let (kind, s) = match j.kind {
@@ -405,7 +412,7 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 axis: Unit::new_normalize(j.axis),
                 lower: lo * s,
                 upper: hi * s,
-                ratio: ratio * s,
+                ratio: ratio * s / s_unit,
                 offset: offset * s,
             });
             names.push(j.name.clone());
@@ -450,24 +457,22 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             g.origin.rotation,
         );
         let pose = pending.map_or(g_origin, |p| p * g_origin);
-        let tip = fingertip(&robot_path, dir, &file, &g.shape, pose, k).map_err(|e| match e {
-            TipError::File(e) => e,
-            TipError::Msg(m) => FileError {
-                path: robot_path.clone(),
-                line: Some(g.line),
-                field: Some(format!("<link name=\"{}\"> <collision>", f.distal)),
-                message: m,
+        let tip = fingertip(&robot_path, dir, &file, &g.shape, pose, k, &mut hulls).map_err(
+            |e| match e {
+                TipError::File(e) => e,
+                TipError::Msg(m) => FileError {
+                    path: robot_path.clone(),
+                    line: Some(g.line),
+                    field: Some(format!("<link name=\"{}\"> <collision>", f.distal)),
+                    message: m,
+                },
             },
-        })?;
+        )?;
         let finger = Finger::new(f.name.clone(), joints, tip, Vector3::from(f.direction))
             .map_err(|e| field(format!("finger[{fi}]"), e.to_string()))?;
         fingers.push(finger);
         joint_names.push(names);
     }
-    let coupling = match file.coupling {
-        CouplingFile::Shared => Coupling::SharedActuator,
-        CouplingFile::Independent => Coupling::Independent,
-    };
     let name = file.name.clone().unwrap_or_else(|| urdf.name.clone());
     let hand = HandModel::new(name, Palm { point: palm_point }, fingers, coupling)
         .map_err(|e| FileError::file(path, e.to_string()))?;
@@ -479,6 +484,42 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
         joint_names,
         warnings,
     })
+}
+
+/// A finger's chain (palm first), its closing joints (name, direction, rate) and the open
+/// values its manifest gives.
+struct ChainPlan<'a> {
+    chain: Vec<&'a urdf::UrdfJoint>,
+    closing: Vec<(String, Toward, f64)>,
+    open: &'a BTreeMap<String, f64>,
+}
+
+impl ChainPlan<'_> {
+    /// The joint's (ratio, offset) in the finger's closing variable s, in the robot's units
+    /// (rad or m): a closing joint from its open value toward its closed limit; any other
+    /// joint held at its open value.
+    fn affine(&self, urdf: &Urdf, name: &str) -> (f64, f64) {
+        let j = urdf.joint(name).expect("checked");
+        let (lo, hi) = limits_of(j);
+        if let Some((_, toward, rate)) = self.closing.iter().find(|c| c.0 == name) {
+            let open = self.open.get(name).copied().unwrap_or(match toward {
+                Toward::Upper => lo,
+                Toward::Lower => hi,
+            });
+            let sign = if *toward == Toward::Upper { 1.0 } else { -1.0 };
+            return (sign * rate, open);
+        }
+        match self.open.get(name) {
+            Some(&v) => (0.0, v),
+            None => Self::held(urdf, name),
+        }
+    }
+
+    /// A joint no manifest moves: held at 0 if its limits allow, else at its lower limit.
+    fn held(urdf: &Urdf, name: &str) -> (f64, f64) {
+        let (lo, hi) = limits_of(urdf.joint(name).expect("checked"));
+        (0.0, if lo <= 0.0 && 0.0 <= hi { 0.0 } else { lo })
+    }
 }
 
 fn limits_of(j: &urdf::UrdfJoint) -> (f64, f64) {
@@ -494,6 +535,10 @@ enum TipError {
     Msg(String),
 }
 
+/// The hulls of the fingertip meshes loaded so far, by file and scale (fingers with the
+/// same tip mesh share one hull).
+type HullCache = std::collections::HashMap<(PathBuf, u64), Arc<dyn ConvexShape>>;
+
 /// The fingertip of collision `shape` at `pose` (link_from_shape, scaled).
 fn fingertip(
     robot: &Path,
@@ -502,6 +547,7 @@ fn fingertip(
     shape: &UrdfShape,
     pose: Isometry3,
     k: f64,
+    hulls: &mut HullCache,
 ) -> Result<Fingertip, TipError> {
     let msg = |e: crate::geometry::GeometryError| TipError::Msg(e.to_string());
     let shape: Arc<dyn ConvexShape> = match shape {
@@ -528,10 +574,20 @@ fn fingertip(
                 )));
             }
             let file = resolve_mesh(robot, manifest_dir, manifest, filename)?;
-            let (mesh, _) = crate::mesh::TriMesh::load(&file, scale[0] * k).map_err(|e| {
-                TipError::File(FileError::file(&file, format!("fingertip mesh: {e}")))
-            })?;
-            Arc::new(ConvexPolytope::from_points(&mesh.vertices).map_err(msg)?)
+            let key = (file.clone(), (scale[0] * k).to_bits());
+            match hulls.get(&key) {
+                Some(hull) => hull.clone(),
+                None => {
+                    let (mesh, _) =
+                        crate::mesh::TriMesh::load(&file, scale[0] * k).map_err(|e| {
+                            TipError::File(FileError::file(&file, format!("fingertip mesh: {e}")))
+                        })?;
+                    let hull: Arc<dyn ConvexShape> =
+                        Arc::new(ConvexPolytope::from_points(&mesh.vertices).map_err(msg)?);
+                    hulls.insert(key, hull.clone());
+                    hull
+                }
+            }
         }
     };
     Ok(Fingertip::Shape { shape, pose })
