@@ -94,7 +94,7 @@ enum Command {
         /// The output folder.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Number of items planned at once (default: all cores).
+        /// Number of threads, shared by the items and their plans (default: all cores).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
     },

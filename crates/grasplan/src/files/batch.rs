@@ -22,7 +22,7 @@
 //! The output folder holds `reports/ITEM.json` (the report of `grasplan plan --json`, each
 //! written whole or not at all) and `results.csv`, written when the batch ends: one row per
 //! item in batch order (`item`, `status` = `ok` | `empty` | `error`, `feasible`, `time_s`
-//! the plan's own time, then `TASK_q` and `TASK_grasp` for every task name in the order
+//! the plan's wall time, with other items sharing the threads, then `TASK_q` and `TASK_grasp` for every task name in the order
 //! first met, and `error`). An item whose report is already there is not planned again: its
 //! row is read from the report, so a batch stopped and started again gives the same table
 //! as one run through. An item that fails (a broken mesh, a bad scene) gets its error in its
@@ -411,7 +411,7 @@ pub struct BatchSummary {
 }
 
 /// Runs `batch` into the folder `out` (made if missing): every item not finished yet is
-/// planned (items in parallel on the current rayon pool, each plan on its own thread),
+/// planned (items in parallel on the current rayon pool, which their plans share),
 /// `progress(done, total)` after each, then `out/results.csv` is written.
 ///
 /// # Errors
@@ -427,9 +427,11 @@ pub fn run_batch(
         .map_err(|e| FileError::file(out, format!("cannot make the output folder: {e}")))?;
     let total = batch.items.len();
     let done = AtomicUsize::new(0);
-    // Each item's plan on one thread: the items are the parallel work.
+    // The items and each item's own parallel work share the current pool: a pool per item
+    // would let the pool's threads start further items while waiting on it, more threads
+    // than asked for.
     let settings = PlannerSettings {
-        threads: std::num::NonZeroUsize::new(1),
+        threads: None,
         ..*settings
     };
     let outcomes: Vec<(BatchRow, bool)> = batch
