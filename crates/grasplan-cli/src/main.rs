@@ -540,8 +540,8 @@ fn run_plan(
             print_out(&output::figures::summary_line(&files, dir))?;
         }
     }
-    let empty = plan.result.search.grasps.is_empty() || (!feasible_only && plan.is_empty());
-    Ok(if empty {
+    // Without tasks (`feasible`), empty means no feasible grasp.
+    Ok(if plan.is_empty() {
         Outcome::Empty
     } else {
         Outcome::Found
@@ -610,13 +610,8 @@ fn run_batch(
 /// Bad input found while running (a patch off the object, a finger that never reaches) is
 /// an input error; the rest is not.
 fn classify(e: anyhow::Error) -> Failure {
-    use grasplan::plan::PlanError;
-    match e.downcast_ref::<PlanError>() {
-        Some(PlanError::Feasible(_))
-        | Some(PlanError::Placement(_))
-        | Some(PlanError::Contact(_))
-        | Some(PlanError::Problem(_))
-        | Some(PlanError::BadSetting { .. }) => Failure::Input(e),
+    match e.downcast_ref::<grasplan::plan::PlanError>() {
+        Some(p) if p.is_bad_input() => Failure::Input(e),
         _ => Failure::Other(e),
     }
 }

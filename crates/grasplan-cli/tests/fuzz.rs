@@ -17,7 +17,6 @@ use grasplan::files::contacts::load_contacts;
 use grasplan::files::scene::{load_scene, Scene, SceneOverrides};
 use grasplan::files::FileError;
 use grasplan::plan::report::Report;
-use grasplan::plan::PlanError;
 use grasplan::quality::{q, QualitySettings};
 use grasplan_figures::model::{scene_meshes, SceneMeshes};
 use grasplan_figures::{render_all_with, RenderOptions};
@@ -277,12 +276,7 @@ fn plan_scene(scene: &Scene) -> Result<Ending, Defect> {
     {
         Ok(_) => Ok(Ending::Ran),
         // The CLI reports these as bad input (exit 2) with the scene's path.
-        Err(
-            PlanError::Feasible(_)
-            | PlanError::Placement(_)
-            | PlanError::Contact(_)
-            | PlanError::Problem(_),
-        ) => Ok(Ending::Rejected),
+        Err(e) if e.is_bad_input() => Ok(Ending::Rejected),
         Err(e) => Err(format!("plan failed (exit 1, not bad input): {e}")),
     }
 }

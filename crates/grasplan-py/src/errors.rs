@@ -109,15 +109,10 @@ pub fn file_error(py: Python<'_>, e: &FileError) -> PyErr {
 /// CLI's exit code 2; a solver failure is a `PlanError`.
 pub fn plan_error(py: Python<'_>, scene: &std::path::Path, e: &RustPlanError) -> PyErr {
     let message = format!("{}: {e}", scene.display());
-    match e {
-        RustPlanError::Feasible(_)
-        | RustPlanError::Placement(_)
-        | RustPlanError::Contact(_)
-        | RustPlanError::Problem(_)
-        | RustPlanError::BadSetting { .. } => {
-            input_error(py, message, Some(scene.display().to_string()), None, None)
-        }
-        _ => PlanError::new_err(message),
+    if e.is_bad_input() {
+        input_error(py, message, Some(scene.display().to_string()), None, None)
+    } else {
+        PlanError::new_err(message)
     }
 }
 

@@ -31,7 +31,7 @@
 use super::scene::{load_scene, load_scene_with_mesh, Scene, SceneOverrides};
 use super::{parse_toml, read, FileError};
 use crate::plan::report::Report;
-use crate::plan::{PlanError, Planner, PlannerSettings};
+use crate::plan::{Planner, PlannerSettings};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -379,18 +379,14 @@ pub fn plan_item(
     let scene = item
         .load(overrides)
         .map_err(|e| ItemError::Input(e.to_string()))?;
-    let plan = Planner::new(*settings)
-        .plan(&scene.problem)
-        .map_err(|e| match e {
-            PlanError::Feasible(_)
-            | PlanError::Placement(_)
-            | PlanError::Contact(_)
-            | PlanError::Problem(_)
-            | PlanError::BadSetting { .. } => {
-                ItemError::Input(format!("{}: {e}", scene.path.display()))
-            }
-            e => ItemError::Other(format!("{}: {e}", scene.path.display())),
-        })?;
+    let plan = Planner::new(*settings).plan(&scene.problem).map_err(|e| {
+        let message = format!("{}: {e}", scene.path.display());
+        if e.is_bad_input() {
+            ItemError::Input(message)
+        } else {
+            ItemError::Other(message)
+        }
+    })?;
     let report = plan.report(&scene.problem, Some(&scene.path));
     let text = serde_json::to_string_pretty(&report)
         .map_err(|e| ItemError::Other(format!("cannot serialise the report: {e}")))?

@@ -143,19 +143,34 @@ pub fn load_any_hand(
     path: &Path,
     length_unit: LengthUnit,
 ) -> Result<(HandModel, Vec<String>), FileError> {
+    Ok(match load_hand_or_robot(path, length_unit)? {
+        AnyHand::File(hand) => (hand, Vec::new()),
+        AnyHand::Robot(r) => (r.hand, r.warnings),
+    })
+}
+
+/// A hand as [`load_any_hand`] finds it: from a grasplan hand file, or a robot hand (with
+/// what its robot file and manifest say).
+enum AnyHand {
+    File(HandModel),
+    Robot(Box<super::robot::RobotHand>),
+}
+
+/// Tells the kinds of [`load_any_hand`] apart by content and loads the hand.
+fn load_hand_or_robot(path: &Path, length_unit: LengthUnit) -> Result<AnyHand, FileError> {
     let text = read(path)?;
     if super::robot::is_xml(&text) {
         let r = super::robot::load_robot(path, length_unit)?;
-        return Ok((r.hand, r.warnings));
+        return Ok(AnyHand::Robot(Box::new(r)));
     }
     let schema = toml::from_str::<toml::Table>(&text)
         .ok()
         .and_then(|t| t.get("schema").and_then(|s| s.as_str().map(String::from)));
     if schema.as_deref() == Some(super::robot::MANIFEST_SCHEMA) {
         let r = super::robot::load_manifest(path, length_unit)?;
-        return Ok((r.hand, r.warnings));
+        return Ok(AnyHand::Robot(Box::new(r)));
     }
-    Ok((parse_hand(path, &text, length_unit)?, Vec::new()))
+    Ok(AnyHand::File(parse_hand(path, &text, length_unit)?))
 }
 
 /// Parses the text of a hand file (`path` is used in errors only).
@@ -361,28 +376,15 @@ pub struct JointSummary {
 /// # Errors
 /// As [`load_any_hand`].
 pub fn describe_hand(path: &Path, length_unit: LengthUnit) -> Result<HandSummary, FileError> {
-    let text = read(path)?;
-    let (hand, names, manifest, warnings) =
-        if super::robot::is_xml(&text) || text.contains(super::robot::MANIFEST_SCHEMA) {
-            let r = if super::robot::is_xml(&text) {
-                super::robot::load_robot(path, length_unit)?
-            } else {
-                super::robot::load_manifest(path, length_unit)?
-            };
-            (
-                r.hand,
-                Some(r.joint_names),
-                Some(r.manifest_path.display().to_string()),
-                r.warnings,
-            )
-        } else {
-            (
-                parse_hand(path, &text, length_unit)?,
-                None,
-                None,
-                Vec::new(),
-            )
-        };
+    let (hand, names, manifest, warnings) = match load_hand_or_robot(path, length_unit)? {
+        AnyHand::File(hand) => (hand, None, None, Vec::new()),
+        AnyHand::Robot(r) => (
+            r.hand,
+            Some(r.joint_names),
+            Some(r.manifest_path.display().to_string()),
+            r.warnings,
+        ),
+    };
     let v = |p: &crate::geometry::Point3| [p.x, p.y, p.z];
     let fingers = hand
         .fingers()

@@ -323,6 +323,21 @@ fn stop_if_cancelled(observer: &dyn Observer) -> Result<(), PlanError> {
 }
 
 impl PlanError {
+    /// Whether the error is bad input (a placement set that cannot be enumerated or a patch
+    /// off the object, a finger that never reaches, bad contacts, a problem or a setting
+    /// out of range), as opposed to a solver failure or a cancellation: the CLI's exit
+    /// code 2, Python's `InputError`, a batch item's input error.
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            PlanError::Feasible(_)
+                | PlanError::Placement(_)
+                | PlanError::Contact(_)
+                | PlanError::Problem(_)
+                | PlanError::BadSetting { .. }
+        )
+    }
+
     /// A quality error, cancellation as [`PlanError::Cancelled`].
     fn from_quality(e: QualityError) -> PlanError {
         match e {
