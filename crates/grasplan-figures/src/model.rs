@@ -464,9 +464,31 @@ pub fn param_is_length(problem: &Problem, set: usize, k: usize) -> bool {
     k == 0 && matches!(problem.placement_sets[set].patch, Patch::Disc { .. })
 }
 
-/// A parameter value in display units: degrees for angles, the scene's unit for lengths.
+/// Whether parameter `k` of a placement of `set` is a pose's index (of a pose patch).
+pub fn param_is_index(problem: &Problem, set: usize, k: usize) -> bool {
+    k == 0 && matches!(problem.placement_sets[set].patch, Patch::Poses { .. })
+}
+
+/// A parameter's axis label, `φ [rad]`, `φ [mm]` or `pose [index]`; empty for the empty
+/// parameter of a pose patch.
+pub fn param_axis_label(problem: &Problem, set: usize, k: usize, name: &str) -> String {
+    if name.is_empty() {
+        String::new()
+    } else if param_is_index(problem, set, k) {
+        format!("{} [index]", param_symbol(name))
+    } else if param_is_length(problem, set, k) {
+        format!("{} [{}]", param_symbol(name), problem.length_unit.symbol())
+    } else {
+        format!("{} [rad]", param_symbol(name))
+    }
+}
+
+/// A parameter value in display units: degrees for angles, the scene's unit for lengths,
+/// a pose's index as an integer.
 pub fn param_text(problem: &Problem, set: usize, k: usize, value: f64) -> String {
-    if param_is_length(problem, set, k) {
+    if param_is_index(problem, set, k) {
+        format!("{value}")
+    } else if param_is_length(problem, set, k) {
         format!(
             "{} {}",
             short_number(value, 2),
@@ -483,6 +505,7 @@ pub fn placement_label(problem: &Problem, p: &Placement) -> String {
         .params
         .iter()
         .enumerate()
+        .filter(|(_, (name, _))| !name.is_empty())
         .map(|(k, (name, v))| {
             format!(
                 "{} = {}",

@@ -367,20 +367,9 @@ fn draw_scatter(
         return;
     };
     let names = data.placements[first].params.map(|(n, _)| n);
-    let unit = |k: usize| {
-        if crate::model::param_is_length(data.problem, set, k) {
-            data.problem.length_unit.symbol().to_string()
-        } else {
-            "rad".to_string()
-        }
-    };
+    let label = |k: usize| crate::model::param_axis_label(data.problem, set, k, names[k]);
     let xt = ticks(axes.x_range.0, axes.x_range.1, 6);
-    axes.draw(
-        c,
-        &format!("{} [{}]", param_symbol(names[1]), unit(1)),
-        &format!("{} [{}]", param_symbol(names[0]), unit(0)),
-        &xt,
-    );
+    axes.draw(c, &label(1), &label(0), &xt);
     c.text(
         [axes.x0 + axes.w + 16.0, axes.y0 + 12.0],
         format!(

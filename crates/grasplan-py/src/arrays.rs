@@ -263,3 +263,52 @@ pub fn matrix<'py, const N: usize>(
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     PyArray1::from_vec(py, flat).reshape([rows.len(), N])
 }
+
+/// An (n, 4, 4) array of homogeneous rigid transforms: a rotation (orthonormal within 1e-6,
+/// determinant +1) and a translation, bottom row [0, 0, 0, 1].
+pub fn rigid_transforms(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<Vec<grasplan::geometry::Isometry3>> {
+    use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion};
+    let arr = float_array(py, obj, name, &[None, Some(4), Some(4)], "(n, 4, 4)")?;
+    let arr = arr.cast_into::<PyArray3<f64>>()?;
+    let view = arr.readonly();
+    let view = view.as_array();
+    let mut out = Vec::with_capacity(view.shape()[0]);
+    for (i, m) in view.outer_iter().enumerate() {
+        let flat: Vec<f64> = m.iter().copied().collect();
+        check_values(py, name, i, &flat)?;
+        let bottom = [m[[3, 0]], m[[3, 1]], m[[3, 2]], m[[3, 3]]];
+        if bottom != [0.0, 0.0, 0.0, 1.0] {
+            return Err(argument_error(
+                py,
+                name,
+                format!("pose {i}: the bottom row must be [0, 0, 0, 1], got {bottom:?}"),
+            ));
+        }
+        let r = Matrix3::from_fn(|a, b| m[[a, b]]);
+        let off = (r.transpose() * r - Matrix3::identity()).abs().max();
+        if off > 1e-6 || r.determinant() < 0.0 {
+            return Err(argument_error(
+                py,
+                name,
+                format!(
+                    "pose {i}: the upper-left 3 × 3 block is not a rotation (RᵀR − I up to \
+                     {off:.1e}, det {:.6})",
+                    r.determinant()
+                ),
+            ));
+        }
+        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+        out.push(grasplan::geometry::Isometry3::from_parts(
+            Translation3::new(m[[0, 3]], m[[1, 3]], m[[2, 3]]),
+            rot,
+        ));
+    }
+    if out.is_empty() {
+        return Err(argument_error(py, name, "needs at least one pose"));
+    }
+    Ok(out)
+}

@@ -105,12 +105,27 @@ pub fn file_error(py: Python<'_>, e: &FileError) -> PyErr {
 }
 
 /// A plan that failed. Bad input found while planning (a patch off the object, a finger that
-/// never reaches, bad contacts or settings) is an `InputError` naming the scene file, as the
-/// CLI's exit code 2; a solver failure is a `PlanError`.
-pub fn plan_error(py: Python<'_>, scene: &std::path::Path, e: &RustPlanError) -> PyErr {
-    let message = format!("{}: {e}", scene.display());
+/// never reaches, bad contacts or settings) is an `InputError` naming the scene file (for a
+/// problem built in code, the problem by name, with no file), as the CLI's exit code 2; a
+/// solver failure is a `PlanError`.
+pub fn plan_error(
+    py: Python<'_>,
+    scene: Option<&std::path::Path>,
+    problem: &str,
+    e: &RustPlanError,
+) -> PyErr {
+    let message = match scene {
+        Some(s) => format!("{}: {e}", s.display()),
+        None => format!("problem `{problem}`: {e}"),
+    };
     if e.is_bad_input() {
-        input_error(py, message, Some(scene.display().to_string()), None, None)
+        input_error(
+            py,
+            message,
+            scene.map(|s| s.display().to_string()),
+            None,
+            None,
+        )
     } else {
         PlanError::new_err(message)
     }

@@ -6,9 +6,11 @@
 //! re-exports it.
 
 mod arrays;
+mod batch;
 mod errors;
 mod mesh;
 mod plan;
+mod problem;
 mod quality;
 
 use pyo3::prelude::*;
@@ -22,10 +24,17 @@ fn _grasplan(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlanError", py.get_type::<errors::PlanError>())?;
     m.add_function(wrap_pyfunction!(plan::plan_scene, m)?)?;
     m.add_class::<plan::Plan>()?;
+    m.add_class::<problem::Problem>()?;
     m.add_class::<plan::Optimum>()?;
     m.add_class::<plan::Grasp>()?;
     m.add_function(wrap_pyfunction!(quality::evaluate_contacts, m)?)?;
     m.add_class::<quality::Quality>()?;
     m.add_class::<mesh::Mesh>()?;
+    m.add_function(wrap_pyfunction!(batch::_batch_load, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_folder, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_finished, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_write_report, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_write_table, m)?)?;
     Ok(())
 }

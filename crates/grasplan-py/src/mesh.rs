@@ -24,8 +24,8 @@ const ARRAYS: &str = "<arrays>";
 /// coordinates, an index out of range, no triangles), naming the argument.
 #[pyclass(frozen, module = "grasplan")]
 pub struct Mesh {
-    mesh: TriMesh,
-    notes: MeshNotes,
+    pub(crate) mesh: TriMesh,
+    pub(crate) notes: MeshNotes,
 }
 
 impl Mesh {

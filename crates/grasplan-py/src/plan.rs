@@ -4,15 +4,16 @@ use crate::arrays::{matrix, vector};
 use crate::errors::{argument_error, file_error, plan_error, PlanError};
 use grasplan::files::scene::{load_scene, SceneOverrides};
 use grasplan::plan::report::{report_json, Report};
-use grasplan::plan::{grasp_contacts, Observer, Planner, PlannerSettings};
+use grasplan::plan::{grasp_contacts, Observer, Phase, Planner, PlannerSettings};
 use grasplan::task::SampleAt;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::num::NonZeroUsize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
 use std::time::Duration;
 
 /// The optimum of one task: the grasp of least Q among the feasible grasps (Algorithm 3).
@@ -60,6 +61,7 @@ pub struct Grasp {
     positions: Vec<[f64; 3]>,
     normals: Vec<[f64; 3]>,
     tangents: Vec<Option<[[f64; 3]; 2]>>,
+    hand_pose: [[f64; 4]; 4],
 }
 
 #[pymethods]
@@ -87,6 +89,14 @@ impl Grasp {
             .flat_map(|t| t.map_or([f64::NAN; 6], |[o, t]| [o[0], o[1], o[2], t[0], t[1], t[2]]))
             .collect();
         PyArray1::from_vec(py, flat).reshape([self.tangents.len(), 2, 3])
+    }
+
+    /// The hand's pose, object_from_hand as a homogeneous transform (4, 4) (object frame,
+    /// the length unit): where the hand goes to make the grasp, as
+    /// :meth:`Problem.with_poses` takes it.
+    #[getter]
+    fn hand_pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix(py, &self.hand_pose)
     }
 
     fn __repr__(&self) -> String {
@@ -270,106 +280,188 @@ impl Plan {
     }
 }
 
-/// Cancels a plan once `stop` is set: the thread that called `plan_scene` sets it when
-/// Python reports a signal (Ctrl-C).
-struct StopFlag {
+/// What the plan's threads tell the calling thread: whether to stop (set by the caller on
+/// a signal or a callback's exception), and the latest progress, which the caller hands
+/// to the Python callback.
+struct Relay {
     stop: AtomicBool,
+    progress: Option<Mutex<Option<(Phase, usize, usize)>>>,
 }
 
-impl Observer for StopFlag {
+impl Observer for Relay {
+    fn progress(&self, phase: Phase, done: usize, total: usize) {
+        if let Some(p) = &self.progress {
+            if let Ok(mut p) = p.lock() {
+                *p = Some((phase, done, total));
+            }
+        }
+    }
+
     fn cancelled(&self) -> bool {
         self.stop.load(Ordering::Relaxed)
     }
 }
 
-/// How often the calling thread checks for Python signals while a plan runs.
+/// A phase's name for the progress callback.
+fn phase_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Feasible => "feasible",
+        Phase::Optimum => "optimum",
+        Phase::Refine => "refine",
+        Phase::Classical => "classical",
+    }
+}
+
+/// How often the calling thread checks for Python signals (and reports progress) while a
+/// plan runs.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// `threads` as the planner takes it (at least 1).
+pub fn threads_of(py: Python<'_>, threads: Option<i64>) -> PyResult<Option<NonZeroUsize>> {
+    match threads {
+        Some(n) if n < 1 => Err(argument_error(
+            py,
+            "threads",
+            format!("must be at least 1, got {n}"),
+        )),
+        Some(n) => Ok(Some(
+            usize::try_from(n)
+                .ok()
+                .and_then(NonZeroUsize::new)
+                .ok_or_else(|| argument_error(py, "threads", format!("{n} is too many")))?,
+        )),
+        None => Ok(None),
+    }
+}
+
+/// Issues the problem's warnings as `UserWarning`s.
+pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    for w in warnings {
+        let text = std::ffi::CString::new(w.replace('\0', " "))?;
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 1)?;
+    }
+    Ok(())
+}
 
 /// Loads the scene file ``path`` (``grasplan-scene/1``, with everything it names) and plans
 /// it as ``grasplan plan`` does: Algorithm 1 (every feasible grasp), then Algorithm 3 for
 /// every task (its optimum), and the cross table. The GIL is released while it runs, on a
 /// pool of ``threads`` threads (default: every core); the result but for its timing is the
 /// same for any number. ``all_q`` also gives Q of every feasible grasp under every task
-/// (:meth:`Plan.q_by_grasp`). Ctrl-C (any signal whose handler raises) stops the plan within
-/// a fraction of a second and raises its exception (``KeyboardInterrupt``).
+/// (:meth:`Plan.q_by_grasp`). ``progress(phase, done, total)`` is called on this thread as
+/// the plan goes (at most every 50 ms, and at the end): ``phase`` is ``"feasible"``
+/// (placements) or ``"optimum"`` (tasks). Ctrl-C (any signal whose handler raises), or an
+/// exception raised by ``progress``, stops the plan within a fraction of a second and
+/// raises that exception (``KeyboardInterrupt``).
 ///
 /// Raises :class:`InputError` for a bad scene (with ``file``, ``line`` and ``field``), and
 /// :class:`PlanError` if a solver fails. The scene's warnings (a repaired mesh, an unusable
 /// cache) are issued as ``UserWarning``.
 #[pyfunction]
-#[pyo3(signature = (path, *, threads = None, all_q = false))]
+#[pyo3(signature = (path, *, threads = None, all_q = false, progress = None))]
 pub fn plan_scene(
     py: Python<'_>,
     path: PathBuf,
     threads: Option<i64>,
     all_q: bool,
+    progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Plan> {
-    let threads = match threads {
-        Some(n) if n < 1 => {
-            return Err(argument_error(
-                py,
-                "threads",
-                format!("must be at least 1, got {n}"),
-            ))
-        }
-        Some(n) => Some(
-            usize::try_from(n)
-                .ok()
-                .and_then(NonZeroUsize::new)
-                .ok_or_else(|| argument_error(py, "threads", format!("{n} is too many")))?,
-        ),
-        None => None,
-    };
+    let threads = threads_of(py, threads)?;
     let scene = py
         .detach(|| load_scene(&path, &SceneOverrides::default()))
         .map_err(|e| file_error(py, &e))?;
-    let problem = &scene.problem;
-    for w in &problem.warnings {
-        let text = std::ffi::CString::new(w.replace('\0', " "))?;
-        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 1)?;
+    warn_all(py, &scene.problem.warnings)?;
+    run_plan(
+        py,
+        &scene.problem,
+        Some(&scene.path),
+        threads,
+        all_q,
+        progress.as_ref(),
+    )
+}
+
+/// Plans `problem` (see [`plan_scene`]): on a thread of its own, while this one, the
+/// caller's, waits with the GIL released, checks for signals and reports progress.
+pub fn run_plan(
+    py: Python<'_>,
+    problem: &grasplan::problem::Problem,
+    scene_file: Option<&Path>,
+    threads: Option<NonZeroUsize>,
+    all_q: bool,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Plan> {
+    if let Some(p) = progress {
+        if !p.is_callable() {
+            return Err(argument_error(
+                py,
+                "progress",
+                "must be callable as progress(phase, done, total)",
+            ));
+        }
     }
     let planner = Planner::new(PlannerSettings {
         all_q,
         threads,
         ..PlannerSettings::default()
     });
-    let flag = StopFlag {
+    let relay = Relay {
         stop: AtomicBool::new(false),
+        progress: progress.map(|_| Mutex::new(None)),
     };
-    // The plan runs on a thread of its own; this one, the caller's, waits with the GIL
-    // released (woken when the plan ends) and checks for signals every SIGNAL_POLL
-    // (Python runs signal handlers on its main thread only).
-    let (result, signal) = std::thread::scope(|scope| {
+    // Python runs signal handlers on its main thread only: the plan runs on a thread of
+    // its own, and this one wakes every SIGNAL_POLL (or when the plan ends).
+    let (result, raised) = std::thread::scope(|scope| {
         let caller = std::thread::current();
-        let flag = &flag;
+        let relay = &relay;
         let planner = &planner;
         let worker = scope.spawn(move || {
-            let result = planner.plan_observed(problem, flag);
+            let result = planner.plan_observed(problem, relay);
             caller.unpark();
             result
         });
-        let mut signal = None;
-        while !worker.is_finished() {
-            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
-            if signal.is_none() && !worker.is_finished() {
-                if let Err(e) = py.check_signals() {
-                    flag.stop.store(true, Ordering::Relaxed);
-                    signal = Some(e);
+        let mut raised: Option<PyErr> = None;
+        let mut shown = None;
+        let mut report = |raised: &mut Option<PyErr>| {
+            let (Some(callback), Some(latest)) = (progress, &relay.progress) else {
+                return;
+            };
+            let now = latest.lock().ok().and_then(|p| *p);
+            if let Some((phase, done, total)) = now.filter(|n| Some(*n) != shown) {
+                shown = Some((phase, done, total));
+                if let Err(e) = callback.call1((phase_name(phase), done, total)) {
+                    relay.stop.store(true, Ordering::Relaxed);
+                    *raised = Some(e);
                 }
             }
+        };
+        while !worker.is_finished() {
+            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
+            if raised.is_none() && !worker.is_finished() {
+                if let Err(e) = py.check_signals() {
+                    relay.stop.store(true, Ordering::Relaxed);
+                    raised = Some(e);
+                }
+            }
+            if raised.is_none() {
+                report(&mut raised);
+            }
+        }
+        if raised.is_none() {
+            report(&mut raised);
         }
         // A panic in the library is a bug; it surfaces as a PlanError, not a crash.
         let result = worker.join().map_err(|_| {
-            PlanError::new_err("the planner panicked (a bug: please report it with the scene)")
+            PlanError::new_err("the planner panicked (a bug: please report it with the problem)")
         });
-        (result, signal)
+        (result, raised)
     });
-    if let Some(e) = signal {
+    if let Some(e) = raised {
         return Err(e);
     }
-    let plan = result?.map_err(|e| plan_error(py, &path, &e))?;
+    let plan = result?.map_err(|e| plan_error(py, scene_file, &problem.name, &e))?;
     let result = &plan.result;
-    let report = plan.report(problem, Some(&scene.path));
+    let report = plan.report(problem, scene_file);
     let tasks = result
         .tasks
         .iter()
@@ -411,8 +503,14 @@ pub fn plan_scene(
         .iter()
         .zip(&report.grasps)
         .map(|(g, gr)| {
-            let contacts = grasp_contacts(g, &problem.contact)
-                .map_err(|e| plan_error(py, &path, &grasplan::plan::PlanError::Contact(e)))?;
+            let contacts = grasp_contacts(g, &problem.contact).map_err(|e| {
+                plan_error(
+                    py,
+                    scene_file,
+                    &problem.name,
+                    &grasplan::plan::PlanError::Contact(e),
+                )
+            })?;
             Py::new(
                 py,
                 Grasp {
@@ -427,6 +525,12 @@ pub fn plan_scene(
                         .iter()
                         .map(|c| c.tangent.map(|(o, t)| [o.into(), t.into()]))
                         .collect(),
+                    hand_pose: {
+                        let m = result.search.placements[g.placement]
+                            .object_from_hand
+                            .to_homogeneous();
+                        std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+                    },
                 },
             )
         })

@@ -227,26 +227,7 @@ pub fn evaluate_contacts(
     let model = model_of(py, model, edges, torsion_coefficient)?;
     let tangent_basis = basis_of(py, tangent_basis)?;
     let contacts = contacts_of(py, positions, normals, tangents, mu, f_max)?;
-    let w = float_rows::<6>(py, wrenches, "wrenches", None)?;
-    if w.is_empty() {
-        return Err(argument_error(py, "wrenches", "needs at least one wrench"));
-    }
-    if w.len() > MAX_SAMPLES {
-        return Err(argument_error(
-            py,
-            "wrenches",
-            format!("{} rows exceed the limit of {MAX_SAMPLES} samples", w.len()),
-        ));
-    }
-    let wrenches: Vec<Wrench> = w.into_iter().map(Wrench::from).collect();
-    let task = match times {
-        Some(t) if !t.is_none() => {
-            let t = float_vector(py, t, "times", wrenches.len())?;
-            Task::from_samples("wrenches", t.into_iter().zip(wrenches).collect())
-        }
-        _ => Task::from_vertices("wrenches", wrenches),
-    }
-    .map_err(|e| argument_error(py, "wrenches", e))?;
+    let task = task_from_arrays(py, "wrenches", wrenches, times)?;
     let settings = QualitySettings {
         model,
         tangent_basis,
@@ -280,4 +261,34 @@ pub fn evaluate_contacts(
             sigmas,
         },
     })
+}
+
+/// A task from arrays: the wrenches `wrenches` (K, 6), a trajectory with the sample times
+/// `times` (K,) in s, or (`times` absent or `None`) a polytope with those vertices.
+pub fn task_from_arrays(
+    py: Python<'_>,
+    name: &str,
+    wrenches: &Bound<'_, PyAny>,
+    times: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Task> {
+    let w = float_rows::<6>(py, wrenches, "wrenches", None)?;
+    if w.is_empty() {
+        return Err(argument_error(py, "wrenches", "needs at least one wrench"));
+    }
+    if w.len() > MAX_SAMPLES {
+        return Err(argument_error(
+            py,
+            "wrenches",
+            format!("{} rows exceed the limit of {MAX_SAMPLES} samples", w.len()),
+        ));
+    }
+    let wrenches: Vec<Wrench> = w.into_iter().map(Wrench::from).collect();
+    match times {
+        Some(t) if !t.is_none() => {
+            let t = float_vector(py, t, "times", wrenches.len())?;
+            Task::from_samples(name, t.into_iter().zip(wrenches).collect())
+        }
+        _ => Task::from_vertices(name, wrenches),
+    }
+    .map_err(|e| argument_error(py, "wrenches", e))
 }

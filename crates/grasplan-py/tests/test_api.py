@@ -32,7 +32,9 @@ def test_the_stubs_name_every_export_and_nothing_else():
         if isinstance(node, (ast.ClassDef, ast.FunctionDef))
     }
     exported = _public(dir(_grasplan)) - {"grasplan"}
-    assert stubbed == exported
+    assert _public(stubbed) == exported
+    # The private functions stubbed for grasplan.batch are there too.
+    assert all(hasattr(_grasplan, name) for name in stubbed)
     assert set(grasplan.__all__) - {"__version__"} == exported
 
 

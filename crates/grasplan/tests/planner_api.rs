@@ -314,3 +314,164 @@ fn an_edges_override_changes_the_edges_of_the_scenes_model_and_never_the_model()
     assert_eq!(e.field.as_deref(), Some("contact.edges"), "{e}");
     assert!(e.message.contains("`exact`"), "{e}");
 }
+
+/// The bulb's problem with its placements replaced by their hand poses, as one pose set.
+fn bulb_as_poses(problem: &Problem) -> (Problem, usize) {
+    use grasplan::hand::placement::{Grid, Patch, PlacementSet};
+    let palm = problem.hand.palm().point;
+    let poses: Vec<Isometry3> = problem.placement_sets[0]
+        .placements(0, &palm, &problem.object)
+        .unwrap()
+        .iter()
+        .map(|pl| pl.object_from_hand)
+        .collect();
+    let n = poses.len();
+    let mut posed = problem.clone();
+    posed.placement_sets = vec![PlacementSet {
+        name: "poses".into(),
+        patch: Patch::Poses { poses, first: 0 },
+        theta: Grid::Values(vec![0.0]),
+    }];
+    (posed, n)
+}
+
+#[test]
+fn the_bulbs_placements_as_explicit_poses_give_its_grasps_and_optima() {
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let planner = Planner::default();
+    let grid = planner.plan(&scene.problem).unwrap();
+    let (posed, n) = bulb_as_poses(&scene.problem);
+    assert_eq!(n, 320);
+    let plan = planner.plan(&posed).unwrap();
+    let (a, b) = (&grid.result.search, &plan.result.search);
+    assert_eq!(b.placements.len(), 320);
+    for (i, pl) in b.placements.iter().enumerate() {
+        assert_eq!(pl.params[0], ("pose", i as f64));
+        let want = &a.placements[i];
+        assert!((pl.palm_point - want.palm_point).norm() < 1e-12);
+        assert!((pl.palm_normal.into_inner() - want.palm_normal.into_inner()).norm() < 1e-12);
+    }
+    assert_eq!(b.grasps.len(), a.grasps.len());
+    for (g, h) in a.grasps.iter().zip(&b.grasps) {
+        assert_eq!(g.placement, h.placement);
+        for (f, e) in g.fingers.iter().zip(&h.fingers) {
+            assert!((f.position - e.position).norm() < 1e-9);
+        }
+    }
+    for (x, y) in grid.result.tasks.iter().zip(&plan.result.tasks) {
+        let (x, y) = (x.optimum.as_ref().unwrap(), y.optimum.as_ref().unwrap());
+        assert_eq!(x.grasp, y.grasp);
+        assert!((x.q - y.q).abs() <= 1e-9 * x.q, "{} against {}", x.q, y.q);
+    }
+    // The report names a pose by its index, and no empty parameter.
+    let report = serde_json::to_value(plan.report(&posed, None)).unwrap();
+    let placement = &report["grasps"][0]["placement"];
+    assert_eq!(placement["set"], "poses");
+    assert!(placement["pose"].is_number() && placement["theta"] == 0.0);
+    assert_eq!(placement.as_object().unwrap().len(), 3);
+}
+
+#[test]
+fn a_scene_files_pose_patch_gives_the_poses_placements() {
+    let scene = load_scene(&example("bulb.toml"), &SceneOverrides::default()).unwrap();
+    let (posed, _) = bulb_as_poses(&scene.problem);
+    let grasplan::hand::placement::Patch::Poses { poses, .. } = &posed.placement_sets[0].patch
+    else {
+        unreachable!()
+    };
+    // 40 poses written as xyz and rpy in degrees, then read back through a scene file: poses
+    // away from the Euler angles' gimbal lock (|pitch| < 75°), where the angles give the
+    // rotation back to rounding (at the lock they do not: a pose off by 0.7 mm).
+    let chosen: Vec<Isometry3> = poses
+        .iter()
+        .filter(|p| p.rotation.euler_angles().1.abs() < 75f64.to_radians())
+        .take(40)
+        .copied()
+        .collect();
+    assert_eq!(chosen.len(), 40);
+    let entries: Vec<String> = chosen
+        .iter()
+        .map(|p| {
+            let (r, pi, y) = p.rotation.euler_angles();
+            let t = p.translation.vector;
+            format!(
+                "{{ xyz = [{:?}, {:?}, {:?}], rpy = [{:?}, {:?}, {:?}] }}",
+                t.x,
+                t.y,
+                t.z,
+                r.to_degrees(),
+                pi.to_degrees(),
+                y.to_degrees()
+            )
+        })
+        .collect();
+    let text = std::fs::read_to_string(example("bulb.toml")).unwrap();
+    let start = text.find("[[placements]]").unwrap();
+    let end = text
+        .find("# choice: the paper states no tolerance")
+        .unwrap();
+    let hand = example("hands/paper_hand.toml");
+    let make = |entries: &str, extra: &str| {
+        format!(
+            "{}[[placements]]\nname = \"poses\"\n{extra}patch = {{ kind = \"poses\", poses = [\n{entries}\n] }}\n\n{}",
+            &text[..start],
+            &text[end..]
+        )
+        .replace("hands/paper_hand.toml", &hand.display().to_string())
+    };
+    let scene_text = make(&entries.join(",\n"), "");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("poses.toml");
+    std::fs::write(&file, &scene_text).unwrap();
+    let from_file = load_scene(&file, &SceneOverrides::default()).unwrap();
+    let mut in_code = posed.clone();
+    if let grasplan::hand::placement::Patch::Poses { poses, .. } =
+        &mut in_code.placement_sets[0].patch
+    {
+        *poses = chosen.clone();
+    }
+    let planner = Planner::default();
+    let a = planner.plan(&from_file.problem).unwrap();
+    let b = planner.plan(&in_code).unwrap();
+    assert_eq!(a.result.search.placements.len(), 40);
+    assert!(!a.result.search.grasps.is_empty());
+    assert_eq!(a.result.search.grasps.len(), b.result.search.grasps.len());
+    for (g, h) in a.result.search.grasps.iter().zip(&b.result.search.grasps) {
+        for (f, e) in g.fingers.iter().zip(&h.fingers) {
+            assert!((f.position - e.position).norm() < 1e-9);
+        }
+    }
+
+    // Errors name the field: no poses, a φ grid, and a sphere patch without θ.
+    let bad = |scene: String, field: &str| {
+        let f = dir.path().join("bad.toml");
+        std::fs::write(&f, scene).unwrap();
+        let e = load_scene(&f, &SceneOverrides::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{e}");
+    };
+    bad(make("", ""), "placements[0].patch.poses");
+    bad(
+        make(&entries[0], "phi = { values = [0] }\n"),
+        "placements[0].phi",
+    );
+    bad(
+        make("{ xyz = [0, 0, inf], rpy = [0, 0, 0] }", ""),
+        "placements[0].patch.poses[0]",
+    );
+    let sphere_without_theta = text.replace("theta = { start = 0, stop = 120, step = 15 }\n", "");
+    let f = dir.path().join("no_theta.toml");
+    std::fs::write(
+        &f,
+        sphere_without_theta.replace("hands/paper_hand.toml", &hand.display().to_string()),
+    )
+    .unwrap();
+    let e = load_scene(&f, &SceneOverrides::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("placements[0].theta") && e.contains("missing"),
+        "{e}"
+    );
+}

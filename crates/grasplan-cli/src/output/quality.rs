@@ -184,15 +184,25 @@ pub fn run(
                     Patch::Sphere { .. } => (["phi", "psi", "theta"], angle),
                     Patch::Disc { .. } => (["phi", "psi", "theta"], 1.0),
                     Patch::Approach { .. } => (["elevation", "azimuth", "theta"], angle),
+                    // The pose's index, a number.
+                    Patch::Poses { .. } => (["pose", "", "theta"], 1.0),
                 };
-                if let Some((k, _)) = vals.iter().find(|(k, _)| !names.contains(&k.as_str())) {
+                if let Some((k, _)) = vals
+                    .iter()
+                    .find(|(k, _)| k.is_empty() || !names.contains(&k.as_str()))
+                {
+                    let takes: Vec<&str> =
+                        names.iter().copied().filter(|n| !n.is_empty()).collect();
                     return Err(input(format!(
                         "--placement: set `{}` takes {}, not `{k}`",
                         base.name,
-                        names.join(", ")
+                        takes.join(", ")
                     )));
                 }
                 let v = |i: usize, s: f64| -> Result<f64, Failure> {
+                    if names[i].is_empty() {
+                        return Ok(0.0);
+                    }
                     let x = vals
                         .iter()
                         .rev()

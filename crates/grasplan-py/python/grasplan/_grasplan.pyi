@@ -1,7 +1,7 @@
 """Type stubs of the extension module ``grasplan._grasplan`` (re-exported by ``grasplan``)."""
 
 import os
-from typing import Dict, List, Optional, Union
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -62,6 +62,9 @@ class Grasp:
     @property
     def tangents(self) -> npt.NDArray[np.float64]:
         """Explicit tangents (o_i, t_i), shape (n, 2, 3); NaN rows where the scene's basis applies."""
+    @property
+    def hand_pose(self) -> npt.NDArray[np.float64]:
+        """The hand's pose object_from_hand, shape (4, 4), as :meth:`Problem.with_poses` takes it."""
 
 class Plan:
     """The result of :func:`plan_scene`."""
@@ -101,14 +104,79 @@ class Plan:
     def timing(self) -> Dict[str, float]:
         """Wall times of the phases (s): feasible, optimum, cross, total."""
 
+ProgressCallback = Callable[[str, int, int], object]
+
 def plan_scene(
     path: Union[str, "os.PathLike[str]"],
     *,
     threads: Optional[int] = None,
     all_q: bool = False,
+    progress: Optional[ProgressCallback] = None,
 ) -> Plan:
-    """Loads a scene file and plans it as ``grasplan plan`` does (the GIL released; Ctrl-C
-    stops it and raises ``KeyboardInterrupt``)."""
+    """Loads a scene file and plans it as ``grasplan plan`` does (the GIL released; Ctrl-C,
+    or an exception from ``progress(phase, done, total)``, stops it and raises)."""
+
+class Problem:
+    """A planning problem; each ``with_*`` method returns a changed copy."""
+
+    @staticmethod
+    def from_scene(path: Union[str, "os.PathLike[str]"]) -> "Problem":
+        """The problem of a scene file."""
+    @staticmethod
+    def from_mesh(
+        template: Union[str, "os.PathLike[str]"],
+        mesh: "Mesh",
+        *,
+        name: str = "mesh",
+        scale: float = 1.0,
+    ) -> "Problem":
+        """The scene ``template`` with ``mesh`` (× ``scale``) as its object, as ``grasplan batch`` plans a mesh."""
+    def with_hand(self, path: Union[str, "os.PathLike[str]"]) -> "Problem":
+        """With the hand of a hand file or a URDF with its manifest."""
+    def with_task(
+        self,
+        name: str,
+        wrenches: npt.ArrayLike,
+        *,
+        times: Optional[npt.ArrayLike] = None,
+    ) -> "Problem":
+        """With one more task: wrenches (K, 6) over ``times`` (K,), or a polytope's vertices."""
+    def without_tasks(self) -> "Problem": ...
+    def with_poses(
+        self,
+        name: str,
+        poses: npt.ArrayLike,
+        *,
+        theta: Optional[npt.ArrayLike] = None,
+    ) -> "Problem":
+        """With explicit hand poses (n, 4, 4), each object_from_hand, rolled by every ``theta``."""
+    def without_placements(self) -> "Problem": ...
+    def validate(self) -> None:
+        """Raises :class:`InputError` naming the field if the problem cannot be planned."""
+    def plan(
+        self,
+        *,
+        threads: Optional[int] = None,
+        all_q: bool = False,
+        progress: Optional[ProgressCallback] = None,
+    ) -> Plan:
+        """Plans the problem (as :func:`plan_scene`)."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def length_unit(self) -> str:
+        """``"mm"`` or ``"m"``."""
+    @property
+    def task_names(self) -> List[str]: ...
+    @property
+    def placement_sets(self) -> List[str]: ...
+    @property
+    def fingers(self) -> List[str]: ...
+    @property
+    def part_count(self) -> int: ...
+    @property
+    def palm_point(self) -> List[float]:
+        """The palm point, hand frame."""
 
 class Quality:
     """Q of a contact set along a task, with σ_min of every sample."""
@@ -172,3 +240,13 @@ class Mesh:
     def convex_parts(self) -> List[npt.NDArray[np.float64]]:
         """The convex parts of the mesh as the library decomposes it for planning (the points
         each part is the hull of); a flat sheet raises :class:`InputError`."""
+
+# The library's batch functions, for ``grasplan.batch`` (private).
+_ItemTuple = Tuple[str, Optional[str], Optional[str], Optional[str], float]
+
+def _batch_load(path: str) -> List[_ItemTuple]: ...
+def _batch_folder(template: str, meshes: str) -> List[_ItemTuple]: ...
+def _batch_plan(item: _ItemTuple, threads: int) -> Tuple[Dict[str, Any], Optional[str]]: ...
+def _batch_finished(out: str, name: str) -> Optional[Dict[str, Any]]: ...
+def _batch_write_report(out: str, name: str, text: str) -> str: ...
+def _batch_write_table(out: str, rows: List[Dict[str, Any]]) -> str: ...

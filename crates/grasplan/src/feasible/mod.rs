@@ -598,6 +598,7 @@ pub fn search_observed(
 pub fn format_params(pl: &Placement) -> String {
     pl.params
         .iter()
+        .filter(|(n, _)| !n.is_empty())
         .map(|(n, v)| format!("{n} = {v:.6}"))
         .collect::<Vec<_>>()
         .join(", ")

@@ -366,16 +366,23 @@ fn finished_report(out: &Path, item: &str) -> Option<Report> {
     serde_json::from_str(&text).ok()
 }
 
-/// Plans one item and writes its report to `out/reports/ITEM.json` (whole or not at all).
+/// The row of `item` if its report is in `out` and complete (a finished item, which a
+/// batch does not plan again), read from the report.
+pub fn finished_row(out: &Path, item: &str) -> Option<BatchRow> {
+    finished_report(out, item).map(|r| BatchRow::of_report(item, &r, true))
+}
+
+/// Plans one item and returns its row and its report's text (the JSON of `grasplan plan
+/// --json`), writing nothing: the half of [`plan_item`] that a worker without the output
+/// folder (another machine) does; the caller writes the text with [`write_report`].
 ///
 /// # Errors
 /// The item's error, as its row shows it.
-pub fn plan_item(
+pub fn plan_item_text(
     item: &BatchItem,
-    out: &Path,
     overrides: &SceneOverrides,
     settings: &PlannerSettings,
-) -> Result<BatchRow, ItemError> {
+) -> Result<(BatchRow, String), ItemError> {
     let scene = item
         .load(overrides)
         .map_err(|e| ItemError::Input(e.to_string()))?;
@@ -391,10 +398,40 @@ pub fn plan_item(
     let text = serde_json::to_string_pretty(&report)
         .map_err(|e| ItemError::Other(format!("cannot serialise the report: {e}")))?
         + "\n";
-    let path = report_path(out, &item.name);
+    Ok((BatchRow::of_report(&item.name, &report, false), text))
+}
+
+/// Writes `text`, the report of `item`, to `out/reports/ITEM.json`, whole or not at all.
+///
+/// # Errors
+/// The file cannot be written (the message names it).
+pub fn write_report(out: &Path, item: &str, text: &str) -> Result<(), String> {
+    let path = report_path(out, item);
     crate::atomic_file::write(&path, text.as_bytes())
-        .map_err(|e| ItemError::Other(format!("cannot write {}: {e}", path.display())))?;
-    Ok(BatchRow::of_report(&item.name, &report, false))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Writes the results table `table` ([`results_csv`]) to `path`, whole or not at all.
+///
+/// # Errors
+/// The file cannot be written.
+pub fn write_table(path: &Path, table: &str) -> Result<(), String> {
+    crate::atomic_file::write(path, table.as_bytes()).map_err(|e| format!("cannot write: {e}"))
+}
+
+/// Plans one item and writes its report to `out/reports/ITEM.json` (whole or not at all).
+///
+/// # Errors
+/// The item's error, as its row shows it.
+pub fn plan_item(
+    item: &BatchItem,
+    out: &Path,
+    overrides: &SceneOverrides,
+    settings: &PlannerSettings,
+) -> Result<BatchRow, ItemError> {
+    let (row, text) = plan_item_text(item, overrides, settings)?;
+    write_report(out, &item.name, &text).map_err(ItemError::Other)?;
+    Ok(row)
 }
 
 /// What a batch did.
@@ -434,8 +471,8 @@ pub fn run_batch(
         .items
         .par_iter()
         .map(|item| {
-            let row = match finished_report(out, &item.name) {
-                Some(report) => (BatchRow::of_report(&item.name, &report, true), false),
+            let row = match finished_row(out, &item.name) {
+                Some(row) => (row, false),
                 None => match plan_item(item, out, overrides, &settings) {
                     Ok(row) => (row, false),
                     Err(ItemError::Input(e)) => (BatchRow::of_error(&item.name, e), true),
@@ -448,10 +485,8 @@ pub fn run_batch(
         .collect();
     let input_errors = outcomes.iter().filter(|(_, input)| *input).count();
     let rows: Vec<BatchRow> = outcomes.into_iter().map(|(r, _)| r).collect();
-    let table = results_csv(&rows);
     let path = out.join("results.csv");
-    crate::atomic_file::write(&path, table.as_bytes())
-        .map_err(|e| FileError::file(&path, format!("cannot write: {e}")))?;
+    write_table(&path, &results_csv(&rows)).map_err(|e| FileError::file(&path, e))?;
     Ok(BatchSummary { rows, input_errors })
 }
 

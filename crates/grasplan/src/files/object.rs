@@ -48,10 +48,10 @@ use crate::geometry::shapes::{
 use crate::geometry::{ConvexShape, GeometryError, Isometry3, Point3, Vector3};
 use crate::mass::VolumeMoments;
 pub use crate::mesh::MeshStats;
-use crate::mesh::{load_decomposed, CacheOutcome, DecompositionSettings};
+use crate::mesh::{decompose_mesh, load_decomposed, CacheOutcome, DecompositionSettings};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The schema identifier of object files.
@@ -220,6 +220,11 @@ pub struct MeshEntryFile {
     /// Decomposition settings (defaults for those not given).
     #[serde(default)]
     pub decomposition: DecompositionFile,
+    /// A mesh given in memory (by a program, not a file): used instead of reading `file`,
+    /// which then only names it in messages and reports; decomposed without a cache. Its
+    /// coordinates are scaled by `scale` as a file's are.
+    #[serde(skip)]
+    pub memory: Option<std::sync::Arc<(crate::mesh::TriMesh, crate::mesh::MeshNotes)>>,
 }
 
 /// The `decomposition` table of a mesh entry.
@@ -390,15 +395,27 @@ pub fn build_object(
         settings
             .validate()
             .map_err(|e| err(".decomposition", e.to_string()))?;
-        let file = ctx.dir.join(&m.file);
-        if !file.is_file() {
-            return Err(err(
-                ".file",
-                format!("mesh file {} does not exist", file.display()),
-            ));
-        }
-        let loaded = load_decomposed(&file, m.scale * k, &settings, ctx.cache_dir)
-            .map_err(|e| err(".file", e.to_string()))?;
+        let (file, loaded) = match &m.memory {
+            Some(mem) => {
+                let file = PathBuf::from(&m.file);
+                let (mesh, notes) = &**mem;
+                let loaded = decompose_mesh(&file, mesh.scaled(m.scale * k), *notes, &settings)
+                    .map_err(|e| err(".file", e.to_string()))?;
+                (file, loaded)
+            }
+            None => {
+                let file = ctx.dir.join(&m.file);
+                if !file.is_file() {
+                    return Err(err(
+                        ".file",
+                        format!("mesh file {} does not exist", file.display()),
+                    ));
+                }
+                let loaded = load_decomposed(&file, m.scale * k, &settings, ctx.cache_dir)
+                    .map_err(|e| err(".file", e.to_string()))?;
+                (file, loaded)
+            }
+        };
         let pose = m.pose.to_isometry(k, a);
         for (j, poly) in loaded.decomposition.parts.iter().enumerate() {
             let part = Part::new(

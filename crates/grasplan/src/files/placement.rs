@@ -27,13 +27,26 @@
 //!           elevation = { start = -90, stop = 90, step = 30, include_stop = true },
 //!           azimuth = { start = 0, stop = 360, step = 30 } }             # angle unit
 //! theta = { start = 0, stop = 120, step = 30 }
+//!
+//! [[placements]]
+//! name = "from a dataset"
+//! patch = { kind = "poses", poses = [
+//!     { xyz = [0, 0, 45], rpy = [180, 0, 0] },                        # object_from_hand
+//!     { xyz = [45, 0, 0], rpy = [0, -90, 0] } ] }
+//! # theta is optional for poses: θ = 0
 //! ```
+//!
+//! A pose patch's poses are the hand's pose in the object frame at θ = 0 (`xyz` in the length
+//! unit, `rpy` fixed-axis roll, pitch, yaw in the angle unit, as an object mesh's `pose`);
+//! each must put the palm point on the object's surface (see
+//! [`crate::hand::placement::Patch::Poses`]).
 //!
 //! An approach patch has no `phi` and `psi`: its placements are found by moving the palm
 //! along each direction until it touches the object (see
 //! [`crate::hand::placement`]); `center` (length unit) defaults to the centre of the
 //! object's bounding box.
 
+use super::object::PoseFile;
 use super::FileError;
 use crate::geometry::{Point3, Vector3};
 use crate::hand::placement::{Directions, Grid, Patch, PlacementSet};
@@ -78,6 +91,12 @@ pub enum PatchFile {
         azimuth: Option<GridFile>,
         /// Centre of the directions (length unit); default the bounding box's centre.
         center: Option<[f64; 3]>,
+    },
+    /// Explicit hand poses (`object_from_hand` at θ = 0): `xyz` in the length unit, `rpy`
+    /// (fixed-axis roll, pitch, yaw, as URDF) in the angle unit.
+    Poses {
+        /// The poses.
+        poses: Vec<PoseFile>,
     },
 }
 
@@ -134,8 +153,8 @@ pub struct PlacementFile {
     pub phi: Option<GridFile>,
     /// Second parameter grid (sphere and disc patches).
     pub psi: Option<GridFile>,
-    /// Roll grid.
-    pub theta: GridFile,
+    /// Roll grid (optional for a pose patch: θ = 0).
+    pub theta: Option<GridFile>,
 }
 
 impl PlacementFile {
@@ -267,11 +286,53 @@ impl PlacementFile {
                     directions,
                 }
             }
+            PatchFile::Poses { poses } => {
+                for (given, name) in [(&self.phi, "phi"), (&self.psi, "psi")] {
+                    if given.is_some() {
+                        return Err(FileError::field(
+                            path,
+                            field(name),
+                            "a pose patch has no `phi` or `psi` (its placements are its poses)",
+                        ));
+                    }
+                }
+                if poses.is_empty() {
+                    return Err(FileError::field(
+                        path,
+                        field("patch.poses"),
+                        "a pose patch needs at least one pose",
+                    ));
+                }
+                for (i, p) in poses.iter().enumerate() {
+                    if !p.xyz.iter().chain(&p.rpy).all(|c| c.is_finite()) {
+                        return Err(FileError::field(
+                            path,
+                            field(&format!("patch.poses[{i}]")),
+                            "must be finite",
+                        ));
+                    }
+                }
+                Patch::Poses {
+                    poses: poses.iter().map(|p| p.to_isometry(k, a)).collect(),
+                    first: 0,
+                }
+            }
+        };
+        let theta = match (&self.theta, &self.patch) {
+            (Some(g), _) => g.to_grid(path, &field("theta"), a)?,
+            (None, PatchFile::Poses { .. }) => Grid::Values(vec![0.0]),
+            (None, _) => {
+                return Err(FileError::field(
+                    path,
+                    field("theta"),
+                    "missing (every patch but a pose patch needs a roll grid `theta`)",
+                ))
+            }
         };
         Ok(PlacementSet {
             name: self.name.clone(),
             patch,
-            theta: self.theta.to_grid(path, &field("theta"), a)?,
+            theta,
         })
     }
 }
@@ -296,6 +357,7 @@ pub fn placement_count(set: &PlacementSet) -> usize {
                 grid_len(elevation).saturating_mul(grid_len(azimuth))
             }
         },
+        Patch::Poses { poses, .. } => poses.len(),
     };
     patch.saturating_mul(grid_len(&set.theta))
 }

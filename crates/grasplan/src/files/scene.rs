@@ -342,6 +342,43 @@ pub fn load_scene_with_mesh(
             pose: Default::default(),
             rounding: 0.0,
             decomposition: Default::default(),
+            memory: None,
+        }],
+    };
+    build_scene(template, file, overrides).map_err(|e| doc.locate(template, e))
+}
+
+/// [`load_scene_with_mesh`] with a mesh built in code (validated by
+/// [`crate::mesh::TriMesh::from_raw`], with its notes): the template scene with `mesh` ×
+/// `scale` as its object, named `name`, decomposed with the default settings and no cache.
+/// `label` stands for the mesh's file in messages and in the report (e.g. `<arrays>`).
+/// The tasks are the template's, computed for this object (a motion task's mass and
+/// inertia from its volume).
+///
+/// # Errors
+/// As [`load_scene_with_mesh`]; a mesh that cannot be decomposed names `label`.
+pub fn load_scene_with_trimesh(
+    template: &Path,
+    name: &str,
+    label: &str,
+    mesh: std::sync::Arc<(crate::mesh::TriMesh, crate::mesh::MeshNotes)>,
+    scale: f64,
+    overrides: &SceneOverrides,
+) -> Result<Scene, FileError> {
+    let text = read(template)?;
+    let (mut file, doc) = parse_toml::<SceneFile>(template, &text)?;
+    file.name = name.to_string();
+    file.object = ObjectSection {
+        file: None,
+        part: Vec::new(),
+        mesh: vec![MeshEntryFile {
+            name: name.to_string(),
+            file: label.to_string(),
+            scale,
+            pose: Default::default(),
+            rounding: 0.0,
+            decomposition: Default::default(),
+            memory: Some(mesh),
         }],
     };
     build_scene(template, file, overrides).map_err(|e| doc.locate(template, e))

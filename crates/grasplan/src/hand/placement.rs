@@ -254,6 +254,18 @@ pub enum Patch {
         /// The directions.
         directions: Directions,
     },
+    /// Explicit hand poses (from another planner, a dataset, a teleoperation log): each is
+    /// `object_from_hand` (R_OH, p_OH) at θ = 0. The palm point r_p = R_OH · palm_point +
+    /// p_OH must lie on the object's surface (the search checks it, as for every patch), n_p
+    /// is the hand's z axis R_OH e_z and (o_p, t_p) its x and y axes; θ rolls the hand about
+    /// n_p through r_p, as for the other patches. Parameters: `pose` (the index), θ.
+    Poses {
+        /// The hand poses, object frame.
+        poses: Vec<Isometry3>,
+        /// The `pose` parameter of the first pose (the others follow): 0 for a set of its
+        /// own; the one-pose set of [`PlacementSet::at`] keeps its pose's index.
+        first: usize,
+    },
 }
 
 /// A named set of placements: a patch and the roll grid θ \[rad\].
@@ -272,7 +284,9 @@ pub struct PlacementSet {
 pub struct Placement {
     /// Index of the placement set it comes from.
     pub set: usize,
-    /// The parameters by name, e.g. `[("phi", 0.0), ("psi", π), ("theta", 0.0)]`.
+    /// The parameters by name, e.g. `[("phi", 0.0), ("psi", π), ("theta", 0.0)]`; a pose
+    /// patch's are `[("pose", index), ("", 0.0), ("theta", θ)]` (an empty name is no
+    /// parameter: reports leave it out).
     pub params: [(&'static str, f64); 3],
     /// Palm contact point r_p (object frame).
     pub palm_point: Point3,
@@ -307,7 +321,9 @@ fn patch_frame(patch: &Patch, phi: f64, psi: f64) -> (Point3, Vector3, Vector3, 
             let (ss, cs) = psi.sin_cos();
             (center + phi * (cs * u + ss * v), *o, *t, *n)
         }
-        Patch::Approach { .. } => unreachable!("approach frames come from `approach_frames`"),
+        Patch::Approach { .. } | Patch::Poses { .. } => {
+            unreachable!("approach and pose frames come from `approach_frames` and `pose_frames`")
+        }
     }
 }
 
@@ -386,6 +402,48 @@ fn approach_directions(
             Ok(out)
         }
     }
+}
+
+/// The parameter names of a pose patch: the pose's index and θ (an empty name is no
+/// parameter).
+const POSE_PARAMS: [&str; 3] = ["pose", "", "theta"];
+
+/// The frames (index, 0, r_p, o_p, t_p, n_p) of explicit poses.
+fn pose_frames(
+    name: &str,
+    poses: &[Isometry3],
+    first: usize,
+    palm_point: &Point3,
+) -> Result<Vec<PatchPoint>, PlacementError> {
+    if poses.is_empty() {
+        return Err(PlacementError::BadPatch {
+            patch: name.into(),
+            reason: "a pose patch needs at least one pose".into(),
+        });
+    }
+    poses
+        .iter()
+        .enumerate()
+        .map(|(i, pose)| {
+            let finite = pose.translation.vector.iter().all(|c| c.is_finite())
+                && pose.rotation.coords.iter().all(|c| c.is_finite());
+            if !finite {
+                return Err(PlacementError::BadPatch {
+                    patch: name.into(),
+                    reason: format!("pose {i} is not finite"),
+                });
+            }
+            let m = pose.rotation.to_rotation_matrix().into_inner();
+            Ok((
+                (first + i) as f64,
+                0.0,
+                pose * palm_point,
+                m.column(0).into_owned(),
+                m.column(1).into_owned(),
+                m.column(2).into_owned(),
+            ))
+        })
+        .collect()
 }
 
 /// A patch point before the roll: (first parameter, second parameter, r_p, o_p, t_p, n_p).
@@ -477,7 +535,7 @@ fn check_frame(name: &str, vecs: &[(&str, &Vector3)]) -> Result<(), PlacementErr
 
 impl PlacementSet {
     /// Every placement of this set: sphere and disc patches in the order φ (outer), ψ, θ
-    /// (inner); approach patches in the order of their directions, then θ. `object` is the
+    /// (inner); approach patches in the order of their directions, then θ; pose patches in the order of their poses, then θ. `object` is the
     /// object the palm approaches (used by approach patches only).
     pub fn placements(
         &self,
@@ -550,6 +608,9 @@ impl PlacementSet {
                 dropped_directions = dropped;
                 (frames, ["elevation", "azimuth", "theta"])
             }
+            Patch::Poses { poses, first } => {
+                (pose_frames(name, poses, *first, palm_point)?, POSE_PARAMS)
+            }
         };
         let theta = self.theta.values(name, "theta")?;
         let total = frames.len() * theta.len();
@@ -586,8 +647,8 @@ impl PlacementSet {
     }
 
     /// The set of the one placement of this set's patch at `params` (φ, ψ, θ, or
-    /// elevation, azimuth, θ for an approach patch, as in [`Placement::params`], in radians
-    /// and the length unit): the same patch with one-value grids, so that the placement is
+    /// elevation, azimuth, θ for an approach patch, pose, 0, θ for a pose patch, as in
+    /// [`Placement::params`], in radians and the length unit): the same patch with one-value grids, so that the placement is
     /// made by the same formulas as the set's own (bit for bit at a grid point of a sphere
     /// or disc patch). An approach patch's direction is then given by its elevation and
     /// azimuth, whatever its set of directions.
@@ -625,6 +686,17 @@ impl PlacementSet {
                     azimuth: one(params[1]),
                 },
             },
+            // The pose of that index (none: an index out of range, an empty set).
+            Patch::Poses { poses, first } => {
+                let k = params[0] - *first as f64;
+                let pose = (k >= 0.0 && k.fract() == 0.0)
+                    .then(|| poses.get(k as usize))
+                    .flatten();
+                Patch::Poses {
+                    poses: pose.into_iter().copied().collect(),
+                    first: params[0].max(0.0) as usize,
+                }
+            }
         };
         PlacementSet {
             name: self.name.clone(),

@@ -217,6 +217,14 @@ impl TriMesh {
         Self::from_raw(path, vertices, triangles)
     }
 
+    /// The mesh with every vertex × `scale` (the same triangles).
+    pub fn scaled(&self, scale: f64) -> TriMesh {
+        TriMesh {
+            vertices: self.vertices.iter().map(|p| p * scale).collect(),
+            triangles: self.triangles.clone(),
+        }
+    }
+
     /// Reads and validates the mesh file `path` ([`TriMesh::parse`]).
     pub fn load(path: &Path, scale: f64) -> Result<(Self, MeshNotes), MeshError> {
         let bytes = read_bytes(path)?;
@@ -663,7 +671,6 @@ pub fn load_decomposed(
     settings.validate()?;
     let bytes = read_bytes(path)?;
     let (mesh, notes) = TriMesh::parse(path, &bytes, scale)?;
-    let closed = notes.is_closed();
     let mut warnings = Vec::new();
     let key = cache::key(&bytes, scale, settings);
     let entry = cache_dir.map(|d| cache::entry_path(d, path, &key));
@@ -706,33 +713,52 @@ pub fn load_decomposed(
             )),
         }
     }
-    let start = Instant::now();
-    let decomposition = decompose(path, &mesh, settings)?;
-    let error = closed.then(|| volume_error(&mesh, &decomposition.parts, settings.volume_grid));
-    warnings.extend(defect_warnings(&notes, decomposition.convex));
-    let decomposition_s = start.elapsed().as_secs_f64();
-    let mut outcome = CacheOutcome::NotCached;
+    let mut out = decompose_mesh(path, mesh, notes, settings)?;
+    warnings.append(&mut out.warnings);
+    out.warnings = warnings;
     if let Some(file) = entry {
         let stored = cache::Entry {
-            parts: decomposition.part_points.clone(),
-            convex: decomposition.convex,
-            volume_error: error,
+            parts: out.decomposition.part_points.clone(),
+            convex: out.decomposition.convex,
+            volume_error: out.volume_error,
         };
         match cache::write(&file, &key, &stored) {
-            Ok(()) => outcome = CacheOutcome::Written(file),
-            Err(e) => warnings.push(format!(
+            Ok(()) => out.cache = CacheOutcome::Written(file),
+            Err(e) => out.warnings.push(format!(
                 "cannot write the decomposition cache {}: {e} (the next run decomposes again)",
                 file.display()
             )),
         }
     }
+    Ok(out)
+}
+
+/// The convex parts of a validated mesh (`path` names it in errors and warnings: a file, or
+/// a label for a mesh built in code), by [`decompose`] and [`volume_error`], without a
+/// cache: what [`load_decomposed`] computes on a cache miss.
+///
+/// # Errors
+/// As [`decompose`].
+pub fn decompose_mesh(
+    path: &Path,
+    mesh: TriMesh,
+    notes: MeshNotes,
+    settings: &DecompositionSettings,
+) -> Result<DecomposedMesh, MeshError> {
+    settings.validate()?;
+    let start = Instant::now();
+    let decomposition = decompose(path, &mesh, settings)?;
+    let error = notes
+        .is_closed()
+        .then(|| volume_error(&mesh, &decomposition.parts, settings.volume_grid));
+    let warnings = defect_warnings(&notes, decomposition.convex);
     Ok(DecomposedMesh {
         mesh,
         notes,
         decomposition,
         volume_error: error,
-        decomposition_s,
-        cache: outcome,
+        decomposition_s: start.elapsed().as_secs_f64(),
+        cache: CacheOutcome::NotCached,
         warnings,
     })
 }

@@ -5,7 +5,7 @@
 //! grid points. [`refine`] starts from the task's grid optimum and the next best grid grasps
 //! on other placements ([`RefineSettings::starts`]) and moves each start's three placement
 //! parameters (φ, ψ, θ of a sphere or disc patch; elevation, azimuth, θ of an approach
-//! patch) by a compass search:
+//! patch; θ alone for explicit poses, which are given, not searched) by a compass search:
 //!
 //! - the objective at parameters p is f(p) = the smallest Q along the task among the
 //!   feasible grasps at the one placement p (Algorithm 1 on that placement, made by the
@@ -353,6 +353,8 @@ fn axes(set: &PlacementSet) -> Result<[Axis; 3], PlacementError> {
                 theta,
             ]
         }
+        // A pose is given, not searched: only the roll θ moves.
+        Patch::Poses { .. } => [Axis::free(0.0), Axis::free(0.0), theta],
         Patch::Approach { directions, .. } => {
             let (e, a) = match directions {
                 // The mean spacing of `count` nearly uniform directions on the unit sphere.
@@ -571,7 +573,8 @@ fn grid_critical(
 /// `min_placements` placements (the counts rounded, the grids spanning the same ranges).
 /// The baseline a refinement is measured against: a finer grid with the same budget of
 /// placement evaluations. Returns the set and its number of placements (for an approach
-/// set, directions × θ: rays that miss are not subtracted).
+/// set, directions × θ: rays that miss are not subtracted). A pose set keeps its poses and
+/// divides θ only.
 ///
 /// # Errors
 /// A grid of explicit values (it has no step to divide), or one that is invalid.
@@ -622,6 +625,7 @@ pub fn finer_grid(
                             * azimuth.values(name, "azimuth")?.len()
                     }
                 },
+                Patch::Poses { poses, .. } => poses.len(),
             })
     };
     for k in 0..=100_000usize {
@@ -669,6 +673,8 @@ pub fn finer_grid(
                     },
                 },
             },
+            // The poses are given: only θ is divided.
+            Patch::Poses { .. } => set.patch.clone(),
         };
         let finer = PlacementSet {
             name: set.name.clone(),

@@ -681,7 +681,9 @@ pub fn placement_map(problem: &Problem, pl: &Placement) -> BTreeMap<String, Para
         ParamValue::Text(problem.placement_sets[pl.set].name.clone()),
     );
     for (name, v) in pl.params {
-        placement.insert(name.to_string(), ParamValue::Number(v));
+        if !name.is_empty() {
+            placement.insert(name.to_string(), ParamValue::Number(v));
+        }
     }
     placement
 }
