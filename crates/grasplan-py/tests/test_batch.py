@@ -155,3 +155,18 @@ def test_a_bad_batch_file_names_its_field(tmp_path):
         batch.load(bad)
     assert e.value.file == str(bad)
     assert "item[0]" in (e.value.field or "")
+
+
+def test_the_table_holds_the_rows_done_while_the_batch_runs(local_ray, tmp_path, monkeypatch):
+    monkeypatch.setattr(batch, "TABLE_INTERVAL_S", 0.0)
+    items = broken_batch(tmp_path)
+    out = tmp_path / "out"
+    seen = []
+
+    def progress(done, total, row):
+        if done < total:
+            table = list(csv.DictReader(io.StringIO((out / "results.csv").read_text())))
+            seen.append((done, len(table), row["item"] in {r["item"] for r in table}))
+
+    batch.run(items, out, workers=2, progress=progress)
+    assert seen == [(1, 1, True), (2, 2, True), (3, 3, True)]

@@ -5,7 +5,9 @@ The items are those of a batch file (``grasplan-batch/1``, :func:`load`) or of a
 meshes planned in one scene template (:func:`folder`). :func:`run` plans each item not yet
 finished as a Ray task, writes its report to ``OUT/reports/ITEM.json`` as each result comes
 back (whole or not at all), and ``OUT/results.csv`` at the end: the same files, and the
-same table, as ``grasplan batch`` (only the ``time_s`` column differs between runs).
+same table, as ``grasplan batch`` (only the ``time_s`` column differs between runs). While
+it runs, ``results.csv`` holds the rows of the items done so far (rewritten at most once a
+second, whole or not at all).
 
 - An item that fails (a broken mesh, a bad scene) gets its error in its row; the others
   go on. It is tried again by the next run.
@@ -22,6 +24,7 @@ Ray is an optional dependency (``pip install 'grasplan[ray]'``), imported only b
 from __future__ import annotations
 
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
@@ -31,6 +34,10 @@ from grasplan import _grasplan
 PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = ["Item", "BatchResult", "load", "folder", "plan_item", "run"]
+
+#: While a batch runs, ``OUT/results.csv`` holds the rows of the items done so far, written
+#: at most this often (s); at the end it holds every item's row.
+TABLE_INTERVAL_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -145,12 +152,20 @@ def run(
     done = 0
     result = BatchResult(rows=[], table="", table_path=out / "results.csv")
 
+    last_table = time.monotonic()
+
     def finish(i: int, row: Dict[str, Any]) -> None:
-        nonlocal done
+        nonlocal done, last_table
         rows[i] = row
         done += 1
         if row["status"] == "error":
             result.failed += 1
+        # The table so far (the rows of the items done, in batch order), at most once a
+        # second while the batch runs: a long batch can be watched. The end writes it whole.
+        now = time.monotonic()
+        if now - last_table >= TABLE_INTERVAL_S and done < total:
+            last_table = now
+            _grasplan._batch_write_table(os.fspath(out), [r for r in rows if r is not None])
         if progress is not None:
             progress(done, total, row)
 

@@ -48,7 +48,7 @@ use crate::geometry::shapes::{
 use crate::geometry::{ConvexShape, GeometryError, Isometry3, Point3, Vector3};
 use crate::mass::VolumeMoments;
 pub use crate::mesh::MeshStats;
-use crate::mesh::{decompose_mesh, load_decomposed, CacheOutcome, DecompositionSettings};
+use crate::mesh::{decompose_mesh, load_decomposed, DecompositionSettings};
 use nalgebra::{Translation3, UnitQuaternion};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -417,16 +417,11 @@ pub fn build_object(
             }
         };
         let pose = m.pose.to_isometry(k, a);
-        for (j, poly) in loaded.decomposition.parts.iter().enumerate() {
-            let part = Part::new(
-                format!("{}#{j}", m.name),
-                Arc::new(poly.clone()),
-                pose,
-                m.rounding * k,
-            )
-            .map_err(|e| err("", e.to_string()))?;
-            out.push(part);
-        }
+        out.extend(
+            loaded
+                .parts(&m.name, pose, m.rounding * k)
+                .map_err(|e| err("", e.to_string()))?,
+        );
         let n = loaded.notes;
         let shown = file.display();
         if n.dropped_degenerate > 0 {
@@ -475,19 +470,7 @@ pub fn build_object(
             .fold(Point3::from([f64::INFINITY; 3]), |a, p| a.inf(&p));
         let box_hi = corners.fold(Point3::from([f64::NEG_INFINITY; 3]), |a, p| a.sup(&p));
         pieces.push((format!("mesh `{}`", m.name), moments, (box_lo, box_hi)));
-        stats.push(MeshStats {
-            name: m.name.clone(),
-            file,
-            vertices: loaded.mesh.vertices.len(),
-            triangles: loaded.mesh.triangles.len(),
-            convex: loaded.decomposition.convex,
-            parts: loaded.decomposition.parts.len(),
-            volume: loaded.volume_error.map(|e| e.mesh_volume),
-            volume_error: loaded.volume_error,
-            decomposition_s: loaded.decomposition_s,
-            cached: matches!(loaded.cache, CacheOutcome::Hit(_)),
-            half_size: 0.5 * (hi - lo).norm(),
-        });
+        stats.push(loaded.stats(&m.name, file));
     }
     let object =
         Object::new(out).map_err(|e| FileError::field(path, key("part"), e.to_string()))?;

@@ -47,8 +47,10 @@ use std::time::Instant;
 
 use thiserror::Error;
 
+use crate::geometry::object::Part;
 use crate::geometry::shapes::ConvexPolytope;
-use crate::geometry::{Point3, Vector3};
+use crate::geometry::{GeometryError, Isometry3, Point3, Vector3};
+use std::sync::Arc;
 
 /// A triangle whose doubled area is at most this × (bounding-box diagonal)² is degenerate
 /// (zero area) and dropped.
@@ -737,6 +739,39 @@ pub fn load_decomposed(
 /// a label for a mesh built in code), by [`decompose`] and [`volume_error`], without a
 /// cache: what [`load_decomposed`] computes on a cache miss.
 ///
+/// A problem whose object is a mesh built in code (an L-shaped block, two convex parts),
+/// planned without a file:
+///
+/// ```
+/// use grasplan::geometry::{Isometry3, Object};
+/// use grasplan::hand::{placement::{Directions, Grid, Patch, PlacementSet}, HandModel};
+/// use grasplan::mesh::{decompose_mesh, procedural, DecompositionSettings, TriMesh};
+/// use grasplan::plan::Planner;
+/// use grasplan::problem::Problem;
+/// use grasplan::task::Task;
+/// use grasplan::units::LengthUnit;
+/// use std::path::{Path, PathBuf};
+///
+/// let raw = procedural::l_block(40.0, 20.0, 20.0)?;
+/// let (mesh, notes) = TriMesh::from_raw(Path::new("<code>"), raw.vertices, raw.triangles)?;
+/// let block = decompose_mesh(Path::new("<code>"), mesh, notes, &DecompositionSettings::default())?;
+/// assert!(block.decomposition.parts.len() >= 2);
+/// let object = Object::new(block.parts("block", Isometry3::identity(), 0.0)?)?;
+/// let around = PlacementSet {
+///     name: "around".into(),
+///     patch: Patch::Approach { center: None, directions: Directions::Fibonacci { count: 60 } },
+///     theta: Grid::Values(vec![0.0, 0.5, 1.0]),
+/// };
+/// let mut problem = Problem::new("block", LengthUnit::Millimetre, object, HandModel::paper_hand())
+///     .with_placements(around)
+///     .with_task(Task::from_box("shake", [-0.5; 6], [0.5; 6])?);
+/// problem.feasible.coupling_tolerance = 0.1;
+/// problem.meshes.push(block.stats("block", PathBuf::from("<code>")));
+/// let plan = Planner::default().plan(&problem)?;
+/// assert!(!plan.result.search.grasps.is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// # Errors
 /// As [`decompose`].
 pub fn decompose_mesh(
@@ -761,6 +796,54 @@ pub fn decompose_mesh(
         cache: CacheOutcome::NotCached,
         warnings,
     })
+}
+
+impl DecomposedMesh {
+    /// The convex parts as the object's parts: `NAME#0`, `NAME#1`, ..., each at `pose`
+    /// (`object_from_mesh`) with the spherical extension `rounding`.
+    ///
+    /// # Errors
+    /// A pose or rounding that [`Part::new`] rejects.
+    pub fn parts(
+        &self,
+        name: &str,
+        pose: Isometry3,
+        rounding: f64,
+    ) -> Result<Vec<Part>, GeometryError> {
+        self.decomposition
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(j, poly)| {
+                Part::new(
+                    format!("{name}#{j}"),
+                    Arc::new(poly.clone()),
+                    pose,
+                    rounding,
+                )
+            })
+            .collect()
+    }
+
+    /// What this mesh gave, for a problem's [`crate::problem::Problem::meshes`], the summary
+    /// and the report: named `name`, from `file` (a path, or a label for a mesh built in
+    /// code).
+    pub fn stats(&self, name: &str, file: PathBuf) -> MeshStats {
+        let (lo, hi) = self.mesh.bounds();
+        MeshStats {
+            name: name.to_string(),
+            file,
+            vertices: self.mesh.vertices.len(),
+            triangles: self.mesh.triangles.len(),
+            convex: self.decomposition.convex,
+            parts: self.decomposition.parts.len(),
+            volume: self.volume_error.map(|e| e.mesh_volume),
+            volume_error: self.volume_error,
+            decomposition_s: self.decomposition_s,
+            cached: matches!(self.cache, CacheOutcome::Hit(_)),
+            half_size: 0.5 * (hi - lo).norm(),
+        }
+    }
 }
 
 /// What loading one mesh of an object gave (for the summary and the report).
