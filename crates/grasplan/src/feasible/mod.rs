@@ -13,7 +13,11 @@
 //! |ρ(s) − ρ(s')| ≤ Λ |s − s'|. An interval [a, b] with ρ(a), ρ(b) of one sign and
 //! |ρ(a)| + |ρ(b)| > Λ (b − a) therefore holds no root; other intervals are bisected. This
 //! certifies that no simple root is missed; a sign change is then refined by Brent's method
-//! to [`FeasibleSettings::root_tolerance`]. Intervals narrower than
+//! to [`FeasibleSettings::root_tolerance`], and the rest of its interval (all of it but
+//! the root separation on each side of the root) is searched again in the
+//! same way, since a sign change brackets an odd number of roots: an interval holding three
+//! roots gives three, and no root farther than [`FeasibleSettings::root_separation`] × the
+//! closing range from the others is missed. Intervals narrower than
 //! [`FeasibleSettings::min_bracket_width`] on which |ρ| stays below
 //! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
 //! roots too.
@@ -44,6 +48,12 @@ pub struct FeasibleSettings {
     pub palm_on_surface_tolerance: f64,
     /// Number of equal initial subintervals of each finger's closing range. Default 16.
     pub initial_intervals: usize,
+    /// Roots of one finger closer than this to each other, relative to its closing range,
+    /// are one contact: after a sign change's root is found, the rest of its interval but
+    /// this much on each side is searched for more roots. A graze that deep is at most
+    /// Λ · range · this / 2 deep (Λ the finger's speed bound: a tenth of a micrometre for
+    /// the paper's fingers). Default 1e-6.
+    pub root_separation: f64,
 }
 
 impl Default for FeasibleSettings {
@@ -55,6 +65,7 @@ impl Default for FeasibleSettings {
             touch_tolerance: 1e-9,
             palm_on_surface_tolerance: 1e-6,
             initial_intervals: 16,
+            root_separation: 1e-6,
         }
     }
 }
@@ -68,6 +79,7 @@ impl FeasibleSettings {
             ("min_bracket_width", self.min_bracket_width),
             ("touch_tolerance", self.touch_tolerance),
             ("palm_on_surface_tolerance", self.palm_on_surface_tolerance),
+            ("root_separation", self.root_separation),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(FeasibleError::BadSetting {
@@ -302,14 +314,27 @@ fn brent(
     b
 }
 
-/// All roots of ρ along one finger's closing range, filtered by the hemisphere condition.
-fn finger_roots(
+/// Every root s of ρ(F(s), O) along `finger`'s closing range at `placement`, in increasing
+/// s, before the hemisphere test of Algorithm 1 (see the module documentation: no root
+/// farther than [`FeasibleSettings::root_separation`] × the range from the others is
+/// missed), with the number of distance evaluations it took.
+pub fn closing_roots(
     object: &Object,
     finger: &Finger,
-    finger_index: usize,
     placement: &Placement,
     settings: &FeasibleSettings,
-) -> Result<FingerOutcome, FeasibleError> {
+) -> (Vec<f64>, u64) {
+    let (roots, _, evaluations) = closing_roots_min(object, finger, placement, settings);
+    (roots, evaluations)
+}
+
+/// [`closing_roots`], with the smallest ρ met.
+fn closing_roots_min(
+    object: &Object,
+    finger: &Finger,
+    placement: &Placement,
+    settings: &FeasibleSettings,
+) -> (Vec<f64>, f64, u64) {
     let distance = DistanceSettings::default();
     let mut evaluations = 0u64;
     let mut min_rho = f64::INFINITY;
@@ -326,6 +351,7 @@ fn finger_roots(
     let lipschitz = finger.speed_bound();
     let (lo, hi) = finger.s_range();
     let touch = settings.touch_tolerance * finger.tip().bounding_radius();
+    let separation = (settings.root_separation * (hi - lo)).max(settings.min_bracket_width);
     let mut roots_s: Vec<f64> = Vec::new();
 
     if hi - lo <= settings.min_bracket_width {
@@ -364,6 +390,18 @@ fn finger_roots(
             if (fa < 0.0) != (fb < 0.0) {
                 let r = brent(&mut rho, a, b, fa, fb, settings.root_tolerance);
                 roots_s.push(r);
+                // A sign change brackets an odd number of roots: the rest of the interval,
+                // but for `separation` on each side of the root, is searched as any
+                // interval (so three roots give three).
+                let w = separation;
+                if r + w < b {
+                    let fr = rho(r + w);
+                    stack.push((r + w, b, fr, fb));
+                }
+                if r - w > a {
+                    let fl = rho(r - w);
+                    stack.push((a, r - w, fa, fl));
+                }
                 continue;
             }
             if fa.abs() + fb.abs() > lipschitz * (b - a) {
@@ -381,8 +419,25 @@ fn finger_roots(
             stack.push((a, m, fa, fm));
         }
     }
-    // Merge grazing roots found in adjacent tiny intervals.
-    roots_s.dedup_by(|b, a| (*b - *a).abs() <= 2.0 * settings.min_bracket_width);
+    // In order (a root is recorded before those of the rest of its interval); grazing roots
+    // found in adjacent tiny intervals, and the end of a root's bracket, merged.
+    roots_s.sort_by(f64::total_cmp);
+    roots_s.dedup_by(|b, a| {
+        (*b - *a).abs() <= (2.0 * settings.min_bracket_width).max(1.5 * separation)
+    });
+    (roots_s, min_rho, evaluations)
+}
+
+/// All roots of ρ along one finger's closing range, filtered by the hemisphere condition.
+fn finger_roots(
+    object: &Object,
+    finger: &Finger,
+    finger_index: usize,
+    placement: &Placement,
+    settings: &FeasibleSettings,
+) -> Result<FingerOutcome, FeasibleError> {
+    let distance = DistanceSettings::default();
+    let (roots_s, min_rho, evaluations) = closing_roots_min(object, finger, placement, settings);
 
     let mut roots = Vec::with_capacity(roots_s.len());
     for s in roots_s {
