@@ -1,4 +1,4 @@
-//! Real hands from robot files: a URDF file ([`urdf`]) and a grasplan hand manifest beside it
+//! Real hands from robot files: a URDF ([`urdf`]) or MJCF ([`mjcf`]) file and a grasplan hand manifest beside it
 //! (TOML, schema `grasplan-hand-manifest/1`) that says what the robot file cannot: which
 //! link is the palm and where it touches, the fingers (each the chain from the palm link to
 //! its distal link), the fingertip direction, the open pose and the closing motion.
@@ -36,6 +36,7 @@
 //! geometry: a sphere is a ball fingertip (the exact distance path), a box, cylinder,
 //! capsule or mesh (the hull of its vertices) a convex shape.
 
+pub mod mjcf;
 pub mod urdf;
 
 use super::hand::CouplingFile;
@@ -130,6 +131,13 @@ pub fn is_xml(text: &str) -> bool {
     text.trim_start().starts_with('<')
 }
 
+/// Whether the XML `text` is MJCF (root element `<mujoco>`) rather than URDF.
+pub fn is_mjcf(text: &str) -> bool {
+    roxmltree::Document::parse(text)
+        .map(|d| d.root_element().tag_name().name() == "mujoco")
+        .unwrap_or(false)
+}
+
 /// A hand loaded from a robot file and its manifest.
 #[derive(Debug, Clone)]
 pub struct RobotHand {
@@ -213,11 +221,8 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             format!("{} is not an XML robot file", robot_path.display()),
         ));
     }
-    let urdf = if robot_text.contains("<mujoco") && !robot_text.contains("<robot") {
-        return Err(FileError::file(
-            &robot_path,
-            "an MJCF (MuJoCo) robot file: grasplan reads URDF hands only so far",
-        ));
+    let urdf = if is_mjcf(&robot_text) {
+        mjcf::parse_mjcf(&robot_path, &robot_text)?
     } else {
         urdf::parse_urdf(&robot_path, &robot_text)?
     };

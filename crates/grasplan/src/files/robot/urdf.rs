@@ -143,26 +143,26 @@ impl Urdf {
     }
 }
 
-/// Errors about one element, located.
-struct Ctx<'a, 'input> {
-    path: &'a Path,
-    doc: &'a roxmltree::Document<'input>,
+/// Errors about one element, located (shared with the MJCF reader).
+pub(super) struct Ctx<'a, 'input> {
+    pub(super) path: &'a Path,
+    pub(super) doc: &'a roxmltree::Document<'input>,
 }
 
 impl Ctx<'_, '_> {
-    fn line(&self, n: Node) -> usize {
+    pub(super) fn line(&self, n: Node) -> usize {
         self.doc.text_pos_at(n.range().start).row as usize
     }
 
     /// `<joint name="j1">` or `<axis>`, for messages.
-    fn describe(n: Node) -> String {
+    pub(super) fn describe(n: Node) -> String {
         match n.attribute("name") {
             Some(name) => format!("<{} name=\"{name}\">", n.tag_name().name()),
             None => format!("<{}>", n.tag_name().name()),
         }
     }
 
-    fn err(&self, n: Node, msg: impl Into<String>) -> FileError {
+    pub(super) fn err(&self, n: Node, msg: impl Into<String>) -> FileError {
         // The element and its enclosing named element.
         let mut what = Self::describe(n);
         if n.attribute("name").is_none() {
@@ -182,7 +182,7 @@ impl Ctx<'_, '_> {
         }
     }
 
-    fn check_attributes(&self, n: Node, allowed: &[&str]) -> Result<(), FileError> {
+    pub(super) fn check_attributes(&self, n: Node, allowed: &[&str]) -> Result<(), FileError> {
         for a in n.attributes() {
             if !allowed.contains(&a.name()) {
                 return Err(self.err(
@@ -202,12 +202,12 @@ impl Ctx<'_, '_> {
         Ok(())
     }
 
-    fn required<'n>(&self, n: Node<'n, '_>, attr: &str) -> Result<&'n str, FileError> {
+    pub(super) fn required<'n>(&self, n: Node<'n, '_>, attr: &str) -> Result<&'n str, FileError> {
         n.attribute(attr)
             .ok_or_else(|| self.err(n, format!("missing attribute `{attr}`")))
     }
 
-    fn numbers<const N: usize>(
+    pub(super) fn numbers<const N: usize>(
         &self,
         n: Node,
         attr: &str,
@@ -236,7 +236,7 @@ impl Ctx<'_, '_> {
         Ok(out)
     }
 
-    fn number(&self, n: Node, attr: &str) -> Result<Option<f64>, FileError> {
+    pub(super) fn number(&self, n: Node, attr: &str) -> Result<Option<f64>, FileError> {
         match n.attribute(attr) {
             None => Ok(None),
             Some(t) => Ok(Some(self.numbers::<1>(n, attr, t)?[0])),
@@ -266,7 +266,12 @@ impl Ctx<'_, '_> {
         ))
     }
 
-    fn only(&self, n: Node, allowed: &[&str], ignored: &[&str]) -> Result<(), FileError> {
+    pub(super) fn only(
+        &self,
+        n: Node,
+        allowed: &[&str],
+        ignored: &[&str],
+    ) -> Result<(), FileError> {
         for c in n.children().filter(Node::is_element) {
             let t = c.tag_name().name();
             if !allowed.contains(&t) && !ignored.contains(&t) {
@@ -497,7 +502,7 @@ impl Ctx<'_, '_> {
     }
 }
 
-fn children<'a, 'input: 'a>(
+pub(super) fn children<'a, 'input: 'a>(
     n: Node<'a, 'input>,
     tag: &'a str,
 ) -> impl Iterator<Item = Node<'a, 'input>> + 'a {
