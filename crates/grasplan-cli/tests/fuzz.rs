@@ -44,8 +44,8 @@ enum Kind {
     Report,
     /// A batch file: loaded, every item's scene loaded (the binary plans them).
     Batch,
-    /// A URDF robot file: the bulb scene with this hand (and the paper hand's manifest
-    /// naming it), loaded and planned.
+    /// A URDF or MJCF robot file: the bulb scene with this hand (and the paper hand's
+    /// manifest naming it), loaded and planned.
     Robot,
 }
 
@@ -313,8 +313,17 @@ fn run(kind: Kind, path: &Path, fx: &Fixture) -> Result<Ending, Defect> {
             Ok(Ending::Ran)
         }
         Kind::Robot => {
-            let scene = fx.dir.join("bulb_with_mutant_urdf.toml");
-            let manifest = fx.dir.join("hands/mutant.grasplan.toml");
+            // The URDF's mutant or the MJCF's (`mutant_mjcf.xml`, its own manifest).
+            let mjcf = path.extension().is_some_and(|e| e == "xml");
+            let (scene, manifest) = if mjcf {
+                (
+                    "bulb_with_mutant_mjcf.toml",
+                    "hands/mutant_mjcf.grasplan.toml",
+                )
+            } else {
+                ("bulb_with_mutant_urdf.toml", "hands/mutant.grasplan.toml")
+            };
+            let (scene, manifest) = (fx.dir.join(scene), fx.dir.join(manifest));
             match load_scene(&scene, &SceneOverrides::default()) {
                 Ok(scene) => plan_scene(&scene),
                 Err(e) => input_error(path, &e, Some(&manifest)),
@@ -413,6 +422,7 @@ fn targets() -> Vec<(&'static str, Kind, usize)> {
         ("batch/template.toml", Kind::Scene, 60),
         ("batch/fuzz.toml", Kind::Batch, 60),
         ("hands/paper_hand.urdf", Kind::Robot, 120),
+        ("hands/paper_hand_mjcf.xml", Kind::Robot, 120),
         ("hands/paper_hand.grasplan.toml", Kind::Hand, 80),
     ]
 }
@@ -422,7 +432,13 @@ fn targets() -> Vec<(&'static str, Kind, usize)> {
 fn mutant_path(dir: &Path, target: &str) -> PathBuf {
     let p = dir.join(target);
     let ext = p.extension().unwrap().to_str().unwrap().to_string();
-    p.with_file_name(format!("mutant.{ext}"))
+    // An MJCF mutant has a stem of its own: its manifest is not the URDF mutant's.
+    let stem = if ext == "xml" {
+        "mutant_mjcf"
+    } else {
+        "mutant"
+    };
+    p.with_file_name(format!("{stem}.{ext}"))
 }
 
 fn fixture() -> Fixture {
@@ -441,6 +457,20 @@ fn fixture() -> Fixture {
     let for_mutant = manifest.replace("robot = \"paper_hand.urdf\"", "robot = \"mutant.urdf\"");
     assert_ne!(manifest, for_mutant, "the manifest names its robot file");
     std::fs::write(dir.join("hands/mutant.grasplan.toml"), for_mutant).unwrap();
+    // The same for the MJCF twin's mutant.
+    let with_mjcf = bulb_text.replace("hands/paper_hand.toml", "hands/mutant_mjcf.xml");
+    std::fs::write(dir.join("bulb_with_mutant_mjcf.toml"), with_mjcf).unwrap();
+    let manifest =
+        std::fs::read_to_string(dir.join("hands/paper_hand_mjcf.grasplan.toml")).unwrap();
+    let for_mutant = manifest.replace(
+        "robot = \"paper_hand_mjcf.xml\"",
+        "robot = \"mutant_mjcf.xml\"",
+    );
+    assert_ne!(
+        manifest, for_mutant,
+        "the MJCF manifest names its robot file"
+    );
+    std::fs::write(dir.join("hands/mutant_mjcf.grasplan.toml"), for_mutant).unwrap();
     // A batch of two items: a mesh in the template and a scene.
     std::fs::write(
         dir.join("batch/fuzz.toml"),
@@ -582,13 +612,22 @@ fn check_binary(fx: &Fixture, s: &Sample) {
             .arg(&s.path)
             .arg("--json"),
         Kind::Robot => {
-            let stem = name.trim_end_matches(".urdf");
-            let manifest = std::fs::read_to_string(fx.dir.join("hands/paper_hand.grasplan.toml"))
-                .unwrap()
-                .replace(
-                    "robot = \"paper_hand.urdf\"",
-                    &format!("robot = \"{name}\""),
-                );
+            let (stem, twin) = match name.strip_suffix(".xml") {
+                Some(stem) => (stem, "paper_hand_mjcf"),
+                None => (name.trim_end_matches(".urdf"), "paper_hand"),
+            };
+            let robot = if twin == "paper_hand" {
+                "paper_hand.urdf"
+            } else {
+                "paper_hand_mjcf.xml"
+            };
+            let manifest =
+                std::fs::read_to_string(fx.dir.join(format!("hands/{twin}.grasplan.toml")))
+                    .unwrap()
+                    .replace(
+                        &format!("robot = \"{robot}\""),
+                        &format!("robot = \"{name}\""),
+                    );
             std::fs::write(fx.dir.join(format!("hands/{stem}.grasplan.toml")), manifest).unwrap();
             let scene = fx.dir.join(format!("bulb-with-{stem}.toml"));
             let text = std::fs::read_to_string(fx.dir.join("bulb.toml"))
@@ -623,7 +662,7 @@ fn check_binary(fx: &Fixture, s: &Sample) {
         );
         assert!(
             stderr.contains(&name)
-                || (s.kind == Kind::Hand && stderr.contains("bulb-with-"))
+                || (matches!(s.kind, Kind::Hand | Kind::Robot) && stderr.contains("bulb-with-"))
                 || (s.kind == Kind::Robot && stderr.contains(".grasplan.toml")),
             "{} ({}): the message does not name the file: {stderr}",
             s.path.display(),

@@ -70,7 +70,7 @@ fn one_sign_change_over_three_slabs_gives_all_five_roots() {
     };
     assert!(rho(&object, &finger, &placement, 0.0) > 0.0);
     assert!(rho(&object, &finger, &placement, 16.8) < 0.0);
-    let (roots, _) = closing_roots(&object, &finger, &placement, &settings);
+    let (roots, _) = closing_roots(&object, &finger, &placement, &settings).unwrap();
     // The ball touches a slab when its centre is 0.5 from a face: entering at z0 − 0.5,
     // leaving at z0 + 1.5.
     let want = [9.5, 11.5, 12.5, 14.5, 15.5];
@@ -98,7 +98,8 @@ fn check_against_a_scan(scene: &str, placements: usize, n: usize, seed: u64) {
     for _ in 0..placements {
         let placement = &all[rng.random_range(0..all.len())];
         for finger in problem.hand.fingers() {
-            let (roots, _) = closing_roots(&problem.object, finger, placement, &problem.feasible);
+            let (roots, _) =
+                closing_roots(&problem.object, finger, placement, &problem.feasible).unwrap();
             let (lo, hi) = finger.s_range();
             let step = (hi - lo) / (n - 1) as f64;
             let mut prev = rho(&problem.object, finger, placement, lo);
@@ -141,4 +142,40 @@ fn no_sign_change_of_a_dense_scan_is_missed_on_the_bottle() {
 #[test]
 fn no_sign_change_of_a_dense_scan_is_missed_on_the_mug() {
     check_against_a_scan("mug.toml", 4, 100_000, 3);
+}
+
+#[test]
+fn a_finger_turning_round_and_round_is_an_error_not_a_search_without_end() {
+    use grasplan::feasible::{FeasibleError, MAX_ROOTS_PER_MOTION};
+    use grasplan::geometry::shapes::Ball;
+    // A hinge of 10⁵ rad (16,000 turns) whose ball tip passes through a ball twice a turn.
+    let object = Object::new(vec![Part::new(
+        "ball",
+        Arc::new(Ball::new(0.01).unwrap()),
+        Isometry3::translation(0.0, 0.0, 0.06),
+        0.0,
+    )
+    .unwrap()])
+    .unwrap();
+    let joint = Joint {
+        kind: JointKind::Revolute,
+        origin: Isometry3::identity(),
+        axis: Unit::new_normalize(Vector3::y()),
+        lower: 0.0,
+        upper: 1e5,
+        ratio: 1.0,
+        offset: 0.0,
+    };
+    let tip = Fingertip::Ball {
+        center: Point3::new(0.0, 0.0, 0.06),
+        radius: 0.005,
+    };
+    let finger = Finger::new("spinner", vec![joint], tip, Vector3::z()).unwrap();
+    let placement = placement_at(Isometry3::identity());
+    match closing_roots(&object, &finger, &placement, &FeasibleSettings::default()) {
+        Err(FeasibleError::TooManyRoots { finger, limit, .. }) => {
+            assert_eq!((finger.as_str(), limit), ("spinner", MAX_ROOTS_PER_MOTION));
+        }
+        other => panic!("expected TooManyRoots, got {other:?}"),
+    }
 }

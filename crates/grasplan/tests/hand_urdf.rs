@@ -440,7 +440,7 @@ fn malformed_robot_files_and_manifests_name_file_element_and_line() {
             false,
             "robot = \"hand.urdf\"",
             "robot = \"other.urdf\"",
-            "cannot read",
+            "field `robot`: the robot file",
             false,
         ),
         (

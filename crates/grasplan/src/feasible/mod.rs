@@ -30,6 +30,10 @@ use crate::hand::{Coupling, Finger, Fingertip, HandModel};
 use rayon::prelude::*;
 use thiserror::Error;
 
+/// The most roots one finger's closing motion may have at one placement; more is an error
+/// ([`FeasibleError::TooManyRoots`]), not a search that runs out of memory.
+pub const MAX_ROOTS_PER_MOTION: usize = 10_000;
+
 /// Settings of Algorithm 1. Lengths in the scene's unit, angles in radians.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeasibleSettings {
@@ -137,6 +141,19 @@ pub enum FeasibleError {
         finger: String,
         /// The smallest ρ seen over the search.
         closest: f64,
+    },
+    /// A finger whose closing motion meets the object more than [`MAX_ROOTS_PER_MOTION`]
+    /// times (a joint turning round and round: a range of many turns, a huge ratio).
+    #[error(
+        "finger `{finger}` at {params}: its closing motion meets the object more than {limit}          times; check the joints' ranges and ratios (a finger joint turns less than a full turn)"
+    )]
+    TooManyRoots {
+        /// The finger's name.
+        finger: String,
+        /// The placement's parameters, formatted.
+        params: String,
+        /// [`MAX_ROOTS_PER_MOTION`].
+        limit: usize,
     },
     /// The caller stopped the search ([`search_observed`]).
     #[error("cancelled")]
@@ -318,14 +335,17 @@ fn brent(
 /// s, before the hemisphere test of Algorithm 1 (see the module documentation: no root
 /// farther than [`FeasibleSettings::root_separation`] × the range from the others is
 /// missed), with the number of distance evaluations it took.
+///
+/// # Errors
+/// More than [`MAX_ROOTS_PER_MOTION`] roots.
 pub fn closing_roots(
     object: &Object,
     finger: &Finger,
     placement: &Placement,
     settings: &FeasibleSettings,
-) -> (Vec<f64>, u64) {
-    let (roots, _, evaluations) = closing_roots_min(object, finger, placement, settings);
-    (roots, evaluations)
+) -> Result<(Vec<f64>, u64), FeasibleError> {
+    let (roots, _, evaluations) = closing_roots_min(object, finger, placement, settings)?;
+    Ok((roots, evaluations))
 }
 
 /// [`closing_roots`], with the smallest ρ met.
@@ -334,7 +354,7 @@ fn closing_roots_min(
     finger: &Finger,
     placement: &Placement,
     settings: &FeasibleSettings,
-) -> (Vec<f64>, f64, u64) {
+) -> Result<(Vec<f64>, f64, u64), FeasibleError> {
     let distance = DistanceSettings::default();
     let mut evaluations = 0u64;
     let mut min_rho = f64::INFINITY;
@@ -380,6 +400,13 @@ fn closing_roots_min(
             roots_s.push(lo);
         }
         while let Some((a, b, fa, fb)) = stack.pop() {
+            if roots_s.len() > MAX_ROOTS_PER_MOTION {
+                return Err(FeasibleError::TooManyRoots {
+                    finger: finger.name().to_string(),
+                    params: format_params(placement),
+                    limit: MAX_ROOTS_PER_MOTION,
+                });
+            }
             if fb == 0.0 {
                 roots_s.push(b);
                 continue;
@@ -425,7 +452,7 @@ fn closing_roots_min(
     roots_s.dedup_by(|b, a| {
         (*b - *a).abs() <= (2.0 * settings.min_bracket_width).max(1.5 * separation)
     });
-    (roots_s, min_rho, evaluations)
+    Ok((roots_s, min_rho, evaluations))
 }
 
 /// All roots of ρ along one finger's closing range, filtered by the hemisphere condition.
@@ -437,7 +464,7 @@ fn finger_roots(
     settings: &FeasibleSettings,
 ) -> Result<FingerOutcome, FeasibleError> {
     let distance = DistanceSettings::default();
-    let (roots_s, min_rho, evaluations) = closing_roots_min(object, finger, placement, settings);
+    let (roots_s, min_rho, evaluations) = closing_roots_min(object, finger, placement, settings)?;
 
     let mut roots = Vec::with_capacity(roots_s.len());
     for s in roots_s {

@@ -213,6 +213,13 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
     }
     let dir = path.parent().unwrap_or(Path::new("."));
     let robot_path = dir.join(&file.robot);
+    if !robot_path.is_file() {
+        return Err(FileError::field(
+            path,
+            "robot",
+            format!("the robot file {} does not exist", robot_path.display()),
+        ));
+    }
     let robot_text = read(&robot_path)?;
     if !is_xml(&robot_text) {
         return Err(FileError::field(
