@@ -1,7 +1,7 @@
-//! Algorithm 1 finds every root of ρ along a finger's closing range: an interval whose ends
-//! differ in sign and that holds five roots gives five (the roots at their analytic
-//! values), and on random placements of the shipped scenes a dense scan (10⁵ points per
-//! finger motion) finds no sign change without a root found beside it.
+//! Algorithm 1 with `root_separation` set finds every root of ρ along a finger's closing
+//! range: an interval whose ends differ in sign and that holds five roots gives five (the
+//! roots at their analytic values), and on random placements of the shipped scenes a dense
+//! scan (10⁵ points per finger motion) finds no sign change without a root found beside it.
 
 use grasplan::feasible::{closing_roots, FeasibleSettings};
 use grasplan::files::scene::{load_scene, SceneOverrides};
@@ -66,6 +66,7 @@ fn one_sign_change_over_three_slabs_gives_all_five_roots() {
     let placement = placement_at(Isometry3::identity());
     let settings = FeasibleSettings {
         initial_intervals: 1, // the whole range one interval: ρ(0) > 0 > ρ(16.8)
+        root_separation: Some(1e-6),
         ..FeasibleSettings::default()
     };
     assert!(rho(&object, &finger, &placement, 0.0) > 0.0);
@@ -98,8 +99,11 @@ fn check_against_a_scan(scene: &str, placements: usize, n: usize, seed: u64) {
     for _ in 0..placements {
         let placement = &all[rng.random_range(0..all.len())];
         for finger in problem.hand.fingers() {
-            let (roots, _) =
-                closing_roots(&problem.object, finger, placement, &problem.feasible).unwrap();
+            let settings = FeasibleSettings {
+                root_separation: Some(1e-6),
+                ..problem.feasible.clone()
+            };
+            let (roots, _) = closing_roots(&problem.object, finger, placement, &settings).unwrap();
             let (lo, hi) = finger.s_range();
             let step = (hi - lo) / (n - 1) as f64;
             let mut prev = rho(&problem.object, finger, placement, lo);
@@ -172,7 +176,11 @@ fn a_finger_turning_round_and_round_is_an_error_not_a_search_without_end() {
     };
     let finger = Finger::new("spinner", vec![joint], tip, Vector3::z()).unwrap();
     let placement = placement_at(Isometry3::identity());
-    match closing_roots(&object, &finger, &placement, &FeasibleSettings::default()) {
+    let settings = FeasibleSettings {
+        root_separation: Some(1e-6),
+        ..FeasibleSettings::default()
+    };
+    match closing_roots(&object, &finger, &placement, &settings) {
         Err(FeasibleError::TooManyRoots { finger, limit, .. }) => {
             assert_eq!((finger.as_str(), limit), ("spinner", MAX_ROOTS_PER_MOTION));
         }

@@ -13,11 +13,14 @@
 //! |ρ(s) − ρ(s')| ≤ Λ |s − s'|. An interval [a, b] with ρ(a), ρ(b) of one sign and
 //! |ρ(a)| + |ρ(b)| > Λ (b − a) therefore holds no root; other intervals are bisected. This
 //! certifies that no simple root is missed; a sign change is then refined by Brent's method
-//! to [`FeasibleSettings::root_tolerance`], and the rest of its interval (all of it but
-//! the root separation on each side of the root) is searched again in the
-//! same way, since a sign change brackets an odd number of roots: an interval holding three
-//! roots gives three, and no root farther than [`FeasibleSettings::root_separation`] × the
-//! closing range from the others is missed. Intervals narrower than
+//! to [`FeasibleSettings::root_tolerance`]. A sign change brackets an odd number of roots:
+//! by default its interval gives one (the paper's rule, and what its examples were
+//! reproduced with). With [`FeasibleSettings::root_separation`] set, the rest of the
+//! interval (all of it but that separation on each side of the root) is searched again in
+//! the same way, so that an interval holding three roots gives three; this is not the
+//! default because next to a grazing root (ρ growing quadratically) that search needs a
+//! number of evaluations without bound (on a grid of 808,000 bulb placements one finger
+//! motion took seconds). Intervals narrower than
 //! [`FeasibleSettings::min_bracket_width`] on which |ρ| stays below
 //! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
 //! roots too.
@@ -52,12 +55,12 @@ pub struct FeasibleSettings {
     pub palm_on_surface_tolerance: f64,
     /// Number of equal initial subintervals of each finger's closing range. Default 16.
     pub initial_intervals: usize,
-    /// Roots of one finger closer than this to each other, relative to its closing range,
-    /// are one contact: after a sign change's root is found, the rest of its interval but
-    /// this much on each side is searched for more roots. A graze that deep is at most
-    /// Λ · range · this / 2 deep (Λ the finger's speed bound: a tenth of a micrometre for
-    /// the paper's fingers). Default 1e-6.
-    pub root_separation: f64,
+    /// `None` (the default): a sign change's interval gives one root. `Some(x)`: after a
+    /// sign change's root is found, the rest of its interval but x × the closing range on
+    /// each side is searched for more roots (closer roots are one contact, a graze at most
+    /// Λ · range · x / 2 deep, Λ the finger's speed bound); see the module documentation
+    /// for its cost. x = 1e-6 is a tenth of a micrometre for the paper's fingers.
+    pub root_separation: Option<f64>,
 }
 
 impl Default for FeasibleSettings {
@@ -69,7 +72,7 @@ impl Default for FeasibleSettings {
             touch_tolerance: 1e-9,
             palm_on_surface_tolerance: 1e-6,
             initial_intervals: 16,
-            root_separation: 1e-6,
+            root_separation: None,
         }
     }
 }
@@ -83,7 +86,7 @@ impl FeasibleSettings {
             ("min_bracket_width", self.min_bracket_width),
             ("touch_tolerance", self.touch_tolerance),
             ("palm_on_surface_tolerance", self.palm_on_surface_tolerance),
-            ("root_separation", self.root_separation),
+            ("root_separation", self.root_separation.unwrap_or(0.0)),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(FeasibleError::BadSetting {
@@ -332,9 +335,9 @@ fn brent(
 }
 
 /// Every root s of ρ(F(s), O) along `finger`'s closing range at `placement`, in increasing
-/// s, before the hemisphere test of Algorithm 1 (see the module documentation: no root
-/// farther than [`FeasibleSettings::root_separation`] × the range from the others is
-/// missed), with the number of distance evaluations it took.
+/// s, before the hemisphere test of Algorithm 1 (see the module documentation: with
+/// [`FeasibleSettings::root_separation`] set, no root farther than it × the range from the
+/// others is missed), with the number of distance evaluations it took.
 ///
 /// # Errors
 /// More than [`MAX_ROOTS_PER_MOTION`] roots.
@@ -371,7 +374,9 @@ fn closing_roots_min(
     let lipschitz = finger.speed_bound();
     let (lo, hi) = finger.s_range();
     let touch = settings.touch_tolerance * finger.tip().bounding_radius();
-    let separation = (settings.root_separation * (hi - lo)).max(settings.min_bracket_width);
+    let separation = settings
+        .root_separation
+        .map(|x| (x * (hi - lo)).max(settings.min_bracket_width));
     let mut roots_s: Vec<f64> = Vec::new();
 
     if hi - lo <= settings.min_bracket_width {
@@ -417,17 +422,18 @@ fn closing_roots_min(
             if (fa < 0.0) != (fb < 0.0) {
                 let r = brent(&mut rho, a, b, fa, fb, settings.root_tolerance);
                 roots_s.push(r);
-                // A sign change brackets an odd number of roots: the rest of the interval,
-                // but for `separation` on each side of the root, is searched as any
-                // interval (so three roots give three).
-                let w = separation;
-                if r + w < b {
-                    let fr = rho(r + w);
-                    stack.push((r + w, b, fr, fb));
-                }
-                if r - w > a {
-                    let fl = rho(r - w);
-                    stack.push((a, r - w, fa, fl));
+                // A sign change brackets an odd number of roots: with a separation, the
+                // rest of the interval, but for it on each side of the root, is searched
+                // as any interval (so three roots give three).
+                if let Some(w) = separation {
+                    if r + w < b {
+                        let fr = rho(r + w);
+                        stack.push((r + w, b, fr, fb));
+                    }
+                    if r - w > a {
+                        let fl = rho(r - w);
+                        stack.push((a, r - w, fa, fl));
+                    }
                 }
                 continue;
             }
@@ -450,7 +456,7 @@ fn closing_roots_min(
     // found in adjacent tiny intervals, and the end of a root's bracket, merged.
     roots_s.sort_by(f64::total_cmp);
     roots_s.dedup_by(|b, a| {
-        (*b - *a).abs() <= (2.0 * settings.min_bracket_width).max(1.5 * separation)
+        (*b - *a).abs() <= (2.0 * settings.min_bracket_width).max(1.5 * separation.unwrap_or(0.0))
     });
     Ok((roots_s, min_rho, evaluations))
 }
