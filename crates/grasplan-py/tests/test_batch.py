@@ -5,6 +5,7 @@ import csv
 import io
 import json
 import shutil
+import signal
 import subprocess
 
 import pytest
@@ -23,9 +24,12 @@ MESHES = EXAMPLES / "batch" / "meshes"
 @pytest.fixture(scope="module")
 def local_ray():
     """One local Ray of two CPUs for the module (its start takes seconds)."""
+    handler = signal.getsignal(signal.SIGINT)
     ray.init(num_cpus=2, include_dashboard=False, logging_level="warning")
     yield
     ray.shutdown()
+    # Ray may leave Ctrl-C ignored in this process (and so in every process it starts).
+    signal.signal(signal.SIGINT, handler)
 
 
 def table_without_times(text: str):

@@ -22,6 +22,9 @@ def test_ctrl_c_cancels_a_long_plan(tmp_path):
         f"""
         import os, signal, threading
         import grasplan
+        # Python's own Ctrl-C handler, whatever this process inherited (a parent that
+        # ignores SIGINT, as Ray leaves the test process, passes that on).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT)).start()
         try:
             grasplan.plan_scene({str(scene)!r}, threads=2)

@@ -17,10 +17,10 @@
 //! by default its interval gives one (the paper's rule, and what its examples were
 //! reproduced with). With [`FeasibleSettings::root_separation`] set, the rest of the
 //! interval (all of it but that separation on each side of the root) is searched again in
-//! the same way, so that an interval holding three roots gives three; this is not the
-//! default because next to a grazing root (ρ growing quadratically) that search needs a
-//! number of evaluations without bound (on a grid of 808,000 bulb placements one finger
-//! motion took seconds). Intervals narrower than
+//! the same way, so that an interval holding three roots gives three. It is not the default
+//! yet: it takes 2.2 times the distance evaluations on the paper's examples, and next to a
+//! grazing root (ρ growing quadratically) the Lipschitz test bounds its evaluations only by
+//! the separation. Intervals narrower than
 //! [`FeasibleSettings::min_bracket_width`] on which |ρ| stays below
 //! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
 //! roots too.
