@@ -526,9 +526,7 @@ pub fn run_plan(
                         .map(|c| c.tangent.map(|(o, t)| [o.into(), t.into()]))
                         .collect(),
                     hand_pose: {
-                        let m = result.search.placements[g.placement]
-                            .object_from_hand
-                            .to_homogeneous();
+                        let m = g.hand_pose.to_homogeneous();
                         std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
                     },
                 },

@@ -117,7 +117,7 @@ fn bulb_example_1_grasp_a_matches_the_printed_contacts() {
     }
     // The printed r1 is 1.4e-3 mm inside the sphere: |r1| = 19.9986.
     assert!((Vector3::new(6.764, 0.0, 18.820).norm() - 19.9986).abs() <= 5e-5);
-    assert!((g.palm.position - Point3::new(-20.0, 0.0, 0.0)).norm() < 1e-12);
+    assert!((g.palm.as_ref().unwrap().position - Point3::new(-20.0, 0.0, 0.0)).norm() < 1e-12);
 }
 
 /// Example 1, Ĝᵇ at φ = 0, ψ = 0, θ = 0: the mirror image of Ĝᵃ.

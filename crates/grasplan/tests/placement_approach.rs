@@ -187,7 +187,7 @@ fn algorithm_1_finds_feasible_grasps_on_the_bulb_from_100_fibonacci_directions()
     let on_cone = result
         .grasps
         .iter()
-        .filter(|g| g.palm.position.z < -10.0 - 1e-9)
+        .filter(|g| g.palm.as_ref().unwrap().position.z < -10.0 - 1e-9)
         .count();
     assert!(on_cone > 0);
 }

@@ -108,10 +108,14 @@ fn contacts_block(
         "inward normal"
     );
     for c in contacts {
+        let by = match &c.link {
+            Some(link) => format!("{} ({link})", c.by),
+            None => c.by.clone(),
+        };
         let _ = writeln!(
             out,
             "             {:<10} [{:>8.3} {:>8.3} {:>8.3}]   [{:>7.4} {:>7.4} {:>7.4}]   {}",
-            c.by,
+            by,
             c.position[0],
             c.position[1],
             c.position[2],
@@ -181,11 +185,25 @@ pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_onl
             if s.dropped_placements == 1 { "" } else { "s" }
         );
     }
+    let closing = if s.rejected.is_some() {
+        "closing to first contact, whole hand"
+    } else {
+        "every root, fingertips (the paper's Algorithm 1)"
+    };
     let _ = writeln!(
         out,
-        "feasible   {} grasps ({} on distinct poses)",
+        "feasible   {} grasps ({} on distinct poses); {closing}",
         s.grasps, s.grasps_on_distinct_poses
     );
+    if let Some(r) = &s.rejected {
+        let _ = writeln!(
+            out,
+            "rejected   {} placements with the open hand in the object, {} approaches missing \
+             the object, {} closed hands with fewer than two contacts, {} with links of two \
+             fingers intersecting",
+            r.open_hand_intersecting, r.approach_missed, r.too_few_contacts, r.fingers_colliding
+        );
+    }
     if report.grasps.is_empty() {
         let _ = writeln!(
             out,

@@ -25,9 +25,13 @@
 //! [`FeasibleSettings::touch_tolerance`] are grazing contacts (double roots) and count as
 //! roots too.
 
+pub mod whole_hand;
+
+pub use whole_hand::Approach;
+
 use crate::geometry::object::{Object, ObjectContact};
 use crate::geometry::query::general::DistanceSettings;
-use crate::geometry::{Point3, UnitVector3, Vector3};
+use crate::geometry::{Isometry3, Point3, UnitVector3, Vector3};
 use crate::hand::placement::{identical_poses, Placement};
 use crate::hand::{Coupling, Finger, Fingertip, HandModel};
 use rayon::prelude::*;
@@ -36,6 +40,24 @@ use thiserror::Error;
 /// The most roots one finger's closing motion may have at one placement; more is an error
 /// ([`FeasibleError::TooManyRoots`]), not a search that runs out of memory.
 pub const MAX_ROOTS_PER_MOTION: usize = 10_000;
+
+/// How the fingers close on the object (the scene's `search.closing`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Closing {
+    /// First-contact closing for a hand with link geometry
+    /// ([`HandModel::has_link_geometry`]: a robot hand), the paper's rule for a
+    /// fingertip-only hand (the paper's).
+    #[default]
+    Auto,
+    /// The paper's Algorithm 1: fingertips only, every root of ρ along each finger's whole
+    /// motion (a fingertip may pass through the object and touch behind), the palm always a
+    /// contact.
+    AllRoots,
+    /// Whole-hand closing ([`whole_hand`]): the hand approaches to contact, each finger stops
+    /// at the first touch of any of its links (certified), contacts on any link, no two
+    /// parts of the hand intersecting; needs the hand's link geometry.
+    FirstContact,
+}
 
 /// Settings of Algorithm 1. Lengths in the scene's unit, angles in radians.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +83,17 @@ pub struct FeasibleSettings {
     /// Λ · range · x / 2 deep, Λ the finger's speed bound); see the module documentation
     /// for its cost. x = 1e-6 is a tenth of a micrometre for the paper's fingers.
     pub root_separation: Option<f64>,
+    /// How the fingers close. Default: the paper's rule.
+    pub closing: Closing,
+    /// First-contact closing: how the hand reaches its placement.
+    pub approach: Approach,
+    /// First-contact closing: how far the hand backs off from its first touch before it
+    /// closes \[length\]. Default 0.
+    pub standoff: f64,
+    /// First-contact closing: a link within this distance of the object touches it, and two
+    /// parts of the hand intersect when they overlap by more, relative to the hand's outer
+    /// radius ([`HandModel::outer_radius`]). Default 1e-6.
+    pub contact_tolerance: f64,
 }
 
 impl Default for FeasibleSettings {
@@ -73,11 +106,24 @@ impl Default for FeasibleSettings {
             palm_on_surface_tolerance: 1e-6,
             initial_intervals: 16,
             root_separation: None,
+            closing: Closing::Auto,
+            approach: Approach::ToContact,
+            standoff: 0.0,
+            contact_tolerance: 1e-6,
         }
     }
 }
 
 impl FeasibleSettings {
+    /// The closing rule for `hand`: [`Closing::Auto`] resolved.
+    pub fn closing_for(&self, hand: &HandModel) -> Closing {
+        match self.closing {
+            Closing::Auto if hand.has_link_geometry() => Closing::FirstContact,
+            Closing::Auto => Closing::AllRoots,
+            rule => rule,
+        }
+    }
+
     /// Checks that every setting is finite and positive.
     pub fn validate(&self) -> Result<(), FeasibleError> {
         for (name, v) in [
@@ -87,6 +133,8 @@ impl FeasibleSettings {
             ("touch_tolerance", self.touch_tolerance),
             ("palm_on_surface_tolerance", self.palm_on_surface_tolerance),
             ("root_separation", self.root_separation.unwrap_or(0.0)),
+            ("standoff", self.standoff),
+            ("contact_tolerance", self.contact_tolerance),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(FeasibleError::BadSetting {
@@ -148,7 +196,8 @@ pub enum FeasibleError {
     /// A finger whose closing motion meets the object more than [`MAX_ROOTS_PER_MOTION`]
     /// times (a joint turning round and round: a range of many turns, a huge ratio).
     #[error(
-        "finger `{finger}` at {params}: its closing motion meets the object more than {limit}          times; check the joints' ranges and ratios (a finger joint turns less than a full turn)"
+        "finger `{finger}` at {params}: its closing motion meets the object more than {limit} \
+         times; check the joints' ranges and ratios (a finger joint turns less than a full turn)"
     )]
     TooManyRoots {
         /// The finger's name.
@@ -180,6 +229,20 @@ pub struct FingerContact {
     pub part: usize,
     /// ρ at the root (a measure of the root's accuracy) \[length\].
     pub residual: f64,
+    /// The link that touches (an index of [`Finger::links`]) under first-contact closing;
+    /// `None` under the paper's rule (the fingertip).
+    pub link: Option<usize>,
+}
+
+/// The signed distance of one link to the object in a grasp's final configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkClearance {
+    /// The finger (`None`: a link of the palm).
+    pub finger: Option<usize>,
+    /// The link's index ([`Finger::links`] or [`HandModel::palm_links`]).
+    pub link: usize,
+    /// ρ(link, O) \[length\]: negative inside the object.
+    pub distance: f64,
 }
 
 /// The palm contact r_4 = r_p of a grasp.
@@ -198,10 +261,42 @@ pub struct PalmContact {
 pub struct FeasibleGrasp {
     /// Index of the placement in [`SearchResult::placements`].
     pub placement: usize,
-    /// One contact per finger, in finger order.
+    /// The fingers' contacts, in finger order: one per finger under the paper's rule; under
+    /// first-contact closing every link within the contact tolerance at the finger's stop
+    /// (none for a finger that closed without touching).
     pub fingers: Vec<FingerContact>,
-    /// The palm contact.
-    pub palm: PalmContact,
+    /// The palm contact: always under the paper's rule, where the palm's geometry touches
+    /// under first-contact closing.
+    pub palm: Option<PalmContact>,
+    /// `object_from_hand` of the grasp: the placement's, or where the approach stopped.
+    pub hand_pose: Isometry3,
+    /// Every finger's closing variable, in finger order.
+    pub configuration: Vec<f64>,
+    /// First-contact closing: every link's signed distance to the object (the palm's, then
+    /// each finger's); empty under the paper's rule.
+    pub clearances: Vec<LinkClearance>,
+}
+
+/// Placements and grasps left out by first-contact closing, by rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Rejections {
+    /// Placements where the open hand already intersects the object (approach `as-placed`).
+    pub open_hand_intersecting: usize,
+    /// Placements whose approach line never brings the hand to touch the object.
+    pub approach_missed: usize,
+    /// Grasps with fewer than two contacts (the palm's included).
+    pub too_few_contacts: usize,
+    /// Grasps where two fingers' links, or a finger's link and the palm, intersect.
+    pub fingers_colliding: usize,
+}
+
+impl Rejections {
+    fn add(&mut self, o: &Rejections) {
+        self.open_hand_intersecting += o.open_hand_intersecting;
+        self.approach_missed += o.approach_missed;
+        self.too_few_contacts += o.too_few_contacts;
+        self.fingers_colliding += o.fingers_colliding;
+    }
 }
 
 /// Counts that explain a search result.
@@ -223,6 +318,8 @@ pub struct SearchStats {
     /// the object's surface ([`crate::hand::placement::Enumeration::dropped_placements`]);
     /// [`search`] itself leaves it 0, the caller that enumerated the sets fills it in.
     pub dropped_placements: usize,
+    /// First-contact closing: what it left out, by rule.
+    pub rejected: Rejections,
 }
 
 /// The result of Algorithm 1.
@@ -486,6 +583,7 @@ fn finger_roots(
                 inward_normal: -z_hat,
                 part: oc.part,
                 residual: oc.contact.dist,
+                link: None,
             });
         }
     }
@@ -515,6 +613,7 @@ struct PlacementOutcome {
     touched: Vec<bool>,
     all_touch: bool,
     evaluations: u64,
+    rejected: Rejections,
 }
 
 fn search_placement(
@@ -558,11 +657,14 @@ fn search_placement(
                         .zip(&per_finger)
                         .map(|(&k, r)| r[k].clone())
                         .collect(),
-                    palm: PalmContact {
+                    palm: Some(PalmContact {
                         position: placement.palm_point,
                         inward_normal: placement.palm_normal,
                         tangents: placement.palm_tangents,
-                    },
+                    }),
+                    hand_pose: placement.object_from_hand,
+                    configuration: ss,
+                    clearances: Vec::new(),
                 });
             }
             if !next_combination(&mut idx, &per_finger) {
@@ -576,6 +678,7 @@ fn search_placement(
         touched,
         all_touch,
         evaluations,
+        rejected: Rejections::default(),
     })
 }
 
@@ -630,6 +733,13 @@ pub fn search_observed(
             });
         }
     }
+    let closing = settings.closing_for(hand);
+    let pairs = match closing {
+        Closing::FirstContact => {
+            whole_hand::checked_pairs(hand, settings.contact_tolerance * hand.outer_radius())
+        }
+        _ => Vec::new(),
+    };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let outcomes: Vec<PlacementOutcome> = placements
         .par_iter()
@@ -638,7 +748,14 @@ pub fn search_observed(
             if stop() {
                 return Err(FeasibleError::Cancelled);
             }
-            let out = search_placement(object, hand, pl, i, settings);
+            let out = match closing {
+                Closing::Auto | Closing::AllRoots => {
+                    search_placement(object, hand, pl, i, settings)
+                }
+                Closing::FirstContact => {
+                    whole_hand::search_placement(object, hand, pl, i, settings, &pairs)
+                }
+            };
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n);
             out
@@ -661,6 +778,7 @@ pub fn search_observed(
             touched[f] |= out.touched[f];
         }
         stats.distance_evaluations += out.evaluations;
+        stats.rejected.add(&out.rejected);
         stats.placements_all_fingers_touch += usize::from(out.all_touch);
         if duplicate_of[i].is_none() {
             stats.grasps_on_distinct_poses += out.grasps.len();
@@ -668,7 +786,17 @@ pub fn search_observed(
         grasps.extend(out.grasps);
     }
     stats.grasps = grasps.len();
-    if let Some(f) = (0..nf).find(|&f| !touched[f] && min_rho[f] > 0.0) {
+    // Under first-contact closing a finger may never touch (the palm or the other fingers
+    // stop the hand first); only a hand no finger of which ever touches is an error.
+    let never = match closing {
+        Closing::Auto | Closing::AllRoots => (0..nf).find(|&f| !touched[f] && min_rho[f] > 0.0),
+        Closing::FirstContact => (0..nf)
+            .all(|f| !touched[f])
+            .then(|| (0..nf).min_by(|&a, &b| min_rho[a].total_cmp(&min_rho[b])))
+            .flatten()
+            .filter(|&f| min_rho[f] > 0.0),
+    };
+    if let Some(f) = never {
         return Err(FeasibleError::FingerNeverReaches {
             finger: hand.fingers()[f].name().to_string(),
             closest: min_rho[f],

@@ -92,7 +92,7 @@ use super::placement::PlacementFile;
 use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::contact::ContactModel;
 use crate::contact::TangentBasis;
-use crate::feasible::FeasibleSettings;
+use crate::feasible::{Approach, Closing, FeasibleSettings};
 use crate::geometry::{Point3, Vector3};
 use crate::mass::{MassError, MassProperties};
 pub use crate::problem::ContactSettings;
@@ -139,6 +139,29 @@ struct SearchSection {
     coupling_tolerance: Option<f64>,
     #[serde(default)]
     order: SearchOrder,
+    #[serde(default)]
+    closing: ClosingFile,
+    #[serde(default)]
+    approach: ApproachFile,
+    standoff: Option<f64>,
+    contact_tolerance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+enum ClosingFile {
+    #[default]
+    Auto,
+    AllRoots,
+    FirstContact,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+enum ApproachFile {
+    #[default]
+    ToContact,
+    AsPlaced,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
@@ -503,9 +526,36 @@ fn build_scene(
     {
         feasible.coupling_tolerance = t;
     }
-    feasible
-        .validate()
-        .map_err(|e| field_err(path, "search.coupling_tolerance", e.to_string()))?;
+    feasible.closing = match file.search.closing {
+        ClosingFile::Auto => Closing::Auto,
+        ClosingFile::AllRoots => Closing::AllRoots,
+        ClosingFile::FirstContact => Closing::FirstContact,
+    };
+    feasible.approach = match file.search.approach {
+        ApproachFile::ToContact => Approach::ToContact,
+        ApproachFile::AsPlaced => Approach::AsPlaced,
+    };
+    if let Some(x) = file.search.standoff {
+        feasible.standoff = x;
+    }
+    if let Some(x) = file.search.contact_tolerance {
+        feasible.contact_tolerance = x;
+    }
+    if let Err(e) = feasible.validate() {
+        let name = match &e {
+            crate::feasible::FeasibleError::BadSetting { name, .. } => *name,
+            _ => "coupling_tolerance",
+        };
+        return Err(field_err(path, format!("search.{name}"), e.to_string()));
+    }
+    if feasible.closing_for(&hand) == Closing::FirstContact && !hand.has_link_geometry() {
+        return Err(field_err(
+            path,
+            "search.closing",
+            "first-contact closing needs the hand's link geometry; this hand has fingertips \
+             only (a grasplan hand file, or a manifest with `geometry = \"fingertips\"`)",
+        ));
+    }
 
     // Contact model.
     let c = &file.contact;

@@ -380,9 +380,9 @@ impl Object {
         pose: &Isometry3,
         settings: &super::query::general::DistanceSettings,
     ) -> ObjectContact {
-        let mut best: Option<ObjectContact> = None;
-        for (i, part) in self.parts.iter().enumerate() {
-            let c = super::query::general::signed_distance_rounded(
+        let contact = |i: usize| {
+            let part = &self.parts[i];
+            super::query::general::signed_distance_rounded(
                 shape,
                 pose,
                 0.0,
@@ -390,7 +390,40 @@ impl Object {
                 &part.pose,
                 part.rounding,
                 settings,
-            );
+            )
+        };
+        if self.parts.len() >= CULL_MIN_PARTS {
+            // As `ball_contact_culled`, with the shape's bounding ball about its origin.
+            let centre = Point3::from(pose.translation.vector);
+            let radius = shape.bounding_radius();
+            let bound = |i: usize| {
+                let (c, r) = &self.bounds[i];
+                (centre - c).norm() - r - radius
+            };
+            let first = (0..self.parts.len())
+                .min_by(|&a, &b| bound(a).total_cmp(&bound(b)))
+                .expect("an object has at least one part");
+            let mut best = ObjectContact {
+                part: first,
+                contact: contact(first),
+            };
+            for i in 0..self.parts.len() {
+                if i == first || bound(i) > best.contact.dist {
+                    continue;
+                }
+                let c = contact(i);
+                if c.dist < best.contact.dist || (c.dist == best.contact.dist && i < best.part) {
+                    best = ObjectContact {
+                        part: i,
+                        contact: c,
+                    };
+                }
+            }
+            return best;
+        }
+        let mut best: Option<ObjectContact> = None;
+        for i in 0..self.parts.len() {
+            let c = contact(i);
             if best.as_ref().is_none_or(|b| c.dist < b.contact.dist) {
                 best = Some(ObjectContact {
                     part: i,

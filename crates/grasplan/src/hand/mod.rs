@@ -80,6 +80,16 @@ pub enum HandError {
         /// What is wrong.
         reason: String,
     },
+    /// A link's collision geometry that cannot be used.
+    #[error("finger `{finger}`, link `{link}`: {reason}")]
+    BadLink {
+        /// The finger's name (`palm` for the palm's links).
+        finger: String,
+        /// The link's name.
+        link: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A non-finite number in a pose or the palm.
     #[error("{what}: non-finite value")]
     NonFinite {
@@ -177,6 +187,95 @@ impl Fingertip {
     }
 }
 
+/// A link's collision geometry, for whole-hand closing (a finger's link, or a piece of the
+/// palm): convex pieces in the link's frame.
+#[derive(Debug, Clone)]
+pub struct Link {
+    /// Its name (the robot file's).
+    pub name: String,
+    /// How many of the finger's joints move it: its frame is the frame after the finger's
+    /// first `joints` joints (≥ 1 for a finger's link); 0 for the palm's (the hand frame).
+    pub joints: usize,
+    /// The name of its parent link in the robot file: a pair of adjacent links is never
+    /// checked for collision (they touch at their joint by design).
+    pub parent: Option<String>,
+    /// Its convex pieces, each a ball or a shape at its pose, in the link's frame.
+    pub shapes: Vec<Fingertip>,
+}
+
+impl Link {
+    /// The radius of a ball about the link frame's origin that holds every piece.
+    pub fn reach(&self) -> f64 {
+        self.shapes
+            .iter()
+            .map(|s| s.reference_point().coords.norm() + s.bounding_radius())
+            .fold(0.0, f64::max)
+    }
+
+    fn check(&self, finger: &str, max_joints: usize) -> Result<(), HandError> {
+        let bad = |reason: String| HandError::BadLink {
+            finger: finger.to_string(),
+            link: self.name.clone(),
+            reason,
+        };
+        if self.joints > max_joints {
+            return Err(bad(format!(
+                "rides on {} joints, the chain has {max_joints}",
+                self.joints
+            )));
+        }
+        if self.shapes.is_empty() {
+            return Err(bad("has no collision geometry".into()));
+        }
+        for shape in &self.shapes {
+            match shape {
+                Fingertip::Ball { center, radius } => {
+                    if !(radius.is_finite() && *radius > 0.0) {
+                        return Err(bad(format!("a ball of radius {radius}")));
+                    }
+                    if !center.iter().all(|c| c.is_finite()) {
+                        return Err(bad("a ball centre is not finite".into()));
+                    }
+                }
+                Fingertip::Shape { pose, shape } => {
+                    if !is_finite_iso(pose) || !shape.bounding_radius().is_finite() {
+                        return Err(bad("a shape's pose or size is not finite".into()));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The speed bound of the points within `reach` of the frame after `joints` (base first):
+/// joint j moves such a point with speed ≤ |ratio_j| · arm_j, where arm_j bounds the distance
+/// from joint j's axis to the point (revolute) or is 1 (prismatic).
+fn chain_speed_bound(joints: &[Joint], reach: f64) -> f64 {
+    let mut speed_bound = 0.0;
+    for (j, joint) in joints.iter().enumerate() {
+        let arm = match joint.kind {
+            JointKind::Prismatic => 1.0,
+            JointKind::Revolute => {
+                let downstream: f64 = joints[j + 1..]
+                    .iter()
+                    .map(|k| {
+                        k.origin.translation.vector.norm()
+                            + if k.kind == JointKind::Prismatic {
+                                k.lower.abs().max(k.upper.abs())
+                            } else {
+                                0.0
+                            }
+                    })
+                    .sum();
+                downstream + reach
+            }
+        };
+        speed_bound += joint.ratio.abs() * arm;
+    }
+    speed_bound
+}
+
 /// One finger: a serial chain, a fingertip and the side of it that may touch.
 ///
 /// Every joint value is an affine function of one *closing variable* `s` (see
@@ -194,6 +293,15 @@ pub struct Finger {
     s_upper: f64,
     /// Bound on |d(tip point)/ds| for every point of the tip (a Lipschitz constant of ρ in s).
     speed_bound: f64,
+    /// The links with collision geometry (whole-hand closing); empty for a fingertip-only
+    /// finger.
+    links: Vec<Link>,
+    /// For each link, the bound on the speed of its points per unit of s.
+    link_speed: Vec<f64>,
+    /// The link that carries the fingertip, if the finger has links.
+    tip_link: Option<usize>,
+    /// The joints' names (the robot file's; `joint j` otherwise).
+    joint_names: Vec<String>,
 }
 
 impl Finger {
@@ -290,27 +398,8 @@ impl Finger {
         // Speed bound: joint j moves the tip with speed ≤ |ratio_j| · arm_j, where arm_j bounds
         // the distance from joint j's axis to any tip point (revolute) or is 1 (prismatic).
         let tip_reach = tip.reference_point().coords.norm() + tip.bounding_radius();
-        let mut speed_bound = 0.0;
-        for (j, joint) in joints.iter().enumerate() {
-            let arm = match joint.kind {
-                JointKind::Prismatic => 1.0,
-                JointKind::Revolute => {
-                    let downstream: f64 = joints[j + 1..]
-                        .iter()
-                        .map(|k| {
-                            k.origin.translation.vector.norm()
-                                + if k.kind == JointKind::Prismatic {
-                                    k.lower.abs().max(k.upper.abs())
-                                } else {
-                                    0.0
-                                }
-                        })
-                        .sum();
-                    downstream + tip_reach
-                }
-            };
-            speed_bound += joint.ratio.abs() * arm;
-        }
+        let speed_bound = chain_speed_bound(&joints, tip_reach);
+        let joint_names = (0..joints.len()).map(|j| format!("joint {j}")).collect();
         Ok(Finger {
             name,
             joints,
@@ -319,6 +408,10 @@ impl Finger {
             s_lower,
             s_upper,
             speed_bound,
+            links: Vec::new(),
+            link_speed: Vec::new(),
+            tip_link: None,
+            joint_names,
         })
     }
 
@@ -330,6 +423,122 @@ impl Finger {
     /// The joints, base first.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
+    }
+
+    /// The finger with the collision geometry of its links (whole-hand closing); `tip_link`
+    /// is the link that carries the fingertip.
+    ///
+    /// # Errors
+    /// A link riding on more joints than the chain has, with no or degenerate geometry, or a
+    /// `tip_link` out of range.
+    pub fn with_links(
+        mut self,
+        links: Vec<Link>,
+        tip_link: Option<usize>,
+    ) -> Result<Self, HandError> {
+        for link in &links {
+            link.check(&self.name, self.joints.len())?;
+        }
+        if let Some(t) = tip_link {
+            if t >= links.len() {
+                return Err(HandError::BadLink {
+                    finger: self.name.clone(),
+                    link: format!("#{t}"),
+                    reason: format!(
+                        "the fingertip's link is out of range ({} links)",
+                        links.len()
+                    ),
+                });
+            }
+        }
+        self.link_speed = links
+            .iter()
+            .map(|l| chain_speed_bound(&self.joints[..l.joints], l.reach()))
+            .collect();
+        self.links = links;
+        self.tip_link = tip_link;
+        Ok(self)
+    }
+
+    /// The finger with its joints' names (one per joint).
+    ///
+    /// # Errors
+    /// A count that differs from the joints'.
+    pub fn with_joint_names(mut self, names: Vec<String>) -> Result<Self, HandError> {
+        if names.len() != self.joints.len() {
+            return Err(HandError::BadLink {
+                finger: self.name.clone(),
+                link: String::new(),
+                reason: format!(
+                    "{} joint names for {} joints",
+                    names.len(),
+                    self.joints.len()
+                ),
+            });
+        }
+        self.joint_names = names;
+        Ok(self)
+    }
+
+    /// The links with collision geometry (empty for a fingertip-only finger).
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// The bound on the speed of link `i`'s points per unit of the closing variable.
+    pub fn link_speed_bound(&self, i: usize) -> f64 {
+        self.link_speed[i]
+    }
+
+    /// The link that carries the fingertip.
+    pub fn tip_link(&self) -> Option<usize> {
+        self.tip_link
+    }
+
+    /// The joints' names.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// The closing variable of the open finger: 0 (the open pose of every closing joint),
+    /// clamped to [`Finger::s_range`].
+    pub fn open_s(&self) -> f64 {
+        0.0f64.clamp(self.s_lower, self.s_upper)
+    }
+
+    /// `hand_from_frame` after each number of joints at closing variable `s`: element k is
+    /// the frame after the first k joints (element 0 the hand frame).
+    pub fn frames(&self, s: f64) -> Vec<Isometry3> {
+        let mut out = Vec::with_capacity(self.joints.len() + 1);
+        let mut acc = Isometry3::identity();
+        out.push(acc);
+        for j in &self.joints {
+            acc *= j.transform(j.offset + j.ratio * s);
+            out.push(acc);
+        }
+        out
+    }
+
+    /// A bound on the distance of every point of every link (and the fingertip) from the
+    /// hand frame's origin, at any value of the closing variable.
+    pub fn outer_radius(&self) -> f64 {
+        let chain: f64 = self
+            .joints
+            .iter()
+            .map(|k| {
+                k.origin.translation.vector.norm()
+                    + if k.kind == JointKind::Prismatic {
+                        k.lower.abs().max(k.upper.abs())
+                    } else {
+                        0.0
+                    }
+            })
+            .sum();
+        let reach = self.links.iter().map(Link::reach).fold(
+            self.tip.reference_point().coords.norm() + self.tip.bounding_radius(),
+            f64::max,
+        );
+        chain + reach
     }
 
     /// The fingertip.
@@ -401,6 +610,8 @@ pub struct HandModel {
     palm: Palm,
     fingers: Vec<Finger>,
     coupling: Coupling,
+    /// The palm's collision geometry (whole-hand closing), in the hand frame.
+    palm_links: Vec<Link>,
 }
 
 impl HandModel {
@@ -424,7 +635,41 @@ impl HandModel {
             palm,
             fingers,
             coupling,
+            palm_links: Vec::new(),
         })
+    }
+
+    /// The hand with the palm's collision geometry (links fixed to the hand frame).
+    ///
+    /// # Errors
+    /// A link with no or degenerate geometry, or one that rides on a joint.
+    pub fn with_palm_links(mut self, links: Vec<Link>) -> Result<Self, HandError> {
+        for link in &links {
+            link.check("palm", 0)?;
+        }
+        self.palm_links = links;
+        Ok(self)
+    }
+
+    /// The palm's collision geometry, in the hand frame (empty for a fingertip-only hand).
+    pub fn palm_links(&self) -> &[Link] {
+        &self.palm_links
+    }
+
+    /// Whether the hand has collision geometry beyond its fingertips (a hand from a robot
+    /// file): whole-hand closing needs it.
+    pub fn has_link_geometry(&self) -> bool {
+        !self.palm_links.is_empty() || self.fingers.iter().any(|f| !f.links.is_empty())
+    }
+
+    /// A bound on the distance of every point of the hand from the hand frame's origin, at
+    /// any joint values.
+    pub fn outer_radius(&self) -> f64 {
+        self.palm_links
+            .iter()
+            .map(Link::reach)
+            .chain(self.fingers.iter().map(Finger::outer_radius))
+            .fold(self.palm.point.coords.norm(), f64::max)
     }
 
     /// The hand's name.

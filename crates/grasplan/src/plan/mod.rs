@@ -421,12 +421,12 @@ pub fn grasp_contacts(
             contact.f_max,
         )?);
     }
-    if contact.palm {
-        let (o, t) = grasp.palm.tangents;
+    if let Some(palm) = grasp.palm.as_ref().filter(|_| contact.palm) {
+        let (o, t) = palm.tangents;
         out.push(
             GraspContact::new(
-                grasp.palm.position,
-                grasp.palm.inward_normal.into_inner(),
+                palm.position,
+                palm.inward_normal.into_inner(),
                 contact.mu,
                 contact.f_max,
             )?

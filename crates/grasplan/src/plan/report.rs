@@ -73,6 +73,34 @@ pub struct SearchReport {
     /// (absent from reports of earlier versions: read as 0).
     #[serde(default)]
     pub dropped_placements: usize,
+    /// First-contact closing: placements and grasps left out, by rule (absent under the
+    /// paper's rule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rejected: Option<RejectedReport>,
+}
+
+/// What first-contact closing left out, by rule.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+pub struct RejectedReport {
+    /// Placements where the open hand intersects the object (approach `as-placed`).
+    pub open_hand_intersecting: usize,
+    /// Placements whose approach line never brings the hand to the object.
+    pub approach_missed: usize,
+    /// Closed hands with fewer than two contacts.
+    pub too_few_contacts: usize,
+    /// Closed hands where two fingers' links, or a finger's link and the palm, intersect.
+    pub fingers_colliding: usize,
+}
+
+/// A link's signed distance to the object in a grasp's final configuration.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct ClearanceReport {
+    /// The finger's name, or "palm".
+    pub by: String,
+    /// The link's name (the robot file's).
+    pub link: String,
+    /// ρ(link, O) (length unit; negative inside).
+    pub distance: f64,
 }
 
 /// A contact of a grasp.
@@ -89,6 +117,9 @@ pub struct ContactReport {
     /// The contact's fixed cone tangents (o, t), for the palm only (its printed frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tangents: Option<[[f64; 3]; 2]>,
+    /// The link that touches (first-contact closing; absent under the paper's rule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<String>,
 }
 
 /// A rigid pose `object_from_hand`: x_object = rotation · x_hand + translation.
@@ -141,6 +172,14 @@ pub struct GraspReport {
     pub joints: Vec<Vec<f64>>,
     /// Finger contacts, then the palm.
     pub contacts: Vec<ContactReport>,
+    /// First-contact closing: every joint's value by the robot file's joint name (absent
+    /// under the paper's rule).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub joint_values: BTreeMap<String, f64>,
+    /// First-contact closing: every link's signed distance to the object, the palm's first
+    /// (absent under the paper's rule).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub clearances: Vec<ClearanceReport>,
 }
 
 /// Where the critical sample is.
@@ -261,8 +300,8 @@ pub fn refined_report(
         improvement: r.improvement(),
         critical: critical(task, r.critical_index),
         placement: placement_map(problem, &r.placement),
-        hand_pose: PoseReport::from_isometry(&r.placement.object_from_hand),
-        joints: r.grasp.fingers.iter().map(|f| f.joints.clone()).collect(),
+        hand_pose: PoseReport::from_isometry(&r.grasp.hand_pose),
+        joints: grasp_joints(problem, &r.grasp),
         contacts: contact_reports(problem, &r.grasp),
         start: r.start,
         starts: r
@@ -666,11 +705,58 @@ pub fn grasp_report(
         id,
         placement: placement_map(problem, pl),
         placement_index: g.placement,
-        hand_pose: PoseReport::from_isometry(&pl.object_from_hand),
+        hand_pose: PoseReport::from_isometry(&g.hand_pose),
         same_pose_as_placement: search.duplicate_of[g.placement],
-        joints: g.fingers.iter().map(|f| f.joints.clone()).collect(),
+        joints: grasp_joints(problem, g),
         contacts: contact_reports(problem, g),
+        joint_values: joint_values(problem, g),
+        clearances: clearance_reports(problem, g),
     }
+}
+
+/// Every finger's joint values in a grasp, base first.
+pub fn grasp_joints(problem: &Problem, g: &FeasibleGrasp) -> Vec<Vec<f64>> {
+    problem
+        .hand
+        .fingers()
+        .iter()
+        .zip(&g.configuration)
+        .map(|(f, &s)| f.joint_values(s).collect())
+        .collect()
+}
+
+/// First-contact closing: the joint values by name (empty under the paper's rule).
+pub fn joint_values(problem: &Problem, g: &FeasibleGrasp) -> BTreeMap<String, f64> {
+    if g.clearances.is_empty() {
+        return BTreeMap::new();
+    }
+    let mut out = BTreeMap::new();
+    for (f, &s) in problem.hand.fingers().iter().zip(&g.configuration) {
+        for (name, q) in f.joint_names().iter().zip(f.joint_values(s)) {
+            out.insert(name.clone(), q);
+        }
+    }
+    out
+}
+
+/// First-contact closing: each link's clearance, by name.
+pub fn clearance_reports(problem: &Problem, g: &FeasibleGrasp) -> Vec<ClearanceReport> {
+    let hand = &problem.hand;
+    g.clearances
+        .iter()
+        .map(|c| match c.finger {
+            None => ClearanceReport {
+                by: "palm".into(),
+                link: hand.palm_links()[c.link].name.clone(),
+                distance: c.distance,
+            },
+            Some(f) => ClearanceReport {
+                by: hand.fingers()[f].name().to_string(),
+                link: hand.fingers()[f].links()[c.link].name.clone(),
+                distance: c.distance,
+            },
+        })
+        .collect()
 }
 
 /// A placement as reported: its set's name and its parameters by name.
@@ -699,15 +785,19 @@ pub fn contact_reports(problem: &Problem, g: &FeasibleGrasp) -> Vec<ContactRepor
             normal: f.inward_normal.into_inner().into(),
             part: Some(problem.object.parts()[f.part].name.clone()),
             tangents: None,
+            link: f
+                .link
+                .map(|l| problem.hand.fingers()[f.finger].links()[l].name.clone()),
         })
         .collect();
-    if problem.contact.palm {
+    if let Some(palm) = g.palm.as_ref().filter(|_| problem.contact.palm) {
         contacts.push(ContactReport {
             by: "palm".into(),
-            position: g.palm.position.coords.into(),
-            normal: g.palm.inward_normal.into_inner().into(),
+            position: palm.position.coords.into(),
+            normal: palm.inward_normal.into_inner().into(),
             part: None,
-            tangents: Some([g.palm.tangents.0.into(), g.palm.tangents.1.into()]),
+            tangents: Some([palm.tangents.0.into(), palm.tangents.1.into()]),
+            link: None,
         });
     }
     contacts
@@ -786,6 +876,14 @@ impl Report {
                 placements_all_fingers_touch: s.placements_all_fingers_touch,
                 distance_evaluations: s.distance_evaluations,
                 dropped_placements: s.dropped_placements,
+                rejected: (problem.feasible.closing_for(&problem.hand)
+                    == crate::feasible::Closing::FirstContact)
+                    .then_some(RejectedReport {
+                        open_hand_intersecting: s.rejected.open_hand_intersecting,
+                        approach_missed: s.rejected.approach_missed,
+                        too_few_contacts: s.rejected.too_few_contacts,
+                        fingers_colliding: s.rejected.fingers_colliding,
+                    }),
             },
             grasps: result
                 .search

@@ -165,6 +165,7 @@ fn proves_below(upper: f64, q: f64) -> bool {
 /// The σ_min LP of one grasp (the dense simplex of [`crate::lp`]) with its warm-start basis.
 struct LinearSolver {
     solver: SigmaSolver,
+    problem: SigmaProblem,
 }
 
 /// Whether `samples` are the samples of a trajectory (in time), not a polytope's vertices.
@@ -181,20 +182,51 @@ impl LinearSolver {
         let problem = SigmaProblem::new(gen.columns, gen.group, gen.weight, gen.contacts)
             .map_err(lp_error)?;
         let solver = SigmaSolver::new(&problem, SimplexSettings::default()).map_err(lp_error)?;
-        Ok(LinearSolver { solver })
+        Ok(LinearSolver { solver, problem })
     }
-    fn convert(out: SigmaOutcome) -> Result<SigmaMin, QualityError> {
+    fn convert(&self, out: SigmaOutcome, b: &Wrench) -> Result<SigmaMin, QualityError> {
+        convert_outcome(&self.problem, out, b)
+    }
+    fn cold(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
+        let out = self.solver.solve_cold(b).map_err(lp_error)?;
+        self.convert(out, b)
+    }
+    fn warm(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
+        let out = self.solver.solve_warm(b).map_err(lp_error)?;
+        self.convert(out, b)
+    }
+}
+
+/// The simplex's outcome; where it ran out of iterations even under Bland's rule (a
+/// degenerate grasp: e.g. two links touching at nearly one point), the same LP solved by
+/// clarabel, and an error only if that is inaccurate too.
+fn convert_outcome(
+    problem: &SigmaProblem,
+    out: SigmaOutcome,
+    b: &Wrench,
+) -> Result<SigmaMin, QualityError> {
+    {
         match out {
             SigmaOutcome::Optimal { sigma } => Ok(SigmaMin::Equilibrated { sigma }),
             SigmaOutcome::Infeasible => Ok(SigmaMin::CannotEquilibrate),
-            SigmaOutcome::IterationLimit => Err(QualityError::Lp("iteration limit reached".into())),
+            SigmaOutcome::IterationLimit => {
+                let r = crate::lp::reference::sigma_min_clarabel(problem, b);
+                match r.status {
+                    crate::lp::reference::ReferenceStatus::Optimal => {
+                        Ok(SigmaMin::Equilibrated { sigma: r.sigma })
+                    }
+                    crate::lp::reference::ReferenceStatus::Infeasible => {
+                        Ok(SigmaMin::CannotEquilibrate)
+                    }
+                    crate::lp::reference::ReferenceStatus::Inaccurate => {
+                        Err(QualityError::Lp(format!(
+                            "iteration limit reached, and the interior-point solver ended {:?}",
+                            r.raw_status
+                        )))
+                    }
+                }
+            }
         }
-    }
-    fn cold(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
-        Self::convert(self.solver.solve_cold(b).map_err(lp_error)?)
-    }
-    fn warm(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
-        Self::convert(self.solver.solve_warm(b).map_err(lp_error)?)
     }
 }
 
@@ -369,7 +401,8 @@ impl BoundWorkspace {
                 counts.cold += usize::from(!st.warm_start || st.restarted);
                 counts.warm_zero_pivot += usize::from(st.warm_zero_pivot);
             }
-            let SigmaMin::Equilibrated { sigma } = LinearSolver::convert(out)? else {
+            let SigmaMin::Equilibrated { sigma } = convert_outcome(&problem, out, &rhs.b[k])?
+            else {
                 return Ok(None);
             };
             bound = bound.max(sigma);

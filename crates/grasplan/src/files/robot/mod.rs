@@ -10,6 +10,8 @@
 //! coupling = "shared"                # shared (one actuator) | independent
 //! palm = { link = "palm", point = [0, 0, 0.03] }  # the palm contact, palm link frame (m)
 //! # hand_frame = { xyz = [0, 0, 0], rpy = [0, 0, 0] }  # palm_link_from_hand; +z approaches
+//! # geometry = "links"              # links: every link's collision geometry and the palm's
+//! #                                  #   (whole-hand closing); fingertips: the paper's model
 //! # [packages]                       # `package://NAME/...` mesh paths, relative to the manifest
 //! # barrett_hand_description = "barrett_hand_description"
 //! # [meshes]                         # a mesh as the robot file names it → the file to read
@@ -44,7 +46,7 @@ use super::object::PoseFile;
 use super::{parse_toml, read, FileError, LengthUnit};
 use crate::geometry::shapes::{Capsule, ConvexPolytope, Cuboid, Cylinder};
 use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
-use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Palm};
+use crate::hand::{Coupling, Finger, Fingertip, HandModel, Joint, JointKind, Link, Palm};
 use nalgebra::{Translation3, Unit};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -68,7 +70,20 @@ struct ManifestFile {
     packages: BTreeMap<String, String>,
     #[serde(default)]
     meshes: BTreeMap<String, String>,
+    #[serde(default)]
+    geometry: GeometryFile,
     finger: Vec<FingerFile>,
+}
+
+/// Which collision geometry the hand has for the planner.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum GeometryFile {
+    /// Every link's collision geometry, and the palm's (whole-hand closing).
+    #[default]
+    Links,
+    /// The fingertips only, the palm always touching: the paper's model of a hand.
+    Fingertips,
 }
 
 #[derive(Debug, Deserialize)]
@@ -366,6 +381,9 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
         let s_unit = s_unit(fi);
         let mut joints = Vec::new();
         let mut names = Vec::new();
+        // The links after the first movable joint with their collision geometry: (name,
+        // parent, movable joints before it, frame_from_link).
+        let mut chain_links: Vec<(&str, &str, usize, Isometry3)> = Vec::new();
         // The scaled origins of fixed joints not yet folded into a movable one.
         let mut pending: Option<Isometry3> = None;
         for j in chain {
@@ -376,8 +394,12 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
             let origin = pending.take().map_or(scaled, |p| p * scaled);
             if j.kind == UrdfJointKind::Fixed {
                 pending = Some(origin);
+                if !joints.is_empty() {
+                    chain_links.push((&j.child, &j.parent, joints.len(), origin));
+                }
                 continue;
             }
+            chain_links.push((&j.child, &j.parent, joints.len() + 1, Isometry3::identity()));
             let (ratio, offset) = match &j.mimic {
                 Some(m) => {
                     let owner = plans
@@ -480,13 +502,83 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
                 },
             },
         )?;
+        // Every link of the chain after its first movable joint, with its collision geometry.
+        let mut links = Vec::new();
+        for (name, parent, joints_before, frame_from_link) in chain_links {
+            let link = urdf.link(name).expect("a joint's child is a link");
+            if link.collision.is_empty() {
+                continue;
+            }
+            let shapes = link_shapes(
+                &robot_path,
+                dir,
+                &file,
+                link,
+                &frame_from_link,
+                k,
+                &mut hulls,
+            )?;
+            links.push(Link {
+                name: name.to_string(),
+                joints: joints_before,
+                parent: Some(parent.to_string()),
+                shapes,
+            });
+        }
+        if file.geometry == GeometryFile::Fingertips {
+            links.clear();
+        }
+        let tip_link = links.iter().position(|l| l.name == f.distal);
         let finger = Finger::new(f.name.clone(), joints, tip, Vector3::from(f.direction))
+            .and_then(|f| f.with_links(links, tip_link))
+            .and_then(|f| f.with_joint_names(names.clone()))
             .map_err(|e| field(format!("finger[{fi}]"), e.to_string()))?;
         fingers.push(finger);
         joint_names.push(names);
     }
     let name = file.name.clone().unwrap_or_else(|| urdf.name.clone());
+    // The palm's geometry: the palm link and every link fixed to it (through fixed joints
+    // only), in the hand frame.
+    let mut palm_links = Vec::new();
+    let mut todo: Vec<(&str, Option<&str>, Isometry3)> = vec![(
+        palm_link.as_str(),
+        None,
+        hand_from_palm.unwrap_or_else(Isometry3::identity),
+    )];
+    while let Some((name, parent, hand_from_link)) = todo.pop() {
+        let link = urdf.link(name).expect("a joint's child is a link");
+        if !link.collision.is_empty() {
+            let shapes = link_shapes(
+                &robot_path,
+                dir,
+                &file,
+                link,
+                &hand_from_link,
+                k,
+                &mut hulls,
+            )?;
+            palm_links.push(Link {
+                name: name.to_string(),
+                joints: 0,
+                parent: parent.map(str::to_string),
+                shapes,
+            });
+        }
+        for j in urdf.joints.iter().rev() {
+            if j.parent == name && j.kind == UrdfJointKind::Fixed {
+                let scaled = Isometry3::from_parts(
+                    Translation3::from(j.origin.translation.vector * k),
+                    j.origin.rotation,
+                );
+                todo.push((&j.child, Some(name), hand_from_link * scaled));
+            }
+        }
+    }
+    if file.geometry == GeometryFile::Fingertips {
+        palm_links.clear();
+    }
     let hand = HandModel::new(name, Palm { point: palm_point }, fingers, coupling)
+        .and_then(|h| h.with_palm_links(palm_links))
         .map_err(|e| FileError::file(path, e.to_string()))?;
     Ok(RobotHand {
         hand,
@@ -540,6 +632,46 @@ fn limits_of(j: &urdf::UrdfJoint) -> (f64, f64) {
         (_, Some(l)) => l,
         (_, None) => (0.0, 0.0),
     }
+}
+
+/// The collision geometry of `link`, each piece at frame_from_link · its origin (scaled to
+/// the scene's unit): a sphere a ball, a box, cylinder or capsule exact, a mesh its hull.
+fn link_shapes(
+    robot: &Path,
+    manifest_dir: &Path,
+    manifest: &ManifestFile,
+    link: &urdf::UrdfLink,
+    frame_from_link: &Isometry3,
+    k: f64,
+    hulls: &mut HullCache,
+) -> Result<Vec<Fingertip>, FileError> {
+    link.collision
+        .iter()
+        .map(|g| {
+            let g_origin = Isometry3::from_parts(
+                Translation3::from(g.origin.translation.vector * k),
+                g.origin.rotation,
+            );
+            fingertip(
+                robot,
+                manifest_dir,
+                manifest,
+                &g.shape,
+                frame_from_link * g_origin,
+                k,
+                hulls,
+            )
+            .map_err(|e| match e {
+                TipError::File(e) => e,
+                TipError::Msg(m) => FileError {
+                    path: robot.to_path_buf(),
+                    line: Some(g.line),
+                    field: Some(format!("<link name=\"{}\"> <collision>", link.name)),
+                    message: m,
+                },
+            })
+        })
+        .collect()
 }
 
 enum TipError {

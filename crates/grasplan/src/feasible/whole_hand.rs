@@ -1,0 +1,685 @@
+//! Whole-hand closing ([`Closing::FirstContact`]): the open hand approaches to contact, each
+//! finger closes until any of its links first touches the object, and a grasp is kept only
+//! if no two parts of the hand intersect.
+//!
+//! # Certified first contact
+//!
+//! Along a finger's closing motion, the finger's distance to the object is
+//! f(s) = min over its links ℓ of ρ(ℓ(s), O). Every point of link ℓ moves with speed at most
+//! Λ_ℓ ([`Finger::link_speed_bound`]) per unit of s, and ρ is 1-Lipschitz in every point's
+//! position, so f is Λ-Lipschitz with Λ = max Λ_ℓ. [`first_touch`] finds the smallest s with
+//! f(s) ≤ 0: intervals are visited left to right, an interval [a, b] with f(a), f(b) > 0 and
+//! f(a) + f(b) > Λ (b − a) holds no touch, others are bisected; an interval whose right end
+//! touches is narrowed (by bisection, or by the free step f(a)/Λ when it is longer) until it
+//! is narrower than [`FeasibleSettings::min_bracket_width`], and its right end is the
+//! contact. No earlier touch is missed, however briefly a link would graze the object: a
+//! touch narrower than the bracket width is the one exception, and it is a touch at most
+//! Λ · width / 2 deep. The approach is the same search along the approach axis (every point
+//! of the rigid hand moves with speed 1 per unit of length).
+//!
+//! Since each finger stops at its first touch, and the hand at the first touch of the
+//! approach, no link and no palm geometry penetrates the object by more than the bracket
+//! allows; the grasp's clearances ([`FeasibleGrasp::clearances`]) record each link's
+//! distance, and the tests recompute them from the reported joint values.
+
+use super::{
+    FeasibleError, FeasibleGrasp, FeasibleSettings, FingerContact, LinkClearance, PalmContact,
+    PlacementOutcome, Rejections,
+};
+use crate::geometry::object::{Object, ObjectContact};
+use crate::geometry::query::general::{signed_distance, DistanceSettings};
+use crate::geometry::shapes::Ball;
+use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
+use crate::hand::placement::{approach_tangents, Placement};
+use crate::hand::{Finger, Fingertip, HandModel, Link};
+use nalgebra::Translation3;
+
+/// How the hand reaches its placement before it closes ([`FeasibleSettings::approach`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Approach {
+    /// Along the placement's approach axis (the hand's +z), the open hand moves in from
+    /// outside the object until any part of it first touches, then backs off by
+    /// [`FeasibleSettings::standoff`]: approach to contact, then close, the classical
+    /// planners' procedure.
+    #[default]
+    ToContact,
+    /// The hand stays where the placement puts it (explicit hand poses); a placement where
+    /// the open hand intersects the object is dropped.
+    AsPlaced,
+}
+
+/// The smallest x in [lo, hi] with f(x) ≤ 0 for a `lipschitz`-Lipschitz f (see the module
+/// documentation), with brackets narrowed to `width`; `None` when f > 0 on all of [lo, hi].
+/// `n` equal intervals are visited first, left to right.
+pub fn first_touch(
+    f: &mut impl FnMut(f64) -> f64,
+    lo: f64,
+    hi: f64,
+    lipschitz: f64,
+    n: usize,
+    width: f64,
+) -> Option<f64> {
+    let f_lo = f(lo);
+    if f_lo.is_nan() || f_lo <= 0.0 {
+        return Some(lo);
+    }
+    if hi <= lo {
+        return None;
+    }
+    let n = n.max(1);
+    let mut a = lo;
+    let mut fa = f_lo;
+    let mut stack: Vec<(f64, f64, f64, f64)> = Vec::new();
+    for k in 1..=n {
+        let b = if k == n {
+            hi
+        } else {
+            lo + (hi - lo) * k as f64 / n as f64
+        };
+        // An interval certified free by its left end alone needs no evaluation of its right.
+        if fa > lipschitz * (b - a) {
+            let free_to = a + fa / lipschitz;
+            if free_to >= hi {
+                return None;
+            }
+            if free_to >= b {
+                // Advance to the free point (evaluated) and go on from the grid point after it.
+                let x = free_to.min(hi);
+                let fx = f(x);
+                if fx.is_nan() || fx <= 0.0 {
+                    return Some(x);
+                }
+                a = x;
+                fa = fx;
+                continue;
+            }
+        }
+        if b <= a {
+            continue;
+        }
+        let f_end = f(b);
+        stack.push((a, b, fa, f_end));
+        while let Some((a, b, fa, fb)) = stack.pop() {
+            if fb.is_nan() || fb <= 0.0 {
+                if b - a <= width {
+                    return Some(b);
+                }
+                // The free step from a, when it passes the midpoint, else the midpoint.
+                let m = (a + fa / lipschitz).max(0.5 * (a + b)).min(b);
+                let m = if m >= b { 0.5 * (a + b) } else { m };
+                let fm = f(m);
+                stack.push((m, b, fm, fb));
+                stack.push((a, m, fa, fm));
+                continue;
+            }
+            if fa + fb > lipschitz * (b - a) || b - a <= width {
+                continue; // free (or a graze narrower than the bracket, both ends clear)
+            }
+            let m = 0.5 * (a + b);
+            let fm = f(m);
+            stack.push((m, b, fm, fb));
+            stack.push((a, m, fa, fm));
+        }
+        // Nothing on [a, b]: its right end is clear (else it would have been returned).
+        a = b;
+        fa = f_end;
+    }
+    None
+}
+
+/// ρ of one convex piece at `object_from_piece_frame` (its pose is applied on top).
+fn piece_contact(
+    object: &Object,
+    piece: &Fingertip,
+    object_from_link: &Isometry3,
+    distance: &DistanceSettings,
+) -> ObjectContact {
+    match piece {
+        Fingertip::Ball { center, radius } => {
+            object.ball_contact(&(object_from_link * center), *radius)
+        }
+        Fingertip::Shape { shape, pose } => {
+            object.shape_contact(&**shape, &(object_from_link * pose), distance)
+        }
+    }
+}
+
+/// The least ρ over a link's pieces, with the piece's contact.
+fn link_contact(
+    object: &Object,
+    link: &Link,
+    object_from_link: &Isometry3,
+    distance: &DistanceSettings,
+) -> ObjectContact {
+    let mut best: Option<ObjectContact> = None;
+    for piece in &link.shapes {
+        let c = piece_contact(object, piece, object_from_link, distance);
+        if best
+            .as_ref()
+            .is_none_or(|b| c.contact.dist < b.contact.dist)
+        {
+            best = Some(c);
+        }
+    }
+    best.expect("a link has geometry (checked when the hand is built)")
+}
+
+/// Lower bounds on the distances of moving things from their last evaluation at x₀:
+/// ρ(x) ≥ ρ(x₀) − Λ |x − x₀| (Λ the thing's speed bound).
+struct Memo {
+    at: Vec<f64>,
+    value: Vec<f64>,
+    speed: Vec<f64>,
+}
+
+impl Memo {
+    fn new(speed: Vec<f64>) -> Self {
+        let n = speed.len();
+        Memo {
+            at: vec![f64::NAN; n],
+            value: vec![f64::NEG_INFINITY; n],
+            speed,
+        }
+    }
+
+    fn bound(&self, i: usize, x: f64) -> f64 {
+        if self.at[i].is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            self.value[i] - self.speed[i] * (x - self.at[i]).abs()
+        }
+    }
+
+    fn set(&mut self, i: usize, x: f64, v: f64) {
+        self.at[i] = x;
+        self.value[i] = v;
+    }
+}
+
+/// The least of distances, each with a lower bound (`order`: bound and item): the items in
+/// order of their bounds,
+/// stopping at the first whose bound exceeds the least value found (no later one can be
+/// less). `eval` gives an item's distance (or a positive lower bound of it); NaN is returned
+/// as soon as one is NaN.
+fn least(order: &mut [(f64, usize)], mut eval: impl FnMut(usize) -> f64) -> f64 {
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut best = f64::INFINITY;
+    for &(b, i) in order.iter() {
+        if b > best {
+            break;
+        }
+        let d = eval(i);
+        if d.is_nan() {
+            return f64::NAN;
+        }
+        best = best.min(d);
+    }
+    best
+}
+
+/// The lower bound of ρ(link, O) from the link's and the object's bounding balls.
+fn ball_bound(object: &Object, link: &Link, object_from_link: &Isometry3) -> f64 {
+    object_from_link.translation.vector.norm() - link.reach() - object.bounding_radius()
+}
+
+/// The poses (object frame) of a finger's links at closing variable `s`.
+fn finger_link_poses(finger: &Finger, object_from_hand: &Isometry3, s: f64) -> Vec<Isometry3> {
+    let frames = finger.frames(s);
+    finger
+        .links()
+        .iter()
+        .map(|l| object_from_hand * frames[l.joints])
+        .collect()
+}
+
+/// ρ between two convex pieces at their links' poses.
+fn pieces_distance(a: &Fingertip, pa: &Isometry3, b: &Fingertip, pb: &Isometry3) -> f64 {
+    let placed = |p: &Fingertip, link: &Isometry3| -> (Point3, f64) {
+        match p {
+            Fingertip::Ball { center, radius } => (link * center, *radius),
+            Fingertip::Shape { shape, pose } => (
+                Point3::from((link * pose).translation.vector),
+                shape.bounding_radius(),
+            ),
+        }
+    };
+    let (ca, ra) = placed(a, pa);
+    let (cb, rb) = placed(b, pb);
+    let gap = (ca - cb).norm() - ra - rb;
+    if gap > 0.0 {
+        return gap; // a lower bound, enough to clear the pair
+    }
+    if let (Fingertip::Ball { .. }, Fingertip::Ball { .. }) = (a, b) {
+        return gap;
+    }
+    let ball_a;
+    let ball_b;
+    let (sa, posea): (&dyn ConvexShape, Isometry3) = match a {
+        Fingertip::Ball { radius, .. } => {
+            ball_a = Ball::new(*radius).expect("checked when the hand is built");
+            (
+                &ball_a,
+                Isometry3::from_parts(Translation3::from(ca.coords), pa.rotation),
+            )
+        }
+        Fingertip::Shape { shape, pose } => (&**shape, pa * pose),
+    };
+    let (sb, poseb): (&dyn ConvexShape, Isometry3) = match b {
+        Fingertip::Ball { radius, .. } => {
+            ball_b = Ball::new(*radius).expect("checked when the hand is built");
+            (
+                &ball_b,
+                Isometry3::from_parts(Translation3::from(cb.coords), pb.rotation),
+            )
+        }
+        Fingertip::Shape { shape, pose } => (&**shape, pb * pose),
+    };
+    signed_distance(sa, &posea, sb, &poseb, &DistanceSettings::default()).dist
+}
+
+/// ρ between two links (the least over their pieces).
+fn links_pair_distance(a: &Link, pa: &Isometry3, b: &Link, pb: &Isometry3) -> f64 {
+    let gap = (pa.translation.vector - pb.translation.vector).norm() - a.reach() - b.reach();
+    if gap > 0.0 {
+        return gap;
+    }
+    let mut d = f64::INFINITY;
+    for x in &a.shapes {
+        for y in &b.shapes {
+            d = d.min(pieces_distance(x, pa, y, pb));
+        }
+    }
+    d
+}
+
+fn adjacent(a: &Link, b: &Link) -> bool {
+    a.parent.as_deref() == Some(b.name.as_str()) || b.parent.as_deref() == Some(a.name.as_str())
+}
+
+/// A pair of the hand's links checked for collision: (finger, link) each, finger `None` for
+/// the palm.
+pub type LinkPair = ((Option<usize>, usize), (Option<usize>, usize));
+
+/// The pairs of links whose intersection makes a grasp impossible: a link of one finger and a
+/// link of another finger or of the palm, unless they are adjacent (parent and child in the
+/// robot file) or already intersect in the open hand (the model's own overlap at a joint, as
+/// a robot's collision matrix leaves out the pairs that collide in its default pose).
+pub fn checked_pairs(hand: &HandModel, tol: f64) -> Vec<LinkPair> {
+    let fingers = hand.fingers();
+    let open: Vec<Vec<Isometry3>> = fingers
+        .iter()
+        .map(|f| finger_link_poses(f, &Isometry3::identity(), f.open_s()))
+        .collect();
+    let identity = Isometry3::identity();
+    let mut pairs = Vec::new();
+    for i in 0..fingers.len() {
+        for (la, (a, pa)) in fingers[i].links().iter().zip(&open[i]).enumerate() {
+            for (lp, palm) in hand.palm_links().iter().enumerate() {
+                if !adjacent(a, palm) && links_pair_distance(a, pa, palm, &identity) >= -tol {
+                    pairs.push(((Some(i), la), (None, lp)));
+                }
+            }
+            for j in i + 1..fingers.len() {
+                for (lb, (b, pb)) in fingers[j].links().iter().zip(&open[j]).enumerate() {
+                    if !adjacent(a, b) && links_pair_distance(a, pa, b, pb) >= -tol {
+                        pairs.push(((Some(i), la), (Some(j), lb)));
+                    }
+                }
+            }
+        }
+    }
+    pairs
+}
+
+/// Whether any of `pairs` intersects by more than `tol` (finger link poses in `poses`, the
+/// palm's at `hand_pose`).
+fn hand_self_collides(
+    hand: &HandModel,
+    pairs: &[LinkPair],
+    poses: &[Vec<Isometry3>],
+    hand_pose: &Isometry3,
+    tol: f64,
+) -> bool {
+    let link = |(f, l): (Option<usize>, usize)| -> (&Link, &Isometry3) {
+        match f {
+            None => (&hand.palm_links()[l], hand_pose),
+            Some(f) => (&hand.fingers()[f].links()[l], &poses[f][l]),
+        }
+    };
+    pairs.iter().any(|&(x, y)| {
+        let ((a, pa), (b, pb)) = (link(x), link(y));
+        links_pair_distance(a, pa, b, pb) < -tol
+    })
+}
+
+/// One placement under whole-hand closing: at most one grasp.
+pub(super) fn search_placement(
+    object: &Object,
+    hand: &HandModel,
+    placement: &Placement,
+    index: usize,
+    settings: &FeasibleSettings,
+    pairs: &[LinkPair],
+) -> Result<PlacementOutcome, FeasibleError> {
+    let distance = DistanceSettings::default();
+    let nf = hand.fingers().len();
+    let mut evaluations = 0u64;
+    let mut rejected = Rejections::default();
+    let radius = hand.outer_radius().max(f64::MIN_POSITIVE);
+    let tol = settings.contact_tolerance * radius;
+    let mut order = Vec::new();
+    let empty = |evaluations, rejected| PlacementOutcome {
+        grasps: Vec::new(),
+        min_rho: vec![f64::INFINITY; nf],
+        touched: vec![false; nf],
+        all_touch: false,
+        evaluations,
+        rejected,
+    };
+    for finger in hand.fingers() {
+        if finger.links().is_empty() {
+            return Err(FeasibleError::BadSetting {
+                name: "closing",
+                reason: format!(
+                    "first-contact closing needs every finger's link geometry; finger `{}` has \
+                     none (a fingertip-only hand closes with `all-roots`)",
+                    finger.name()
+                ),
+            });
+        }
+    }
+
+    // The open hand's links in the hand frame: the palm's, then every finger's.
+    let mut open_links: Vec<(&Link, Isometry3)> = hand
+        .palm_links()
+        .iter()
+        .map(|l| (l, Isometry3::identity()))
+        .collect();
+    for finger in hand.fingers() {
+        let poses = finger_link_poses(finger, &Isometry3::identity(), finger.open_s());
+        open_links.extend(finger.links().iter().zip(poses));
+    }
+
+    // The hand's pose: approach to contact, or as placed.
+    let start = placement.object_from_hand;
+    let axis = start.rotation * Vector3::z();
+    let shifted = |t: f64| Translation3::from(axis * t) * start;
+    let mut memo = Memo::new(vec![1.0; open_links.len()]);
+    let mut open_distance = |t: f64, memo: &mut Memo, evaluations: &mut u64| {
+        let pose = shifted(t);
+        let poses: Vec<Isometry3> = open_links.iter().map(|(_, p)| pose * p).collect();
+        order.clear();
+        order.extend((0..open_links.len()).map(|i| {
+            (
+                memo.bound(i, t)
+                    .max(ball_bound(object, open_links[i].0, &poses[i])),
+                i,
+            )
+        }));
+        least(&mut order, |i| {
+            *evaluations += 1;
+            let d = link_contact(object, open_links[i].0, &poses[i], &distance)
+                .contact
+                .dist;
+            memo.set(i, t, d);
+            d
+        })
+    };
+    let hand_pose = match settings.approach {
+        Approach::AsPlaced => {
+            let d = open_distance(0.0, &mut memo, &mut evaluations);
+            if d.is_nan() || d < -tol {
+                rejected.open_hand_intersecting = 1;
+                return Ok(empty(evaluations, rejected));
+            }
+            start
+        }
+        Approach::ToContact => {
+            // From where the hand's and the object's bounding balls are apart, up to where
+            // they are apart again on the far side.
+            let far = 2.0 * (object.bounding_radius() + radius) * (1.0 + 1e-6) + tol;
+            let mut d = |t: f64| open_distance(t, &mut memo, &mut evaluations);
+            let width = (settings.min_bracket_width * radius).max(0.5 * tol);
+            match first_touch(&mut d, -far, far, 1.0, settings.initial_intervals, width) {
+                Some(t) => shifted(t - settings.standoff),
+                None => {
+                    rejected.approach_missed = 1;
+                    return Ok(empty(evaluations, rejected));
+                }
+            }
+        }
+    };
+
+    // Each finger in turn to its first touch of the object, of the palm or of another
+    // finger (the others where they are: open, or closed before it).
+    let mut current: Vec<Vec<Isometry3>> = hand
+        .fingers()
+        .iter()
+        .map(|f| finger_link_poses(f, &hand_pose, f.open_s()))
+        .collect();
+    let mut min_rho = vec![f64::INFINITY; nf];
+    let mut touched = vec![false; nf];
+    let mut configuration = Vec::with_capacity(nf);
+    let mut contacts = Vec::new();
+    for (fi, finger) in hand.fingers().iter().enumerate() {
+        let nl = finger.links().len();
+        // This finger's pairs: (its link, the other link).
+        let mine: Vec<(usize, (Option<usize>, usize))> = pairs
+            .iter()
+            .filter_map(|&(x, y)| match (x, y) {
+                ((Some(f), l), other) | (other, (Some(f), l)) if f == fi => Some((l, other)),
+                _ => None,
+            })
+            .collect();
+        let speeds: Vec<f64> = (0..nl)
+            .map(|l| finger.link_speed_bound(l))
+            .chain(mine.iter().map(|&(l, _)| finger.link_speed_bound(l)))
+            .collect();
+        let lipschitz = speeds.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
+        let mut memo = Memo::new(speeds);
+        let (open, closed) = (finger.open_s(), finger.s_range().1);
+        let others = &current;
+        let mut least_object = f64::INFINITY;
+        let mut f = |s: f64| {
+            let poses = finger_link_poses(finger, &hand_pose, s);
+            let other = |o: (Option<usize>, usize)| -> (&Link, &Isometry3) {
+                match o {
+                    (None, l) => (&hand.palm_links()[l], &hand_pose),
+                    (Some(g), l) => (&hand.fingers()[g].links()[l], &others[g][l]),
+                }
+            };
+            order.clear();
+            order.extend((0..nl + mine.len()).map(|i| {
+                let b = memo.bound(i, s);
+                let b = if i < nl {
+                    b.max(ball_bound(object, &finger.links()[i], &poses[i]))
+                } else {
+                    b
+                };
+                (b, i)
+            }));
+            least(&mut order, |i| {
+                evaluations += 1;
+                let d = if i < nl {
+                    let d = link_contact(object, &finger.links()[i], &poses[i], &distance)
+                        .contact
+                        .dist;
+                    least_object = least_object.min(d);
+                    d
+                } else {
+                    let (l, o) = mine[i - nl];
+                    let (b, pb) = other(o);
+                    links_pair_distance(&finger.links()[l], &poses[l], b, pb)
+                };
+                memo.set(i, s, d);
+                d
+            })
+        };
+        let width = settings.min_bracket_width.max(0.5 * tol / lipschitz);
+        let touch = first_touch(
+            &mut f,
+            open,
+            closed,
+            lipschitz,
+            settings.initial_intervals,
+            width,
+        );
+        min_rho[fi] = least_object;
+        let s = touch.unwrap_or(closed);
+        let poses = finger_link_poses(finger, &hand_pose, s);
+        if touch.is_some() {
+            for (li, (link, pose)) in finger.links().iter().zip(&poses).enumerate() {
+                let oc = link_contact(object, link, pose, &distance);
+                evaluations += 1;
+                if oc.contact.dist <= tol {
+                    touched[fi] = true;
+                    contacts.push(FingerContact {
+                        finger: fi,
+                        s,
+                        joints: finger.joint_values(s).collect(),
+                        position: oc.contact.point2,
+                        inward_normal: -oc.contact.normal,
+                        part: oc.part,
+                        residual: oc.contact.dist,
+                        link: Some(li),
+                    });
+                }
+            }
+        }
+        configuration.push(s);
+        current[fi] = poses;
+    }
+
+    // The palm: a contact where its geometry touches.
+    let mut palm: Option<(f64, PalmContact)> = None;
+    let mut clearances = Vec::new();
+    for (li, link) in hand.palm_links().iter().enumerate() {
+        let oc = link_contact(object, link, &hand_pose, &distance);
+        evaluations += 1;
+        clearances.push(LinkClearance {
+            finger: None,
+            link: li,
+            distance: oc.contact.dist,
+        });
+        if oc.contact.dist <= tol && palm.as_ref().is_none_or(|(d, _)| oc.contact.dist < *d) {
+            let n = -oc.contact.normal;
+            palm = Some((
+                oc.contact.dist,
+                PalmContact {
+                    position: oc.contact.point2,
+                    inward_normal: n,
+                    tangents: approach_tangents(&n),
+                },
+            ));
+        }
+    }
+    for (fi, finger) in hand.fingers().iter().enumerate() {
+        for (li, (link, pose)) in finger.links().iter().zip(&current[fi]).enumerate() {
+            evaluations += 1;
+            clearances.push(LinkClearance {
+                finger: Some(fi),
+                link: li,
+                distance: link_contact(object, link, pose, &distance).contact.dist,
+            });
+        }
+    }
+    let all_touch = touched.iter().all(|&t| t);
+    let outcome = |grasps, rejected| PlacementOutcome {
+        grasps,
+        min_rho: min_rho.clone(),
+        touched: touched.clone(),
+        all_touch,
+        evaluations,
+        rejected,
+    };
+    if contacts.len() + usize::from(palm.is_some()) < 2 {
+        rejected.too_few_contacts = 1;
+        return Ok(outcome(Vec::new(), rejected));
+    }
+    // Each finger stopped at its first touch of the others, so this holds by construction;
+    // checked again in the final configuration.
+    if hand_self_collides(hand, pairs, &current, &hand_pose, tol) {
+        rejected.fingers_colliding = 1;
+        return Ok(outcome(Vec::new(), rejected));
+    }
+    let grasp = FeasibleGrasp {
+        placement: index,
+        fingers: contacts,
+        palm: palm.map(|(_, p)| p),
+        hand_pose,
+        configuration,
+        clearances,
+    };
+    Ok(outcome(vec![grasp], rejected))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dense scan's first x with f(x) ≤ 0.
+    fn scan(f: &impl Fn(f64) -> f64, lo: f64, hi: f64, n: usize) -> Option<f64> {
+        (0..=n)
+            .map(|k| lo + (hi - lo) * k as f64 / n as f64)
+            .find(|&x| f(x) <= 0.0)
+    }
+
+    #[test]
+    fn the_first_of_several_dips_is_found_not_a_later_deeper_one() {
+        // Two dips below zero: a narrow one at 0.3 and a wide, deep one at 0.7. Lipschitz
+        // constant 40 (|f'| ≤ 2·20 for the narrow dip's slope).
+        let f = |x: f64| {
+            let narrow = 20.0 * (x - 0.3).abs() - 0.01;
+            let wide = 2.0 * (x - 0.7).abs() - 0.3;
+            narrow.min(wide).min(1.0)
+        };
+        let mut g = f;
+        let x = first_touch(&mut g, 0.0, 1.0, 20.0, 4, 1e-12).unwrap();
+        assert!((x - (0.3 - 0.01 / 20.0)).abs() < 1e-9, "{x}");
+        let dense = scan(&f, 0.0, 1.0, 1_000_000).unwrap();
+        assert!(x <= dense + 1e-9);
+    }
+
+    #[test]
+    fn no_touch_gives_none_and_a_touch_at_the_start_gives_the_start() {
+        let mut above = |x: f64| 0.1 + x * x;
+        assert_eq!(first_touch(&mut above, -1.0, 1.0, 2.0, 16, 1e-9), None);
+        let mut inside = |x: f64| x - 0.5;
+        assert_eq!(first_touch(&mut inside, 0.0, 1.0, 1.0, 16, 1e-9), Some(0.0));
+    }
+
+    #[test]
+    fn random_functions_agree_with_a_dense_scan() {
+        // Sums of |x − c| tents with random slopes: Lipschitz with the slopes' bound.
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200 {
+            let tents: Vec<(f64, f64, f64)> = (0..4)
+                .map(|_| (rnd(), 1.0 + 9.0 * rnd(), 0.05 * rnd() - 0.01))
+                .collect();
+            let f = |x: f64| {
+                tents
+                    .iter()
+                    .map(|&(c, k, depth)| k * (x - c).abs() - depth)
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let mut g = f;
+            let found = first_touch(&mut g, 0.0, 1.0, 10.0, 16, 1e-12);
+            let dense = scan(&f, 0.0, 1.0, 100_000);
+            match (found, dense) {
+                (Some(x), Some(d)) => {
+                    assert!(f(x) <= 1e-9, "f({x}) = {}", f(x));
+                    assert!(x <= d + 1e-9, "found {x} after the scan's {d}");
+                }
+                (Some(x), None) => assert!(f(x) <= 1e-9),
+                (None, Some(d)) => panic!("missed the touch at {d}"),
+                (None, None) => {}
+            }
+        }
+    }
+}
