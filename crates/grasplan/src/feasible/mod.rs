@@ -45,7 +45,7 @@ pub const MAX_ROOTS_PER_MOTION: usize = 10_000;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Closing {
     /// First-contact closing for a hand with link geometry
-    /// ([`HandModel::has_link_geometry`]: a robot hand), the paper's rule for a
+    /// ([`HandModel::has_link_geometry`](crate::hand::HandModel::has_link_geometry): a robot hand), the paper's rule for a
     /// fingertip-only hand (the paper's).
     #[default]
     Auto,
@@ -92,7 +92,7 @@ pub struct FeasibleSettings {
     pub standoff: f64,
     /// First-contact closing: a link within this distance of the object touches it, and two
     /// parts of the hand intersect when they overlap by more, relative to the hand's outer
-    /// radius ([`HandModel::outer_radius`]). Default 1e-6.
+    /// radius ([`HandModel::outer_radius`](crate::hand::HandModel::outer_radius)). Default 1e-6.
     pub contact_tolerance: f64,
 }
 
@@ -229,7 +229,7 @@ pub struct FingerContact {
     pub part: usize,
     /// ρ at the root (a measure of the root's accuracy) \[length\].
     pub residual: f64,
-    /// The link that touches (an index of [`Finger::links`]) under first-contact closing;
+    /// The link that touches (an index of [`Finger::links`](crate::hand::Finger::links)) under first-contact closing;
     /// `None` under the paper's rule (the fingertip).
     pub link: Option<usize>,
 }
@@ -239,7 +239,7 @@ pub struct FingerContact {
 pub struct LinkClearance {
     /// The finger (`None`: a link of the palm).
     pub finger: Option<usize>,
-    /// The link's index ([`Finger::links`] or [`HandModel::palm_links`]).
+    /// The link's index ([`Finger::links`](crate::hand::Finger::links) or [`HandModel::palm_links`](crate::hand::HandModel::palm_links)).
     pub link: usize,
     /// ρ(link, O) \[length\]: negative inside the object.
     pub distance: f64,

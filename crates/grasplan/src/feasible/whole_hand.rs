@@ -1,4 +1,4 @@
-//! Whole-hand closing ([`Closing::FirstContact`]): the open hand approaches to contact, each
+//! Whole-hand closing ([`super::Closing::FirstContact`]): the open hand approaches to contact, each
 //! finger closes until any of its links first touches the object, and a grasp is kept only
 //! if no two parts of the hand intersect.
 //!
