@@ -99,6 +99,12 @@ pub fn grasp_camera(view: &ViewData, grasp: Option<&GraspView>, vp: &Viewpoint) 
         pts.extend(g.hand.axle.iter().copied());
         pts.extend(g.hand.links.iter().flatten().copied());
         pts.extend(g.hand.tips.iter().flat_map(|m| m.vertices.iter().copied()));
+        pts.extend(
+            g.hand
+                .bodies
+                .iter()
+                .flat_map(|m| m.vertices.iter().copied()),
+        );
         for c in &g.contacts {
             let p = Vector3::from(c.position) - Vector3::from(c.normal) * c.arrow_length;
             pts.push(p.into());
@@ -558,6 +564,9 @@ pub fn draw_grasp(
         }
         for tip in &h.tips {
             painter.mesh(cam, tip, HAND_COLOR, false);
+        }
+        for body in &h.bodies {
+            painter.mesh(cam, body, HAND_COLOR.scaled(0.95), false);
         }
         for c in &g.contacts {
             let facing = (-Vector3::from(c.normal)).dot(&cam.toward) > 0.0;

@@ -84,6 +84,7 @@ pub fn check_report(problem: &Problem, report: &Report, placements: usize) -> Re
     let fingers = problem.hand.fingers();
     let n_grasps = report.grasps.len();
     let contacts_expected = fingers.len() + usize::from(problem.contact.palm);
+    let whole_hand = report.search.rejected.is_some();
     for (i, g) in report.grasps.iter().enumerate() {
         let field = |f: &str| format!("grasps[{i}].{f}");
         if g.id != i {
@@ -168,7 +169,31 @@ pub fn check_report(problem: &Problem, report: &Report, placements: usize) -> Re
                 ),
             ));
         }
-        if g.contacts.len() != contacts_expected {
+        if whole_hand {
+            // Whole-hand closing: any number of contacts per finger, in finger order, then
+            // the palm's if it touches.
+            let mut at = 0;
+            for (ci, c) in g.contacts.iter().enumerate() {
+                let index = fingers
+                    .iter()
+                    .position(|f| f.name() == c.by)
+                    .or_else(|| (c.by == "palm").then_some(fingers.len()));
+                match index {
+                    Some(k) if k >= at && (k < fingers.len() || ci + 1 == g.contacts.len()) => {
+                        at = k
+                    }
+                    _ => {
+                        return Err(report_err(
+                            field(&format!("contacts[{ci}].by")),
+                            format!(
+                                "`{}`: not a finger of the hand in finger order, or the palm last",
+                                c.by
+                            ),
+                        ))
+                    }
+                }
+            }
+        } else if g.contacts.len() != contacts_expected {
             return Err(report_err(
                 field("contacts"),
                 format!(
@@ -182,12 +207,13 @@ pub fn check_report(problem: &Problem, report: &Report, placements: usize) -> Re
                 ),
             ));
         }
+        // (Whole-hand contacts were named above; a name list as long as theirs.)
         let names = fingers
             .iter()
             .map(|f| f.name())
-            .chain(std::iter::once("palm"));
+            .chain(std::iter::repeat("palm"));
         for (ci, (c, name)) in g.contacts.iter().zip(names).enumerate() {
-            if c.by != name {
+            if c.by != name && !whole_hand {
                 return Err(report_err(
                     field(&format!("contacts[{ci}].by")),
                     format!("`{}`, expected `{name}`", c.by),
@@ -651,14 +677,16 @@ fn to_array(p: &Point3) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
-/// The hand of `scene` at `object_from_hand` with joint values `joints` (per finger),
-/// fingertip meshes given in their link frames.
+/// The hand of `scene` at `object_from_hand` with joint values `joints` (per finger), the
+/// meshes of the fingertips (and of the links and the palm, for a hand with link geometry)
+/// given in their link frames.
 pub fn hand_view(
     problem: &Problem,
     object_from_hand: &Isometry3,
     joints: &[Vec<f64>],
-    tips: &[MeshView],
+    meshes: &SceneMeshes,
 ) -> HandView {
+    let tips = &meshes.tips;
     let hand = &problem.hand;
     let palm_point = hand.palm().point;
     let axis = if palm_point.coords.norm() > 0.0 {
@@ -694,14 +722,27 @@ pub fn hand_view(
         .collect();
     let mut links = Vec::new();
     let mut tip_meshes = Vec::new();
-    for ((finger, values), tip) in hand.fingers().iter().zip(joints).zip(tips) {
+    let mut bodies: Vec<MeshView> = meshes
+        .palm
+        .iter()
+        .map(|m| transformed(m, object_from_hand))
+        .collect();
+    for (fi, ((finger, values), tip)) in hand.fingers().iter().zip(joints).zip(tips).enumerate() {
         let mut acc = Isometry3::identity();
         let mut line = Vec::new();
+        let mut frames = vec![acc];
         for (j, &qv) in finger.joints().iter().zip(values) {
             line.push(to_array(
                 &(object_from_hand * Point3::from((acc * j.origin).translation.vector)),
             ));
             acc *= j.transform(qv);
+            frames.push(acc);
+        }
+        if let Some(pieces) = meshes.links.get(fi) {
+            for (link, mesh) in pieces {
+                let k = finger.links()[*link].joints;
+                bodies.push(transformed(mesh, &(object_from_hand * frames[k])));
+            }
         }
         line.push(to_array(
             &(object_from_hand * (acc * finger.tip().reference_point())),
@@ -722,6 +763,7 @@ pub fn hand_view(
         links,
         link_radius: 0.15 * tip_radius,
         tips: tip_meshes,
+        bodies,
     }
 }
 
@@ -734,6 +776,11 @@ pub struct SceneMeshes {
     pub object: Vec<MeshView>,
     /// One mesh per finger's tip, in its link frame.
     pub tips: Vec<MeshView>,
+    /// A hand with link geometry: per finger, every convex piece of its links as (link
+    /// index, mesh in the link's frame); empty for a fingertip-only hand.
+    pub links: Vec<Vec<(usize, MeshView)>>,
+    /// A hand with link geometry: every convex piece of the palm, in the hand frame.
+    pub palm: Vec<MeshView>,
 }
 
 /// Tessellates the scene's parts and fingertips, in parallel (the first error in scene
@@ -787,9 +834,39 @@ pub fn scene_meshes(problem: &Problem) -> Result<SceneMeshes, Error> {
         },
     );
     let object: Vec<MeshView> = object.into_iter().collect::<Result<_, _>>()?;
+    let hand = &problem.hand;
+    let tip_dirs = &tip_dirs;
+    let links = hand
+        .fingers()
+        .iter()
+        .map(|f| {
+            f.links()
+                .iter()
+                .enumerate()
+                .flat_map(|(li, l)| {
+                    l.shapes.iter().enumerate().map(move |(pi, piece)| {
+                        tip_mesh(&format!("{} {} {pi}", f.name(), l.name), piece, tip_dirs)
+                            .map(|m| (li, m))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let palm = hand
+        .palm_links()
+        .iter()
+        .flat_map(|l| {
+            l.shapes
+                .iter()
+                .enumerate()
+                .map(|(pi, piece)| tip_mesh(&format!("palm {} {pi}", l.name), piece, tip_dirs))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(SceneMeshes {
         object: crate::union::visible_surface(&object, rounded),
         tips: tips?,
+        links,
+        palm,
     })
 }
 
@@ -831,7 +908,7 @@ pub fn view_data_with(
 ) -> Result<ViewData, Error> {
     let problem = data.problem;
     let report = data.report;
-    let SceneMeshes { object, tips } = meshes;
+    let object = meshes.object.clone();
     let frictionless = report.settings.contact_model == "frictionless";
     let half_angle = if frictionless {
         0.0
@@ -856,7 +933,7 @@ pub fn view_data_with(
                         rank: rank + 1,
                         q: data.q[ti][id],
                         placement: data.placement_label(g.placement_index),
-                        hand: hand_view(problem, &g.hand_pose.to_isometry(), &g.joints, &tips),
+                        hand: hand_view(problem, &g.hand_pose.to_isometry(), &g.joints, &meshes),
                         contacts: g
                             .contacts
                             .iter()
@@ -888,6 +965,12 @@ pub fn view_data_with(
             all.extend(g.hand.axle.iter().copied());
             all.extend(g.hand.links.iter().flatten().copied());
             all.extend(g.hand.tips.iter().flat_map(|m| m.vertices.iter().copied()));
+            all.extend(
+                g.hand
+                    .bodies
+                    .iter()
+                    .flat_map(|m| m.vertices.iter().copied()),
+            );
         }
     }
     let (center, radius) = bounding_ball(&all);

@@ -51,6 +51,10 @@ pub struct HandView {
     pub link_radius: f64,
     /// One mesh per fingertip, at its joint values.
     pub tips: Vec<MeshView>,
+    /// A hand with link geometry (whole-hand closing): every convex piece of every link and
+    /// of the palm, at the grasp's joint values (absent for a fingertip-only hand).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<MeshView>,
 }
 
 /// One grasp of a task, ranked by Q.

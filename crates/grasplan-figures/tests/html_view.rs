@@ -217,6 +217,7 @@ fn grasp(id: usize, rank: usize, q: Option<f64>, yaw_deg: f64) -> GraspView {
             links,
             link_radius: 1.6,
             tips,
+            bodies: Vec::new(),
         },
         contacts,
     }

@@ -4,7 +4,9 @@
 //! vertices, including nearly coplanar tessellations.
 
 use grasplan::geometry::query::ball::ball_vs_support_map;
-use grasplan::geometry::{ConvexPolytope, ConvexShape, GeometryError, Isometry3, Point3, Vector3};
+use grasplan::geometry::{
+    ConvexPolytope, ConvexShape, GeometryError, Isometry3, Point3, SupportMap, Vector3,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -302,5 +304,58 @@ fn the_query_is_deterministic_and_independent_of_query_order() {
         let again = hull.local_point_signed_distance(q).unwrap();
         assert_eq!(again.dist.to_bits(), f.dist.to_bits());
         assert_eq!(again.point, f.point);
+    }
+}
+
+/// The support point of a many-vertex hull (a hill climb on its vertex graph) is a highest
+/// vertex: its value equals the scan over every vertex, on spheres, ellipsoids and finely
+/// tessellated boxes (ties on flat faces), in random directions and along the axes.
+#[test]
+fn support_points_of_many_vertex_hulls_are_highest_vertices() {
+    let hulls = [
+        ConvexPolytope::from_points(&ellipsoid_points(
+            40,
+            Vector3::new(1.0, 1.0, 1.0),
+            Vector3::zeros(),
+            1,
+        ))
+        .unwrap(),
+        ConvexPolytope::from_points(&ellipsoid_points(
+            800,
+            Vector3::new(3.0, 1.0, 0.5),
+            Vector3::new(5.0, -2.0, 1.0),
+            2,
+        ))
+        .unwrap(),
+        ConvexPolytope::from_points(&ellipsoid_points(
+            5000,
+            Vector3::new(1.0, 2.0, 1.5),
+            Vector3::zeros(),
+            3,
+        ))
+        .unwrap(),
+        ConvexPolytope::from_points(&tessellated_box(Vector3::new(1.0, 2.0, 3.0), 12, 1e-7, 4))
+            .unwrap(),
+    ];
+    let mut r = rng(17);
+    for hull in &hulls {
+        assert!(hull.vertices().len() > 32);
+        let mut dirs: Vec<Vector3> = (0..2000).map(|_| random_unit(&mut r)).collect();
+        for i in 0..3 {
+            for sign in [1.0, -1.0] {
+                let mut d = Vector3::zeros();
+                d[i] = sign;
+                dirs.push(d);
+            }
+        }
+        for d in dirs {
+            let best = hull
+                .vertices()
+                .iter()
+                .map(|v| d.dot(&v.coords))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let got = d.dot(&hull.local_support_point(&d).coords);
+            assert_eq!(got, best, "direction {d:?}");
+        }
     }
 }

@@ -363,6 +363,14 @@
         out.meshes.push({ mesh: mesh, color: COLORS.tip, group: 'hand', alpha: TIP_ALPHA });
       }
     });
+    if (hand.bodies !== undefined) {
+      asArray(hand.bodies, where + '.hand.bodies').forEach(function (body, b) {
+        var mesh = prepareMesh(body, where + '.hand.bodies[' + b + ']');
+        if (mesh) {
+          out.meshes.push({ mesh: mesh, color: COLORS.link, group: 'hand', alpha: 1 });
+        }
+      });
+    }
     asArray(grasp.contacts, where + '.contacts').forEach(function (c, i) {
       var at = where + '.contacts[' + i + ']';
       if (!c || !checkVec3(c.position, at + '.position') || !checkVec3(c.normal, at + '.normal')) {

@@ -27,7 +27,7 @@ use super::{
     PlacementOutcome, Rejections,
 };
 use crate::geometry::object::{Object, ObjectContact};
-use crate::geometry::query::general::{signed_distance, DistanceSettings};
+use crate::geometry::query::general::{separation_lower_bound, signed_distance, DistanceSettings};
 use crate::geometry::shapes::Ball;
 use crate::geometry::{ConvexShape, Isometry3, Point3, Vector3};
 use crate::hand::placement::{approach_tangents, Placement};
@@ -144,6 +144,46 @@ fn piece_contact(
     }
 }
 
+/// A lower bound of ρ(link, O) where the link is more than `handover` from the object, −∞
+/// where it is closer (touching): exact for balls, GJK alone for other pieces
+/// ([`Object::shape_clearance`]). What the search needs; the contacts and clearances of a
+/// grasp are then computed exactly ([`link_contact`]).
+fn link_clearance(
+    object: &Object,
+    link: &Link,
+    object_from_link: &Isometry3,
+    handover: f64,
+    distance: &DistanceSettings,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for piece in &link.shapes {
+        let d = match piece {
+            Fingertip::Ball { center, radius } => {
+                let d = object
+                    .ball_contact(&(object_from_link * center), *radius)
+                    .contact
+                    .dist;
+                if d > handover {
+                    d
+                } else {
+                    f64::NEG_INFINITY
+                }
+            }
+            Fingertip::Shape { shape, pose } => {
+                object.shape_clearance(&**shape, &(object_from_link * pose), handover, distance)
+            }
+        };
+        if d.is_nan() {
+            return f64::NAN;
+        }
+        best = best.min(d);
+        if best == f64::NEG_INFINITY {
+            break;
+        }
+    }
+    best
+}
+
 /// The least ρ over a link's pieces, with the piece's contact.
 fn link_contact(
     object: &Object,
@@ -202,24 +242,30 @@ impl Memo {
 /// less). `eval` gives an item's distance (or a positive lower bound of it); NaN is returned
 /// as soon as one is NaN.
 fn least(order: &mut [(f64, usize)], mut eval: impl FnMut(usize) -> f64) -> f64 {
-    order.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best = f64::INFINITY;
-    for &(b, i) in order.iter() {
-        if b > best {
-            break;
-        }
-        let d = eval(i);
-        if d.is_nan() {
+    // The item of least bound first, then, in order, every item whose bound does not exceed
+    // the least value found (no sort: the lists are short and evaluated often).
+    let Some(first) = (0..order.len()).min_by(|&a, &b| order[a].0.total_cmp(&order[b].0)) else {
+        return f64::INFINITY;
+    };
+    let mut best = eval(order[first].1);
+    for (k, &(b, i)) in order.iter().enumerate() {
+        if best.is_nan() {
             return f64::NAN;
         }
-        best = best.min(d);
+        if best == f64::NEG_INFINITY {
+            break;
+        }
+        if k != first && b.partial_cmp(&best) != Some(std::cmp::Ordering::Greater) {
+            best = best.min(eval(i));
+        }
     }
     best
 }
 
 /// The lower bound of ρ(link, O) from the link's and the object's bounding balls.
-fn ball_bound(object: &Object, link: &Link, object_from_link: &Isometry3) -> f64 {
-    object_from_link.translation.vector.norm() - link.reach() - object.bounding_radius()
+/// (`reach`: the link's, `object_radius`: the object's.)
+fn ball_bound(object_radius: f64, reach: f64, object_from_link: &Isometry3) -> f64 {
+    object_from_link.translation.vector.norm() - reach - object_radius
 }
 
 /// The poses (object frame) of a finger's links at closing variable `s`.
@@ -233,7 +279,16 @@ fn finger_link_poses(finger: &Finger, object_from_hand: &Isometry3, s: f64) -> V
 }
 
 /// ρ between two convex pieces at their links' poses.
-fn pieces_distance(a: &Fingertip, pa: &Isometry3, b: &Fingertip, pb: &Isometry3) -> f64 {
+///
+/// With `fast = Some(handover)`, a lower bound where the pieces are more than `handover`
+/// apart and −∞ where they are closer (GJK alone, [`separation_lower_bound`]).
+fn pieces_distance(
+    a: &Fingertip,
+    pa: &Isometry3,
+    b: &Fingertip,
+    pb: &Isometry3,
+    fast: Option<f64>,
+) -> f64 {
     let placed = |p: &Fingertip, link: &Isometry3| -> (Point3, f64) {
         match p {
             Fingertip::Ball { center, radius } => (link * center, *radius),
@@ -274,19 +329,34 @@ fn pieces_distance(a: &Fingertip, pa: &Isometry3, b: &Fingertip, pb: &Isometry3)
         }
         Fingertip::Shape { shape, pose } => (&**shape, pb * pose),
     };
-    signed_distance(sa, &posea, sb, &poseb, &DistanceSettings::default()).dist
+    let settings = DistanceSettings::default();
+    match fast {
+        Some(handover) => {
+            separation_lower_bound(sa, &posea, sb, &poseb, handover, ra + rb, &settings)
+                .unwrap_or(f64::NEG_INFINITY)
+        }
+        None => signed_distance(sa, &posea, sb, &poseb, &settings).dist,
+    }
 }
 
-/// ρ between two links (the least over their pieces).
-fn links_pair_distance(a: &Link, pa: &Isometry3, b: &Link, pb: &Isometry3) -> f64 {
-    let gap = (pa.translation.vector - pb.translation.vector).norm() - a.reach() - b.reach();
+/// ρ between two links (the least over their pieces; `fast` as in [`pieces_distance`]).
+/// `reaches`: the sum of the two links' [`Link::reach`].
+fn links_pair_distance(
+    a: &Link,
+    pa: &Isometry3,
+    b: &Link,
+    pb: &Isometry3,
+    reaches: f64,
+    fast: Option<f64>,
+) -> f64 {
+    let gap = (pa.translation.vector - pb.translation.vector).norm() - reaches;
     if gap > 0.0 {
         return gap;
     }
     let mut d = f64::INFINITY;
     for x in &a.shapes {
         for y in &b.shapes {
-            d = d.min(pieces_distance(x, pa, y, pb));
+            d = d.min(pieces_distance(x, pa, y, pb, fast));
         }
     }
     d
@@ -315,13 +385,18 @@ pub fn checked_pairs(hand: &HandModel, tol: f64) -> Vec<LinkPair> {
     for i in 0..fingers.len() {
         for (la, (a, pa)) in fingers[i].links().iter().zip(&open[i]).enumerate() {
             for (lp, palm) in hand.palm_links().iter().enumerate() {
-                if !adjacent(a, palm) && links_pair_distance(a, pa, palm, &identity) >= -tol {
+                if !adjacent(a, palm)
+                    && links_pair_distance(a, pa, palm, &identity, a.reach() + palm.reach(), None)
+                        >= -tol
+                {
                     pairs.push(((Some(i), la), (None, lp)));
                 }
             }
             for j in i + 1..fingers.len() {
                 for (lb, (b, pb)) in fingers[j].links().iter().zip(&open[j]).enumerate() {
-                    if !adjacent(a, b) && links_pair_distance(a, pa, b, pb) >= -tol {
+                    if !adjacent(a, b)
+                        && links_pair_distance(a, pa, b, pb, a.reach() + b.reach(), None) >= -tol
+                    {
                         pairs.push(((Some(i), la), (Some(j), lb)));
                     }
                 }
@@ -348,7 +423,7 @@ fn hand_self_collides(
     };
     pairs.iter().any(|&(x, y)| {
         let ((a, pa), (b, pb)) = (link(x), link(y));
-        links_pair_distance(a, pa, b, pb) < -tol
+        links_pair_distance(a, pa, b, pb, a.reach() + b.reach(), None) < -tol
     })
 }
 
@@ -390,6 +465,7 @@ pub(super) fn search_placement(
     }
 
     // The open hand's links in the hand frame: the palm's, then every finger's.
+    let object_radius = object.bounding_radius();
     let mut open_links: Vec<(&Link, Isometry3)> = hand
         .palm_links()
         .iter()
@@ -404,6 +480,7 @@ pub(super) fn search_placement(
     let start = placement.object_from_hand;
     let axis = start.rotation * Vector3::z();
     let shifted = |t: f64| Translation3::from(axis * t) * start;
+    let open_reach: Vec<f64> = open_links.iter().map(|(l, _)| l.reach()).collect();
     let mut memo = Memo::new(vec![1.0; open_links.len()]);
     let mut open_distance = |t: f64, memo: &mut Memo, evaluations: &mut u64| {
         let pose = shifted(t);
@@ -412,15 +489,13 @@ pub(super) fn search_placement(
         order.extend((0..open_links.len()).map(|i| {
             (
                 memo.bound(i, t)
-                    .max(ball_bound(object, open_links[i].0, &poses[i])),
+                    .max(ball_bound(object_radius, open_reach[i], &poses[i])),
                 i,
             )
         }));
         least(&mut order, |i| {
             *evaluations += 1;
-            let d = link_contact(object, open_links[i].0, &poses[i], &distance)
-                .contact
-                .dist;
+            let d = link_clearance(object, open_links[i].0, &poses[i], tol, &distance);
             memo.set(i, t, d);
             d
         })
@@ -471,12 +546,26 @@ pub(super) fn search_placement(
                 _ => None,
             })
             .collect();
+        let reaches: Vec<f64> = mine
+            .iter()
+            .map(|&(l, o)| {
+                finger.link_reach(l)
+                    + match o {
+                        (None, k) => hand.palm_link_reach(k),
+                        (Some(g), k) => hand.fingers()[g].link_reach(k),
+                    }
+            })
+            .collect();
         let speeds: Vec<f64> = (0..nl)
             .map(|l| finger.link_speed_bound(l))
             .chain(mine.iter().map(|&(l, _)| finger.link_speed_bound(l)))
             .collect();
         let lipschitz = speeds.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
-        let mut memo = Memo::new(speeds);
+        // Each distance divided by its own speed bound: every term, and so their least, is
+        // 1-Lipschitz in s (a link near the palm, slow, does not shorten the steps of the
+        // fast fingertip's). The sign is the distance's.
+        let speeds: Vec<f64> = speeds.iter().map(|v| v.max(1e-12 * lipschitz)).collect();
+        let mut memo = Memo::new(vec![1.0; speeds.len()]);
         let (open, closed) = (finger.open_s(), finger.s_range().1);
         let others = &current;
         let mut least_object = f64::INFINITY;
@@ -492,7 +581,7 @@ pub(super) fn search_placement(
             order.extend((0..nl + mine.len()).map(|i| {
                 let b = memo.bound(i, s);
                 let b = if i < nl {
-                    b.max(ball_bound(object, &finger.links()[i], &poses[i]))
+                    b.max(ball_bound(object_radius, finger.link_reach(i), &poses[i]) / speeds[i])
                 } else {
                     b
                 };
@@ -501,29 +590,28 @@ pub(super) fn search_placement(
             least(&mut order, |i| {
                 evaluations += 1;
                 let d = if i < nl {
-                    let d = link_contact(object, &finger.links()[i], &poses[i], &distance)
-                        .contact
-                        .dist;
+                    let d = link_clearance(object, &finger.links()[i], &poses[i], tol, &distance);
                     least_object = least_object.min(d);
                     d
                 } else {
                     let (l, o) = mine[i - nl];
                     let (b, pb) = other(o);
-                    links_pair_distance(&finger.links()[l], &poses[l], b, pb)
+                    links_pair_distance(
+                        &finger.links()[l],
+                        &poses[l],
+                        b,
+                        pb,
+                        reaches[i - nl],
+                        Some(tol),
+                    )
                 };
+                let d = d / speeds[i];
                 memo.set(i, s, d);
                 d
             })
         };
         let width = settings.min_bracket_width.max(0.5 * tol / lipschitz);
-        let touch = first_touch(
-            &mut f,
-            open,
-            closed,
-            lipschitz,
-            settings.initial_intervals,
-            width,
-        );
+        let touch = first_touch(&mut f, open, closed, 1.0, settings.initial_intervals, width);
         min_rho[fi] = least_object;
         let s = touch.unwrap_or(closed);
         let poses = finger_link_poses(finger, &hand_pose, s);

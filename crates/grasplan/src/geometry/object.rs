@@ -434,6 +434,53 @@ impl Object {
         best.expect("an object has at least one part")
     }
 
+    /// A lower bound of ρ(S1, O) for a convex shape S1 at `pose` where it is positive, and
+    /// −∞ where S1 is within `handover` of a part (touching, penetrating or nearly touching):
+    /// GJK alone ([`separation_lower_bound`](super::query::general::separation_lower_bound)),
+    /// the parts culled by bounding balls as in [`Self::shape_contact`].
+    pub fn shape_clearance(
+        &self,
+        shape: &dyn ConvexShape,
+        pose: &Isometry3,
+        handover: f64,
+        settings: &super::query::general::DistanceSettings,
+    ) -> f64 {
+        let centre = Point3::from(pose.translation.vector);
+        let radius = shape.bounding_radius();
+        let bound = |i: usize| {
+            let (c, r) = &self.bounds[i];
+            (centre - c).norm() - r - radius
+        };
+        let clearance = |i: usize| {
+            let part = &self.parts[i];
+            super::query::general::separation_lower_bound(
+                shape,
+                pose,
+                &*part.shape,
+                &part.pose,
+                handover + part.rounding,
+                radius + self.bounds[i].1,
+                settings,
+            )
+            .map_or(f64::NEG_INFINITY, |d| d - part.rounding)
+        };
+        // The part of least bound first, then every part whose bound does not exceed the
+        // least found (as `ball_contact_culled`).
+        let first = (0..self.parts.len())
+            .min_by(|&a, &b| bound(a).total_cmp(&bound(b)))
+            .expect("an object has at least one part");
+        let mut best = clearance(first);
+        for i in 0..self.parts.len() {
+            if best == f64::NEG_INFINITY {
+                break;
+            }
+            if i != first && bound(i).partial_cmp(&best) != Some(std::cmp::Ordering::Greater) {
+                best = best.min(clearance(i));
+            }
+        }
+        best
+    }
+
     /// ρ(ball, part `index`), see [`Self::ball_contact`]. Panics if `index` is out of range.
     #[inline]
     pub fn part_ball_contact(&self, index: usize, center: &Point3, radius: f64) -> Contact {

@@ -298,6 +298,8 @@ pub struct Finger {
     links: Vec<Link>,
     /// For each link, the bound on the speed of its points per unit of s.
     link_speed: Vec<f64>,
+    /// For each link, [`Link::reach`].
+    link_reach: Vec<f64>,
     /// The link that carries the fingertip, if the finger has links.
     tip_link: Option<usize>,
     /// The joints' names (the robot file's; `joint j` otherwise).
@@ -410,6 +412,7 @@ impl Finger {
             speed_bound,
             links: Vec::new(),
             link_speed: Vec::new(),
+            link_reach: Vec::new(),
             tip_link: None,
             joint_names,
         })
@@ -455,6 +458,7 @@ impl Finger {
             .iter()
             .map(|l| chain_speed_bound(&self.joints[..l.joints], l.reach()))
             .collect();
+        self.link_reach = links.iter().map(Link::reach).collect();
         self.links = links;
         self.tip_link = tip_link;
         Ok(self)
@@ -488,6 +492,11 @@ impl Finger {
     /// The bound on the speed of link `i`'s points per unit of the closing variable.
     pub fn link_speed_bound(&self, i: usize) -> f64 {
         self.link_speed[i]
+    }
+
+    /// [`Link::reach`] of link `i`, computed once.
+    pub fn link_reach(&self, i: usize) -> f64 {
+        self.link_reach[i]
     }
 
     /// The link that carries the fingertip.
@@ -612,6 +621,8 @@ pub struct HandModel {
     coupling: Coupling,
     /// The palm's collision geometry (whole-hand closing), in the hand frame.
     palm_links: Vec<Link>,
+    /// [`Link::reach`] of each palm link.
+    palm_reach: Vec<f64>,
 }
 
 impl HandModel {
@@ -636,6 +647,7 @@ impl HandModel {
             fingers,
             coupling,
             palm_links: Vec::new(),
+            palm_reach: Vec::new(),
         })
     }
 
@@ -647,8 +659,14 @@ impl HandModel {
         for link in &links {
             link.check("palm", 0)?;
         }
+        self.palm_reach = links.iter().map(Link::reach).collect();
         self.palm_links = links;
         Ok(self)
+    }
+
+    /// [`Link::reach`] of palm link `i`, computed once.
+    pub fn palm_link_reach(&self, i: usize) -> f64 {
+        self.palm_reach[i]
     }
 
     /// The palm's collision geometry, in the hand frame (empty for a fingertip-only hand).

@@ -40,7 +40,6 @@
 
 use super::gjk::{DiffPoint, MinkowskiDifference};
 use crate::geometry::{Point3, UnitVector3, Vector3};
-use std::collections::HashSet;
 
 /// Tolerances of one EPA run, in the caller's length unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,7 +127,9 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
     ];
     let mut faces: Vec<Face> = oct.iter().filter_map(|v| make_face(&verts, *v)).collect();
     let mut horizon: Vec<(usize, usize)> = Vec::with_capacity(32);
-    let mut removed_edges: HashSet<(usize, usize)> = HashSet::with_capacity(64);
+    // The removed faces' edges, in order (a handful: a scan finds a reverse faster than a
+    // hash, and the horizon's order is the same on every run).
+    let mut removed_edges: Vec<(usize, usize)> = Vec::with_capacity(64);
     let vis_eps = 1e-3 * tol.abs_tolerance;
 
     // The octahedron always has its 8 faces for a positive, normal margin; a margin that
@@ -171,7 +172,9 @@ pub fn epa(diff: &MinkowskiDifference<'_>, tol: &EpaTolerances) -> EpaResult {
         for f in &faces {
             if f.n.dot(&(w - verts[f.v[0]].w)) > vis_eps {
                 for e in [(f.v[0], f.v[1]), (f.v[1], f.v[2]), (f.v[2], f.v[0])] {
-                    removed_edges.insert(e);
+                    if !removed_edges.contains(&e) {
+                        removed_edges.push(e);
+                    }
                 }
             } else {
                 kept.push(*f);

@@ -317,6 +317,40 @@ pub fn signed_distance(
     }
 }
 
+/// A certified lower bound of ρ(S1, S2) when the shapes are more than `handover` apart, by
+/// GJK alone (no EPA, no witnesses); `None` when they are closer than that, touch or
+/// penetrate. The cheap query of a search that needs a distance only where it is positive
+/// (whole-hand closing: [`crate::feasible::whole_hand`]). `scale` is the pair's length
+/// scale ([`pair_scale`], which the caller may know without asking the shapes).
+pub fn separation_lower_bound(
+    s1: &dyn ConvexShape,
+    pose1: &Isometry3,
+    s2: &dyn ConvexShape,
+    pose2: &Isometry3,
+    handover: f64,
+    scale: f64,
+    settings: &DistanceSettings,
+) -> Option<f64> {
+    let diff = MinkowskiDifference::new(s1, s2, &pose1.inv_mul(pose2));
+    let centre_offset = diff.centre_offset();
+    let initial_dir = if centre_offset.norm_squared() > 0.0 {
+        -centre_offset
+    } else {
+        Vector3::x()
+    };
+    // A bound within 1 % of the distance is enough to certify an interval of motion free.
+    let tolerances = GjkTolerances {
+        abs_tolerance: settings.rel_tolerance * scale,
+        rel_tolerance: 1e-2,
+        handover: handover.max(settings.rel_tolerance * scale),
+        max_iterations: settings.max_gjk_iterations,
+    };
+    match GjkRun::new(&diff, &initial_dir).run(&diff, &tolerances) {
+        GjkOutcome::Separated { lower_bound, .. } if lower_bound > 0.0 => Some(lower_bound),
+        _ => None,
+    }
+}
+
 /// The contact of normal `normal` (S1's frame) and signed distance `dist`, with the witness
 /// pair of [`contact_witnesses`].
 fn with_witnesses(

@@ -122,6 +122,10 @@ enum FaceFeature {
     Corner(usize),
 }
 
+/// Hulls of more vertices than this find support points by a hill climb on their vertex
+/// graph rather than a scan of every vertex.
+const HILL_CLIMB_MIN_VERTICES: usize = 32;
+
 /// The cube-map cell of a non-zero direction.
 #[inline]
 fn cube_cell(d: &Vector3) -> usize {
@@ -1068,8 +1072,36 @@ impl ConvexPolytope {
 }
 
 impl SupportMap for ConvexPolytope {
+    /// A linear scan for small hulls; for many vertices, a hill climb on the vertex graph
+    /// from the cube-map start vertex of `dir`: a vertex none of whose neighbours is
+    /// strictly higher along `dir` is a highest vertex of a convex polytope (a linear
+    /// function's local maximum on the edge graph is global), so the support value is the
+    /// scan's; among tied vertices the one reached may differ.
     #[inline]
     fn local_support_point(&self, dir: &Vector3) -> Point3 {
+        let adj = &self.adjacency;
+        if self.vertices.len() > HILL_CLIMB_MIN_VERTICES
+            && !adj.start_vertex.is_empty()
+            && dir.iter().all(|c| c.is_finite())
+            && dir.norm_squared() > 0.0
+        {
+            let mut v = adj.start_vertex[cube_cell(dir)] as usize;
+            let mut value = dir.dot(&self.vertices[v].coords);
+            loop {
+                let mut next = v;
+                for &n in adj.neighbours(v) {
+                    let s = dir.dot(&self.vertices[n as usize].coords);
+                    if s > value {
+                        value = s;
+                        next = n as usize;
+                    }
+                }
+                if next == v {
+                    return self.vertices[v];
+                }
+                v = next;
+            }
+        }
         let mut best = self.vertices[0];
         let mut best_s = dir.dot(&best.coords);
         for v in &self.vertices[1..] {
