@@ -579,3 +579,56 @@ fn hand_prints_every_bundled_hand() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("alone.grasplan.toml does not exist"));
 }
+
+/// The box with the Franka hand closes to first contact: the summary names the closing
+/// rule, the rejections and the touching links; the report's grasps carry the links, the
+/// joint values by name and every link's clearance (none inside the box by more than the
+/// tolerance); the pictures draw the hand's link and palm geometry.
+#[test]
+fn a_robot_hand_closes_to_first_contact_and_its_report_and_pictures_show_the_links() {
+    let out = grasplan()
+        .arg("plan")
+        .arg(example("box_franka.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("closing to first contact, whole hand"),
+        "{text}"
+    );
+    assert!(
+        text.contains("rejected   0 placements with the open hand"),
+        "{text}"
+    );
+    assert!(text.contains("left (panda_leftfinger)"), "{text}");
+    let dir = tempfile::tempdir().unwrap();
+    let figures = dir.path().join("figures");
+    let r = plan_json(
+        &example("box_franka.toml"),
+        &["--figures", figures.to_str().unwrap()],
+    );
+    assert!(r["search"]["rejected"].is_object());
+    let grasps = r["grasps"].as_array().unwrap();
+    assert_eq!(grasps.len(), 900);
+    for g in grasps {
+        assert_eq!(g["joint_values"].as_object().unwrap().len(), 2);
+        let clearances = g["clearances"].as_array().unwrap();
+        assert_eq!(clearances.len(), 3, "the hand body and two fingers");
+        for c in clearances {
+            assert!(c["distance"].as_f64().unwrap() > -1e-3, "{c}");
+        }
+        for c in g["contacts"].as_array().unwrap() {
+            if c["by"] != "palm" {
+                assert!(c["link"].is_string(), "{c}");
+            }
+        }
+    }
+    let view = std::fs::read_to_string(figures.join("view.json")).unwrap();
+    assert!(view.contains("\"bodies\""));
+    assert!(figures.join("grasp-pick_and_place-oblique.png").is_file());
+}

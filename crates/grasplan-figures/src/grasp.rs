@@ -241,7 +241,13 @@ impl Painter {
     /// The front faces of a closed mesh (`two_sided`: every face, lit on the camera's side),
     /// cut by the palm disc's plane.
     fn mesh(&mut self, cam: &Camera, mesh: &MeshView, color: Rgb, two_sided: bool) {
-        self.faces(cam, mesh, color, two_sided, None);
+        self.faces(cam, mesh, color, two_sided, None, None);
+    }
+
+    /// A mesh drawn see-through (a hand's links and palm: the object and the contacts stay
+    /// visible behind them).
+    fn translucent(&mut self, cam: &Camera, mesh: &MeshView, color: Rgb, opacity: f64) {
+        self.faces(cam, mesh, color, false, None, Some(opacity));
     }
 
     /// The palm disc: flat, so its triangles need neither bisecting nor cutting.
@@ -251,7 +257,7 @@ impl Painter {
         } else {
             FAR_LAYER
         };
-        self.faces(cam, mesh, color, true, Some(layer));
+        self.faces(cam, mesh, color, true, Some(layer), None);
     }
 
     /// The faces of `mesh`, in `layer` or (`None`) cut by the plane and bisected.
@@ -262,6 +268,7 @@ impl Painter {
         color: Rgb,
         two_sided: bool,
         layer: Option<u8>,
+        opacity: Option<f64>,
     ) {
         let mut sides = Vec::new();
         let mut pieces = Vec::new();
@@ -296,14 +303,19 @@ impl Painter {
                 }
                 for piece in &pieces {
                     let [pa, pb, pc] = piece.map(|v| cam.project(&v.into()));
-                    self.items.push((
-                        l,
-                        (pa[2] + pb[2] + pc[2]) / 3.0,
-                        Shape::Facet {
-                            points: [[pa[0], pa[1]], [pb[0], pb[1]], [pc[0], pc[1]]],
-                            color: col,
+                    let points = [[pa[0], pa[1]], [pb[0], pb[1]], [pc[0], pc[1]]];
+                    let shape = match opacity {
+                        None => Shape::Facet { points, color: col },
+                        Some(opacity) => Shape::Polygon {
+                            points: points.to_vec(),
+                            fill: Some(Fill {
+                                color: col,
+                                opacity,
+                            }),
+                            stroke: None,
                         },
-                    ));
+                    };
+                    self.items.push((l, (pa[2] + pb[2] + pc[2]) / 3.0, shape));
                 }
             }
         }
@@ -350,6 +362,9 @@ impl Painter {
 
 /// The plane of the palm disc `palm` (a fan about its first vertex), its normal towards the
 /// camera; `None` for a palm that is not flat, a degenerate one, or one seen edge-on.
+/// The opacity of a hand's links and palm in the grasp pictures.
+const BODY_OPACITY: f64 = 0.45;
+
 fn disc_plane(palm: &MeshView, cam: &Camera, radius: f64) -> Option<Plane> {
     let [a, b, c] = palm
         .triangles
@@ -566,7 +581,7 @@ pub fn draw_grasp(
             painter.mesh(cam, tip, HAND_COLOR, false);
         }
         for body in &h.bodies {
-            painter.mesh(cam, body, HAND_COLOR.scaled(0.95), false);
+            painter.translucent(cam, body, HAND_COLOR.scaled(0.95), BODY_OPACITY);
         }
         for c in &g.contacts {
             let facing = (-Vector3::from(c.normal)).dot(&cam.toward) > 0.0;

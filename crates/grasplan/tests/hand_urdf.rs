@@ -685,14 +685,14 @@ fn the_franka_hand_closes_both_jaws_together_and_grasps_a_box() {
         let jaw = |f: usize| g.fingers.iter().filter(move |c| c.finger == f);
         for a in jaw(0) {
             for b in jaw(1) {
-                // Facing faces of the box: opposite normals, 30 mm (or 80 mm, the long
-                // side) apart along them.
+                // Opposite sides of the box: opposite normals n, the contacts as far apart
+                // along n as the box is wide along it, 2 (15 |n_x| + 15 |n_y| + 40 |n_z|)
+                // (on faces, 30 or 80 mm; at edges in between).
                 if a.inward_normal.dot(&b.inward_normal) < -1.0 + 1e-9 {
-                    let width = -(a.position - b.position).dot(&a.inward_normal);
-                    assert!(
-                        (width - 30.0).abs() < 1e-3 || (width - 80.0).abs() < 1e-3,
-                        "{width}"
-                    );
+                    let n = a.inward_normal;
+                    let width = -(a.position - b.position).dot(&n);
+                    let expected = 2.0 * (15.0 * n.x.abs() + 15.0 * n.y.abs() + 40.0 * n.z.abs());
+                    assert!((width - expected).abs() < 1e-3, "{width} vs {expected}");
                     both += 1;
                 }
             }

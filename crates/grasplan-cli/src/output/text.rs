@@ -100,21 +100,25 @@ fn contacts_block(
         .collect();
     let units = if prismatic { "" } else { " [rad]" };
     let _ = writeln!(out, "  joints     {}{units}", joints.join(", "));
+    let by: Vec<String> = contacts
+        .iter()
+        .map(|c| match &c.link {
+            Some(link) => format!("{} ({link})", c.by),
+            None => c.by.clone(),
+        })
+        .collect();
+    let width = by.iter().map(|b| b.chars().count()).fold(10, usize::max);
     let _ = writeln!(
         out,
-        "  contacts   {:<10} {:>28}   {:>26}   part",
+        "  contacts   {:<width$} {:>28}   {:>26}   part",
         "",
         format!("position [{unit}]"),
         "inward normal"
     );
-    for c in contacts {
-        let by = match &c.link {
-            Some(link) => format!("{} ({link})", c.by),
-            None => c.by.clone(),
-        };
+    for (c, by) in contacts.iter().zip(&by) {
         let _ = writeln!(
             out,
-            "             {:<10} [{:>8.3} {:>8.3} {:>8.3}]   [{:>7.4} {:>7.4} {:>7.4}]   {}",
+            "             {:<width$} [{:>8.3} {:>8.3} {:>8.3}]   [{:>7.4} {:>7.4} {:>7.4}]   {}",
             by,
             c.position[0],
             c.position[1],
