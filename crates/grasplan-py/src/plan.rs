@@ -58,6 +58,10 @@ pub struct Grasp {
     /// Who makes each contact: a finger's name, or ``"palm"``.
     #[pyo3(get)]
     contact_names: Vec<String>,
+    /// The link that makes each contact (whole-hand closing), ``None`` for the palm and
+    /// under the paper's rule (the fingertip).
+    #[pyo3(get)]
+    contact_links: Vec<Option<String>>,
     positions: Vec<[f64; 3]>,
     normals: Vec<[f64; 3]>,
     tangents: Vec<Option<[[f64; 3]; 2]>>,
@@ -516,6 +520,7 @@ pub fn run_plan(
                 Grasp {
                     id: gr.id,
                     contact_names: gr.contacts.iter().map(|c| c.by.clone()).collect(),
+                    contact_links: gr.contacts.iter().map(|c| c.link.clone()).collect(),
                     positions: contacts.iter().map(|c| c.position.coords.into()).collect(),
                     normals: contacts
                         .iter()

@@ -188,3 +188,17 @@ def test_an_exception_in_progress_stops_the_plan_and_propagates():
     with pytest.raises(grasplan.InputError) as e:
         grasplan.plan_scene(BULB, progress=3)
     assert e.value.field == "progress"
+
+
+def test_a_robot_hand_closes_to_first_contact_from_python():
+    # The box with the Franka hand: first-contact closing, contacts on named links, and the
+    # report's clearances, none inside the box by more than the contact tolerance.
+    plan = grasplan.plan_scene(EXAMPLES / "box_franka.toml", threads=2)
+    report = json.loads(plan.report_json())
+    assert report["search"]["rejected"]["fingers_colliding"] == 0
+    grasp = plan.grasps[0]
+    for name, link in zip(grasp.contact_names, grasp.contact_links):
+        assert (link is None) == (name == "palm")
+    assert all(link.startswith("panda_") for link in grasp.contact_links if link)
+    least = min(c["distance"] for g in report["grasps"] for c in g["clearances"])
+    assert -1e-3 < least < 1e-3

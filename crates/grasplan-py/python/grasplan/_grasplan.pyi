@@ -54,6 +54,9 @@ class Grasp:
     def contact_names(self) -> List[str]:
         """Who makes each contact: a finger's name, or ``"palm"``."""
     @property
+    def contact_links(self) -> List[Optional[str]]:
+        """The link that makes each contact (whole-hand closing); None for the palm and the paper's rule."""
+    @property
     def positions(self) -> npt.NDArray[np.float64]:
         """Contact positions r_i, shape (n, 3), object frame, the scene's length unit."""
     @property
