@@ -8,7 +8,7 @@ cargo build --release --locked -q
 bin="${CARGO_TARGET_DIR:-target}/release/grasplan"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for ex in bulb bottle mug mug_allegro box_franka; do
+for ex in bulb bottle mug mug_allegro box_franka bottle_barrett; do
   # Exit code 3 (a task no grasp holds) still writes every figure.
   # The bulb also ranks every grasp by ε (its Q-against-ε plots).
   rank=(); [ "$ex" = bulb ] && rank=(--rank-by eps)

@@ -441,3 +441,62 @@ fn no_earlier_touch_is_missed_along_the_closing_motions_and_the_approach() {
         }
     }
 }
+
+/// The Barrett hand with its breakaway clutch (`distal = "continue"`, the bundled bottle
+/// example): a finger's distal joint closes on past its <mimic> coupling (× 0.344) after the
+/// proximal link touched, fingers make several contacts, and no link enters the bottle.
+/// With `distal = "stop"` every distal joint keeps its coupling.
+#[test]
+fn the_barrett_clutch_closes_distal_joints_on_after_a_touch() {
+    let path = root().join("examples/bottle_barrett.toml");
+    let s = load_scene(&path, &SceneOverrides::default()).unwrap();
+    let problem = &s.problem;
+    assert_eq!(
+        problem.feasible.distal,
+        grasplan::feasible::Distal::Continue
+    );
+    let m = 0.3442622950819672;
+    let tol = problem.feasible.contact_tolerance * problem.hand.outer_radius();
+    let plan = |problem: &grasplan::problem::Problem| {
+        search(
+            &problem.object,
+            &problem.hand,
+            problem.placement_sets[0]
+                .placements(0, &problem.hand.palm().point, &problem.object)
+                .unwrap(),
+            &["around".into()],
+            &problem.feasible,
+            &|_| {},
+        )
+        .unwrap()
+    };
+    let r = plan(problem);
+    assert!(r.grasps.len() > 300, "{}", r.grasps.len());
+    let (mut continued, mut several) = (0, 0);
+    for g in &r.grasps {
+        for c in &g.clearances {
+            assert!(c.distance >= -tol, "{c:?}");
+        }
+        for (fi, values) in g.joint_values.iter().enumerate() {
+            let (p, d) = (values[values.len() - 2], values[values.len() - 1]);
+            assert!(
+                d >= m * p - 1e-12,
+                "a distal joint never opens: {d} < {m} × {p}"
+            );
+            continued += usize::from(d > m * p + 1e-6);
+            several += usize::from(g.fingers.iter().filter(|c| c.finger == fi).count() > 1);
+        }
+    }
+    assert!(
+        continued > 100 && several > 100,
+        "{continued} continued, {several} with several contacts"
+    );
+    let mut stop = problem.clone();
+    stop.feasible.distal = grasplan::feasible::Distal::Stop;
+    for g in &plan(&stop).grasps {
+        for values in &g.joint_values {
+            let (p, d) = (values[values.len() - 2], values[values.len() - 1]);
+            assert!((d - m * p).abs() < 1e-12, "{d} vs {m} × {p}");
+        }
+    }
+}

@@ -59,6 +59,19 @@ pub enum Closing {
     FirstContact,
 }
 
+/// First-contact closing: what a finger's joints distal to a link that touched do (the
+/// scene's `search.distal`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Distal {
+    /// The whole finger stops at its first touch.
+    #[default]
+    Stop,
+    /// The joints distal to the link that touched close on (underactuated and breakaway
+    /// fingers: the Barrett hand's clutch) until a further link touches or they reach
+    /// their limits, so a finger can make several contacts.
+    Continue,
+}
+
 /// Settings of Algorithm 1. Lengths in the scene's unit, angles in radians.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeasibleSettings {
@@ -87,6 +100,8 @@ pub struct FeasibleSettings {
     pub closing: Closing,
     /// First-contact closing: how the hand reaches its placement.
     pub approach: Approach,
+    /// First-contact closing: whether distal joints close on after a link touched.
+    pub distal: Distal,
     /// First-contact closing: how far the hand backs off from its first touch before it
     /// closes \[length\]. Default 0.
     pub standoff: f64,
@@ -108,6 +123,7 @@ impl Default for FeasibleSettings {
             root_separation: None,
             closing: Closing::Auto,
             approach: Approach::ToContact,
+            distal: Distal::Stop,
             standoff: 0.0,
             contact_tolerance: 1e-6,
         }
@@ -270,8 +286,11 @@ pub struct FeasibleGrasp {
     pub palm: Option<PalmContact>,
     /// `object_from_hand` of the grasp: the placement's, or where the approach stopped.
     pub hand_pose: Isometry3,
-    /// Every finger's closing variable, in finger order.
+    /// Every finger's closing variable where it (first) stopped, in finger order.
     pub configuration: Vec<f64>,
+    /// Every finger's joint values in the grasp, base first: at `configuration` but where a
+    /// finger's distal joints closed on after a link touched ([`Distal::Continue`]).
+    pub joint_values: Vec<Vec<f64>>,
     /// First-contact closing: every link's signed distance to the object (the palm's, then
     /// each finger's); empty under the paper's rule.
     pub clearances: Vec<LinkClearance>,
@@ -663,6 +682,11 @@ fn search_placement(
                         tangents: placement.palm_tangents,
                     }),
                     hand_pose: placement.object_from_hand,
+                    joint_values: ss
+                        .iter()
+                        .zip(hand.fingers())
+                        .map(|(&s, f)| f.joint_values(s).collect())
+                        .collect(),
                     configuration: ss,
                     clearances: Vec::new(),
                 });

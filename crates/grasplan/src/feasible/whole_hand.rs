@@ -23,8 +23,8 @@
 //! distance, and the tests recompute them from the reported joint values.
 
 use super::{
-    FeasibleError, FeasibleGrasp, FeasibleSettings, FingerContact, LinkClearance, PalmContact,
-    PlacementOutcome, Rejections,
+    Distal, FeasibleError, FeasibleGrasp, FeasibleSettings, FingerContact, LinkClearance,
+    PalmContact, PlacementOutcome, Rejections,
 };
 use crate::geometry::object::{Object, ObjectContact};
 use crate::geometry::query::general::{separation_lower_bound, signed_distance, DistanceSettings};
@@ -213,6 +213,10 @@ struct Memo {
 }
 
 impl Memo {
+    fn len(&self) -> usize {
+        self.at.len()
+    }
+
     fn new(speed: Vec<f64>) -> Self {
         let n = speed.len();
         Memo {
@@ -535,6 +539,7 @@ pub(super) fn search_placement(
     let mut min_rho = vec![f64::INFINITY; nf];
     let mut touched = vec![false; nf];
     let mut configuration = Vec::with_capacity(nf);
+    let mut joint_values = Vec::with_capacity(nf);
     let mut contacts = Vec::new();
     for (fi, finger) in hand.fingers().iter().enumerate() {
         let nl = finger.links().len();
@@ -569,72 +574,146 @@ pub(super) fn search_placement(
         let (open, closed) = (finger.open_s(), finger.s_range().1);
         let others = &current;
         let mut least_object = f64::INFINITY;
-        let mut f = |s: f64| {
-            let poses = finger_link_poses(finger, &hand_pose, s);
-            let other = |o: (Option<usize>, usize)| -> (&Link, &Isometry3) {
-                match o {
-                    (None, l) => (&hand.palm_links()[l], &hand_pose),
-                    (Some(g), l) => (&hand.fingers()[g].links()[l], &others[g][l]),
-                }
-            };
-            order.clear();
-            order.extend((0..nl + mine.len()).map(|i| {
-                let b = memo.bound(i, s);
-                let b = if i < nl {
-                    b.max(ball_bound(object_radius, finger.link_reach(i), &poses[i]) / speeds[i])
-                } else {
-                    b
-                };
-                (b, i)
-            }));
-            least(&mut order, |i| {
-                evaluations += 1;
-                let d = if i < nl {
-                    let d = link_clearance(object, &finger.links()[i], &poses[i], tol, &distance);
-                    least_object = least_object.min(d);
-                    d
-                } else {
-                    let (l, o) = mine[i - nl];
-                    let (b, pb) = other(o);
-                    links_pair_distance(
-                        &finger.links()[l],
-                        &poses[l],
-                        b,
-                        pb,
-                        reaches[i - nl],
-                        Some(tol),
-                    )
-                };
-                let d = d / speeds[i];
-                memo.set(i, s, d);
-                d
-            })
+        let n_joints = finger.joints().len();
+        // The joint values: the first `from` joints held where an earlier stage stopped,
+        // the others at the closing variable s.
+        let at = |held: &[f64], from: usize, s: f64| -> Vec<f64> {
+            finger
+                .joints()
+                .iter()
+                .enumerate()
+                .map(|(j, joint)| {
+                    if j < from {
+                        held[j]
+                    } else {
+                        joint.offset + joint.ratio * s
+                    }
+                })
+                .collect()
         };
+        let poses_at = |values: &[f64]| -> Vec<Isometry3> {
+            let frames = finger.frames_at(values);
+            finger
+                .links()
+                .iter()
+                .map(|l| hand_pose * frames[l.joints])
+                .collect()
+        };
+        let mut held: Vec<f64> = finger.joint_values(open).collect();
+        let mut from = 0usize;
+        let mut s_from = open;
+        let mut first_stop: Option<f64> = None;
         let width = settings.min_bracket_width.max(0.5 * tol / lipschitz);
-        let touch = first_touch(&mut f, open, closed, 1.0, settings.initial_intervals, width);
-        min_rho[fi] = least_object;
-        let s = touch.unwrap_or(closed);
-        let poses = finger_link_poses(finger, &hand_pose, s);
-        if touch.is_some() {
-            for (li, (link, pose)) in finger.links().iter().zip(&poses).enumerate() {
-                let oc = link_contact(object, link, pose, &distance);
-                evaluations += 1;
-                if oc.contact.dist <= tol {
-                    touched[fi] = true;
-                    contacts.push(FingerContact {
-                        finger: fi,
-                        s,
-                        joints: finger.joint_values(s).collect(),
-                        position: oc.contact.point2,
-                        inward_normal: -oc.contact.normal,
-                        part: oc.part,
-                        residual: oc.contact.dist,
-                        link: Some(li),
-                    });
+        loop {
+            // The links the moving joints carry (all of them in the first stage).
+            let moving = |i: usize| -> bool {
+                let l = if i < nl { i } else { mine[i - nl].0 };
+                finger.links()[l].joints > from
+            };
+            let held_now = held.clone();
+            let mut f = |s: f64| {
+                let poses = poses_at(&at(&held_now, from, s));
+                let other = |o: (Option<usize>, usize)| -> (&Link, &Isometry3) {
+                    match o {
+                        (None, l) => (&hand.palm_links()[l], &hand_pose),
+                        (Some(g), l) => (&hand.fingers()[g].links()[l], &others[g][l]),
+                    }
+                };
+                order.clear();
+                order.extend((0..nl + mine.len()).filter(|&i| moving(i)).map(|i| {
+                    let b = memo.bound(i, s);
+                    let b = if i < nl {
+                        b.max(
+                            ball_bound(object_radius, finger.link_reach(i), &poses[i]) / speeds[i],
+                        )
+                    } else {
+                        b
+                    };
+                    (b, i)
+                }));
+                least(&mut order, |i| {
+                    evaluations += 1;
+                    let d = if i < nl {
+                        let d =
+                            link_clearance(object, &finger.links()[i], &poses[i], tol, &distance);
+                        least_object = least_object.min(d);
+                        d
+                    } else {
+                        let (l, o) = mine[i - nl];
+                        let (b, pb) = other(o);
+                        links_pair_distance(
+                            &finger.links()[l],
+                            &poses[l],
+                            b,
+                            pb,
+                            reaches[i - nl],
+                            Some(tol),
+                        )
+                    };
+                    let d = d / speeds[i];
+                    memo.set(i, s, d);
+                    d
+                })
+            };
+            let touch = first_touch(
+                &mut f,
+                s_from,
+                closed,
+                1.0,
+                settings.initial_intervals,
+                width,
+            );
+            let s = touch.unwrap_or(closed);
+            first_stop.get_or_insert(s);
+            held = at(&held, from, s);
+            let Some(s) = touch else { break };
+            if settings.distal == Distal::Stop {
+                break;
+            }
+            // Distal joints close on: past the most distal link that touches now.
+            let poses = poses_at(&held);
+            let touching = finger
+                .links()
+                .iter()
+                .zip(&poses)
+                .filter(|(l, p)| {
+                    l.joints > from && link_contact(object, l, p, &distance).contact.dist <= tol
+                })
+                .map(|(l, _)| l.joints)
+                .max();
+            evaluations += nl as u64;
+            match touching {
+                Some(k) if k < n_joints => {
+                    from = k;
+                    s_from = s;
+                    // The held joints changed: the bounds of the last stage do not hold.
+                    memo = Memo::new(vec![1.0; memo.len()]);
                 }
+                // Stopped on the hand (no link on the object), or the distal link touches.
+                _ => break,
             }
         }
-        configuration.push(s);
+        min_rho[fi] = least_object;
+        let poses = poses_at(&held);
+        for (li, (link, pose)) in finger.links().iter().zip(&poses).enumerate() {
+            let oc = link_contact(object, link, pose, &distance);
+            evaluations += 1;
+            if oc.contact.dist <= tol {
+                touched[fi] = true;
+                contacts.push(FingerContact {
+                    finger: fi,
+                    s: first_stop.unwrap_or(closed),
+                    joints: held.clone(),
+                    position: oc.contact.point2,
+                    inward_normal: -oc.contact.normal,
+                    part: oc.part,
+                    residual: oc.contact.dist,
+                    link: Some(li),
+                });
+            }
+        }
+        configuration.push(first_stop.unwrap_or(closed));
+        joint_values.push(held);
         current[fi] = poses;
     }
 
@@ -696,6 +775,7 @@ pub(super) fn search_placement(
         palm: palm.map(|(_, p)| p),
         hand_pose,
         configuration,
+        joint_values,
         clearances,
     };
     Ok(outcome(vec![grasp], rejected))

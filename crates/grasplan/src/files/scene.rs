@@ -21,6 +21,12 @@
 //! [search]
 //! coupling_tolerance = 1e-3                  # radians, on max |β_i − β_j| (not converted)
 //! order = "best-first"                       # Algorithm 3's order: best-first | paper
+//! closing = "auto"                           # auto | first-contact | all-roots (the paper's)
+//! approach = "to-contact"                    # first contact: to-contact | as-placed
+//! standoff = 0                               # first contact: back-off after the approach
+//! distal = "stop"                            # first contact: stop | continue (distal joints
+//!                                            #   close on after a link touched)
+//! contact_tolerance = 1e-6                   # first contact: of the hand's outer radius
 //!
 //! [contact]
 //! model = "linearized"                       # linearized | exact | frictionless | soft_finger
@@ -92,7 +98,7 @@ use super::placement::PlacementFile;
 use super::{parse_toml, read, FileError, LengthUnit, Units};
 use crate::contact::ContactModel;
 use crate::contact::TangentBasis;
-use crate::feasible::{Approach, Closing, FeasibleSettings};
+use crate::feasible::{Approach, Closing, Distal, FeasibleSettings};
 use crate::geometry::{Point3, Vector3};
 use crate::mass::{MassError, MassProperties};
 pub use crate::problem::ContactSettings;
@@ -143,6 +149,8 @@ struct SearchSection {
     closing: ClosingFile,
     #[serde(default)]
     approach: ApproachFile,
+    #[serde(default)]
+    distal: DistalFile,
     standoff: Option<f64>,
     contact_tolerance: Option<f64>,
 }
@@ -154,6 +162,14 @@ enum ClosingFile {
     Auto,
     AllRoots,
     FirstContact,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+enum DistalFile {
+    #[default]
+    Stop,
+    Continue,
 }
 
 #[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
@@ -534,6 +550,10 @@ fn build_scene(
     feasible.approach = match file.search.approach {
         ApproachFile::ToContact => Approach::ToContact,
         ApproachFile::AsPlaced => Approach::AsPlaced,
+    };
+    feasible.distal = match file.search.distal {
+        DistalFile::Stop => Distal::Stop,
+        DistalFile::Continue => Distal::Continue,
     };
     if let Some(x) = file.search.standoff {
         feasible.standoff = x;

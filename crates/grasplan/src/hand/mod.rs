@@ -528,6 +528,19 @@ impl Finger {
         out
     }
 
+    /// `hand_from_frame` after each number of joints at the given joint values (one per
+    /// joint, base first): as [`Finger::frames`], for values off the closing motion.
+    pub fn frames_at(&self, values: &[f64]) -> Vec<Isometry3> {
+        let mut out = Vec::with_capacity(self.joints.len() + 1);
+        let mut acc = Isometry3::identity();
+        out.push(acc);
+        for (j, &q) in self.joints.iter().zip(values) {
+            acc *= j.transform(q);
+            out.push(acc);
+        }
+        out
+    }
+
     /// A bound on the distance of every point of every link (and the fingertip) from the
     /// hand frame's origin, at any value of the closing variable.
     pub fn outer_radius(&self) -> f64 {

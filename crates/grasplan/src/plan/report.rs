@@ -301,7 +301,7 @@ pub fn refined_report(
         critical: critical(task, r.critical_index),
         placement: placement_map(problem, &r.placement),
         hand_pose: PoseReport::from_isometry(&r.grasp.hand_pose),
-        joints: grasp_joints(problem, &r.grasp),
+        joints: grasp_joints(&r.grasp),
         contacts: contact_reports(problem, &r.grasp),
         start: r.start,
         starts: r
@@ -707,7 +707,7 @@ pub fn grasp_report(
         placement_index: g.placement,
         hand_pose: PoseReport::from_isometry(&g.hand_pose),
         same_pose_as_placement: search.duplicate_of[g.placement],
-        joints: grasp_joints(problem, g),
+        joints: grasp_joints(g),
         contacts: contact_reports(problem, g),
         joint_values: joint_values(problem, g),
         clearances: clearance_reports(problem, g),
@@ -715,14 +715,8 @@ pub fn grasp_report(
 }
 
 /// Every finger's joint values in a grasp, base first.
-pub fn grasp_joints(problem: &Problem, g: &FeasibleGrasp) -> Vec<Vec<f64>> {
-    problem
-        .hand
-        .fingers()
-        .iter()
-        .zip(&g.configuration)
-        .map(|(f, &s)| f.joint_values(s).collect())
-        .collect()
+pub fn grasp_joints(g: &FeasibleGrasp) -> Vec<Vec<f64>> {
+    g.joint_values.clone()
 }
 
 /// First-contact closing: the joint values by name (empty under the paper's rule).
@@ -731,8 +725,8 @@ pub fn joint_values(problem: &Problem, g: &FeasibleGrasp) -> BTreeMap<String, f6
         return BTreeMap::new();
     }
     let mut out = BTreeMap::new();
-    for (f, &s) in problem.hand.fingers().iter().zip(&g.configuration) {
-        for (name, q) in f.joint_names().iter().zip(f.joint_values(s)) {
+    for (f, values) in problem.hand.fingers().iter().zip(&g.joint_values) {
+        for (name, &q) in f.joint_names().iter().zip(values) {
             out.insert(name.clone(), q);
         }
     }
