@@ -571,7 +571,35 @@ fn hand_prints_every_bundled_hand() {
             3
         };
         assert_eq!(fingers, expected, "{file}");
+        // A robot hand's links and palm and its default closing rule; the paper's hand
+        // (fingertips only) has none and closes by the paper's rule.
+        let paper = file.contains("paper_hand");
+        assert_eq!(
+            v["closing"],
+            if paper { "all-roots" } else { "first-contact" },
+            "{file}"
+        );
+        assert_eq!(text.contains("\n  link     "), !paper, "{file}: {text}");
+        assert_eq!(text.contains("\npalm link  "), !paper, "{file}: {text}");
+        if !paper {
+            for f in v["fingers"].as_array().unwrap() {
+                assert!(!f["links"].as_array().unwrap().is_empty(), "{file}");
+            }
+        }
     }
+    let text = String::from_utf8(
+        grasplan()
+            .arg("hand")
+            .arg(root().join("hands/barrett_bh280/derived/bh_alone.urdf"))
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    assert!(
+        text.contains("  link     bh_finger_33_link        polytope"),
+        "{text}"
+    );
     let dir = tempfile::tempdir().unwrap();
     let alone = dir.path().join("alone.urdf");
     std::fs::copy(root().join("examples/hands/paper_hand.urdf"), &alone).unwrap();

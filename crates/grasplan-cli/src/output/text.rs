@@ -131,6 +131,26 @@ fn contacts_block(
     }
 }
 
+/// A link's name, its joints and its convex pieces, for `grasplan hand`.
+fn link_line(l: &grasplan::files::hand::LinkSummary, u: &str) -> String {
+    let pieces: Vec<String> = l
+        .pieces
+        .iter()
+        .map(|(kind, r)| format!("{kind} (radius {r:.3} {u})"))
+        .collect();
+    let speed = if l.joints == 0 {
+        String::new()
+    } else {
+        format!(
+            "; after {} joint{}, speed ≤ {:.3} {u} per unit of s",
+            l.joints,
+            if l.joints == 1 { "" } else { "s" },
+            l.speed_bound
+        )
+    };
+    format!("{:<24} {}{speed}", l.name, pieces.join(", "))
+}
+
 /// The summary.
 pub fn summary(scene: &Scene, result: &PlanResult, report: &Report, feasible_only: bool) -> String {
     let problem = &scene.problem;
@@ -537,7 +557,18 @@ pub fn hand(h: &grasplan::files::hand::HandSummary) -> String {
             f.tip_closed[1],
             f.tip_closed[2]
         );
+        for l in &f.links {
+            let _ = writeln!(t, "  link     {}", link_line(l, u));
+        }
     }
+    for l in &h.palm_links {
+        let _ = writeln!(t, "palm link  {}", link_line(l, u));
+    }
+    let _ = writeln!(
+        t,
+        "closing    {} (a scene's default for this hand)",
+        h.closing
+    );
     for w in &h.warnings {
         let _ = writeln!(t, "warning    {w}");
     }

@@ -331,8 +331,27 @@ pub struct HandSummary {
     pub reach: f64,
     /// The fingers.
     pub fingers: Vec<FingerSummary>,
+    /// The palm's collision geometry (empty for a fingertip-only hand).
+    pub palm_links: Vec<LinkSummary>,
+    /// The closing rule a scene gives this hand by default (`search.closing = "auto"`):
+    /// `first-contact` with link geometry, else `all-roots`.
+    pub closing: String,
     /// Non-fatal findings.
     pub warnings: Vec<String>,
+}
+
+/// A link's collision geometry in a [`HandSummary`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct LinkSummary {
+    /// The robot file's name of the link.
+    pub name: String,
+    /// How many of its finger's joints move it (0 for the palm's).
+    pub joints: usize,
+    /// Each convex piece's kind (`ball`, or the shape's: `box`, `cylinder`, `capsule`,
+    /// `polytope` for a mesh's hull) and bounding radius.
+    pub pieces: Vec<(String, f64)>,
+    /// The bound on its points' speed per unit of the closing variable.
+    pub speed_bound: f64,
 }
 
 /// One finger of a [`HandSummary`].
@@ -354,6 +373,8 @@ pub struct FingerSummary {
     pub tip_open: [f64; 3],
     /// See `tip_open`.
     pub tip_closed: [f64; 3],
+    /// Its links' collision geometry (empty for a fingertip-only finger).
+    pub links: Vec<LinkSummary>,
 }
 
 /// One joint of a [`FingerSummary`].
@@ -422,6 +443,12 @@ pub fn describe_hand(path: &Path, length_unit: LengthUnit) -> Result<HandSummary
                 direction: f.direction().into_inner().into(),
                 tip_open: v(&f.tip_point(lo)),
                 tip_closed: v(&f.tip_point(hi)),
+                links: f
+                    .links()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, l)| link_summary(l, f.link_speed_bound(i)))
+                    .collect(),
             }
         })
         .collect();
@@ -439,6 +466,35 @@ pub fn describe_hand(path: &Path, length_unit: LengthUnit) -> Result<HandSummary
         approach_axis: [0.0, 0.0, 1.0],
         reach: hand.reach(),
         fingers,
+        palm_links: hand
+            .palm_links()
+            .iter()
+            .map(|l| link_summary(l, 0.0))
+            .collect(),
+        closing: if hand.has_link_geometry() {
+            "first-contact"
+        } else {
+            "all-roots"
+        }
+        .to_string(),
         warnings,
     })
+}
+
+fn link_summary(l: &crate::hand::Link, speed_bound: f64) -> LinkSummary {
+    LinkSummary {
+        name: l.name.clone(),
+        joints: l.joints,
+        pieces: l
+            .shapes
+            .iter()
+            .map(|p| match p {
+                Fingertip::Ball { radius, .. } => ("ball".to_string(), *radius),
+                Fingertip::Shape { shape, .. } => {
+                    (shape.kind().to_string(), shape.bounding_radius())
+                }
+            })
+            .collect(),
+        speed_bound,
+    }
 }
