@@ -194,9 +194,9 @@ fn link_frames(
     frames
 }
 
-/// ρ of a collision piece against every part of the object, part by part.
-fn piece_distance(object: &Object, g: &urdf_rs::Geometry, pose: &Isometry3) -> f64 {
-    let shape: Box<dyn ConvexShape> = match g {
+/// A URDF collision geometry as a convex shape (mm).
+fn urdf_shape(g: &urdf_rs::Geometry) -> Box<dyn ConvexShape> {
+    match g {
         urdf_rs::Geometry::Box { size } => {
             Box::new(Cuboid::new(Vector3::new(size[0], size[1], size[2]) * 500.0).unwrap())
         }
@@ -205,7 +205,12 @@ fn piece_distance(object: &Object, g: &urdf_rs::Geometry, pose: &Isometry3) -> f
             Box::new(Cylinder::new(radius * 1000.0, length * 500.0).unwrap())
         }
         other => panic!("no {other:?} in the examples' hands"),
-    };
+    }
+}
+
+/// ρ of a collision piece against every part of the object, part by part.
+fn piece_distance(object: &Object, g: &urdf_rs::Geometry, pose: &Isometry3) -> f64 {
+    let shape = urdf_shape(g);
     object
         .parts()
         .iter()
@@ -256,6 +261,83 @@ fn check_example(scene: &str, robot: &str, palm: &str, palm_from_hand_rpy: [f64;
         .filter(|l| !l.collision.is_empty())
         .map(|l| l.name.as_str())
         .collect();
+    // The pairs of links of two fingers, or of a finger and the palm, that must not
+    // intersect: all but adjacent links and those that overlap in the open hand.
+    let pieces =
+        |frames: &HashMap<String, Frame>, name: &str| -> Vec<(Box<dyn ConvexShape>, Isometry3)> {
+            let link = robot.links.iter().find(|l| l.name == name).unwrap();
+            link.collision
+                .iter()
+                .map(|col| {
+                    let o = &col.origin;
+                    let origin: Frame = (
+                        rpy_matrix(o.rpy[0], o.rpy[1], o.rpy[2]),
+                        Vector3::new(o.xyz[0], o.xyz[1], o.xyz[2]) * 1000.0,
+                    );
+                    (
+                        urdf_shape(&col.geometry),
+                        iso(&compose(&frames[name], &origin)),
+                    )
+                })
+                .collect()
+        };
+    let pair_distance = |frames: &HashMap<String, Frame>, a: &str, b: &str| -> f64 {
+        let (pa, pb) = (pieces(frames, a), pieces(frames, b));
+        let mut d = f64::INFINITY;
+        for (sa, xa) in &pa {
+            for (sb, xb) in &pb {
+                let gap = (xa.translation.vector - xb.translation.vector).norm()
+                    - sa.bounding_radius()
+                    - sb.bounding_radius();
+                d = d.min(if gap > 0.0 {
+                    gap
+                } else {
+                    signed_distance_rounded(
+                        &**sa,
+                        xa,
+                        0.0,
+                        &**sb,
+                        xb,
+                        0.0,
+                        &DistanceSettings::default(),
+                    )
+                    .dist
+                });
+            }
+        }
+        d
+    };
+    let mut open_values = BTreeMap::new();
+    for f in problem.hand.fingers() {
+        for (name, q) in f.joint_names().iter().zip(f.joint_values(f.open_s())) {
+            open_values.insert(name.clone(), q);
+        }
+    }
+    let open_frames = link_frames(
+        &robot,
+        palm,
+        (Matrix3::identity(), Vector3::zeros()),
+        &open_values,
+    );
+    let owner: Vec<(String, String)> = report.grasps[0]
+        .clearances
+        .iter()
+        .map(|c| (c.by.clone(), c.link.clone()))
+        .collect();
+    let adjacent = |a: &str, b: &str| {
+        robot.joints.iter().any(|j| {
+            (j.parent.link == a && j.child.link == b) || (j.parent.link == b && j.child.link == a)
+        })
+    };
+    let mut checked = Vec::new();
+    for (i, (fa, a)) in owner.iter().enumerate() {
+        for (fb, b) in &owner[i + 1..] {
+            if fa != fb && !adjacent(a, b) && pair_distance(&open_frames, a, b) >= -tol {
+                checked.push((a.clone(), b.clone()));
+            }
+        }
+    }
+    assert!(!checked.is_empty(), "{scene}: no pair to check");
     let mut least = f64::INFINITY;
     for g in &report.grasps {
         let h = &g.hand_pose;
@@ -306,6 +388,15 @@ fn check_example(scene: &str, robot: &str, palm: &str, palm_from_hand_rpy: [f64;
             with_geometry.len(),
             "every link with geometry is checked"
         );
+        // No two fingers' links, nor a finger's and the palm, intersect.
+        for (a, b) in &checked {
+            let d = pair_distance(&frames, a, b);
+            assert!(
+                d >= -tol,
+                "{scene}: grasp {}: {a} and {b} intersect by {d}",
+                g.id
+            );
+        }
         // Every contact's link touches.
         for contact in &g.contacts {
             if let Some(link) = &contact.link {
@@ -320,6 +411,7 @@ fn check_example(scene: &str, robot: &str, palm: &str, palm_from_hand_rpy: [f64;
     );
 }
 
+/// (Also: no two fingers' links intersect, nor a finger's and the palm.)
 #[test]
 fn no_link_of_the_allegro_hand_enters_the_mug_in_any_reported_grasp() {
     check_example(

@@ -419,17 +419,33 @@ fn hand_self_collides(
     hand_pose: &Isometry3,
     tol: f64,
 ) -> bool {
+    colliding_pairs(hand, pairs, poses, hand_pose, tol)
+        .next()
+        .is_some()
+}
+
+/// The pairs of `pairs` that intersect by more than `tol`.
+fn colliding_pairs<'a>(
+    hand: &'a HandModel,
+    pairs: &'a [LinkPair],
+    poses: &'a [Vec<Isometry3>],
+    hand_pose: &'a Isometry3,
+    tol: f64,
+) -> impl Iterator<Item = LinkPair> + 'a {
     let link = |(f, l): (Option<usize>, usize)| -> (&Link, &Isometry3) {
         match f {
             None => (&hand.palm_links()[l], hand_pose),
             Some(f) => (&hand.fingers()[f].links()[l], &poses[f][l]),
         }
     };
-    pairs.iter().any(|&(x, y)| {
+    pairs.iter().copied().filter(move |&(x, y)| {
         let ((a, pa), (b, pb)) = (link(x), link(y));
         links_pair_distance(a, pa, b, pb, a.reach() + b.reach(), None) < -tol
     })
 }
+
+/// The passes of the fingers' closing at most (see `search_placement`).
+const MAX_PASSES: usize = 4;
 
 /// One placement under whole-hand closing: at most one grasp.
 pub(super) fn search_placement(
@@ -529,192 +545,230 @@ pub(super) fn search_placement(
         }
     };
 
-    // Each finger in turn to its first touch of the object, of the palm or of another
-    // finger (the others where they are: open, or closed before it).
-    let mut current: Vec<Vec<Isometry3>> = hand
-        .fingers()
-        .iter()
-        .map(|f| finger_link_poses(f, &hand_pose, f.open_s()))
-        .collect();
-    let mut min_rho = vec![f64::INFINITY; nf];
-    let mut touched = vec![false; nf];
-    let mut configuration = Vec::with_capacity(nf);
-    let mut joint_values = Vec::with_capacity(nf);
+    // The fingers close in turn, each to its first touch of the object or the palm. If two
+    // fingers' links then intersect, they close again, each stopping also at its first touch
+    // of those links of the others (where they are: open, or closed before it), as fingers
+    // block each other; the pairs to watch grow with every pass that ends in a collision,
+    // and the last pass watches them all. (Watching every pair from the start costs four
+    // times the distances on the Allegro hand, whose neighbouring fingers move a millimetre
+    // apart.)
+    let mut watched: Vec<LinkPair> = Vec::new();
+    let mut current: Vec<Vec<Isometry3>> = Vec::new();
+    let mut min_rho = Vec::new();
+    let mut touched = Vec::new();
+    let mut configuration = Vec::new();
+    let mut joint_values = Vec::new();
     let mut contacts = Vec::new();
-    for (fi, finger) in hand.fingers().iter().enumerate() {
-        let nl = finger.links().len();
-        // This finger's pairs: (its link, the other link).
-        let mine: Vec<(usize, (Option<usize>, usize))> = pairs
+    for pass in 0..MAX_PASSES {
+        let last = pass + 1 == MAX_PASSES;
+        let watch = |pair: &LinkPair| last || watched.contains(pair);
+        current = hand
+            .fingers()
             .iter()
-            .filter_map(|&(x, y)| match (x, y) {
-                ((Some(f), l), other) | (other, (Some(f), l)) if f == fi => Some((l, other)),
-                _ => None,
-            })
+            .map(|f| finger_link_poses(f, &hand_pose, f.open_s()))
             .collect();
-        let reaches: Vec<f64> = mine
-            .iter()
-            .map(|&(l, o)| {
-                finger.link_reach(l)
-                    + match o {
-                        (None, k) => hand.palm_link_reach(k),
-                        (Some(g), k) => hand.fingers()[g].link_reach(k),
-                    }
-            })
-            .collect();
-        let speeds: Vec<f64> = (0..nl)
-            .map(|l| finger.link_speed_bound(l))
-            .chain(mine.iter().map(|&(l, _)| finger.link_speed_bound(l)))
-            .collect();
-        let lipschitz = speeds.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
-        // Each distance divided by its own speed bound: every term, and so their least, is
-        // 1-Lipschitz in s (a link near the palm, slow, does not shorten the steps of the
-        // fast fingertip's). The sign is the distance's.
-        let speeds: Vec<f64> = speeds.iter().map(|v| v.max(1e-12 * lipschitz)).collect();
-        let mut memo = Memo::new(vec![1.0; speeds.len()]);
-        let (open, closed) = (finger.open_s(), finger.s_range().1);
-        let others = &current;
-        let mut least_object = f64::INFINITY;
-        let n_joints = finger.joints().len();
-        // The joint values: the first `from` joints held where an earlier stage stopped,
-        // the others at the closing variable s.
-        let at = |held: &[f64], from: usize, s: f64| -> Vec<f64> {
-            finger
-                .joints()
+        min_rho = vec![f64::INFINITY; nf];
+        touched = vec![false; nf];
+        configuration = Vec::with_capacity(nf);
+        joint_values = Vec::with_capacity(nf);
+        contacts = Vec::new();
+        for (fi, finger) in hand.fingers().iter().enumerate() {
+            let nl = finger.links().len();
+            // This finger's pairs: (its link, the other link).
+            let mine: Vec<(usize, (Option<usize>, usize))> = pairs
                 .iter()
-                .enumerate()
-                .map(|(j, joint)| {
-                    if j < from {
-                        held[j]
-                    } else {
-                        joint.offset + joint.ratio * s
-                    }
+                .filter_map(|&(x, y)| match (x, y) {
+                    ((Some(f), l), (None, k)) if f == fi => Some((l, (None, k))),
+                    ((Some(f), l), other) if f == fi && watch(&(x, y)) => Some((l, other)),
+                    (other, (Some(f), l)) if f == fi && watch(&(x, y)) => Some((l, other)),
+                    _ => None,
                 })
-                .collect()
-        };
-        let poses_at = |values: &[f64]| -> Vec<Isometry3> {
-            let frames = finger.frames_at(values);
-            finger
-                .links()
+                .collect();
+            let reaches: Vec<f64> = mine
                 .iter()
-                .map(|l| hand_pose * frames[l.joints])
-                .collect()
-        };
-        let mut held: Vec<f64> = finger.joint_values(open).collect();
-        let mut from = 0usize;
-        let mut s_from = open;
-        let mut first_stop: Option<f64> = None;
-        let width = settings.min_bracket_width.max(0.5 * tol / lipschitz);
-        loop {
-            // The links the moving joints carry (all of them in the first stage).
-            let moving = |i: usize| -> bool {
-                let l = if i < nl { i } else { mine[i - nl].0 };
-                finger.links()[l].joints > from
+                .map(|&(l, o)| {
+                    finger.link_reach(l)
+                        + match o {
+                            (None, k) => hand.palm_link_reach(k),
+                            (Some(g), k) => hand.fingers()[g].link_reach(k),
+                        }
+                })
+                .collect();
+            let speeds: Vec<f64> = (0..nl)
+                .map(|l| finger.link_speed_bound(l))
+                .chain(mine.iter().map(|&(l, _)| finger.link_speed_bound(l)))
+                .collect();
+            let lipschitz = speeds.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
+            // Each distance divided by its own speed bound: every term, and so their least, is
+            // 1-Lipschitz in s (a link near the palm, slow, does not shorten the steps of the
+            // fast fingertip's). The sign is the distance's.
+            let speeds: Vec<f64> = speeds.iter().map(|v| v.max(1e-12 * lipschitz)).collect();
+            let mut memo = Memo::new(vec![1.0; speeds.len()]);
+            let (open, closed) = (finger.open_s(), finger.s_range().1);
+            let others = &current;
+            let mut least_object = f64::INFINITY;
+            let n_joints = finger.joints().len();
+            // The joint values: the first `from` joints held where an earlier stage stopped,
+            // the others at the closing variable s.
+            let at = |held: &[f64], from: usize, s: f64| -> Vec<f64> {
+                finger
+                    .joints()
+                    .iter()
+                    .enumerate()
+                    .map(|(j, joint)| {
+                        if j < from {
+                            held[j]
+                        } else {
+                            joint.offset + joint.ratio * s
+                        }
+                    })
+                    .collect()
             };
-            let held_now = held.clone();
-            let mut f = |s: f64| {
-                let poses = poses_at(&at(&held_now, from, s));
-                let other = |o: (Option<usize>, usize)| -> (&Link, &Isometry3) {
-                    match o {
-                        (None, l) => (&hand.palm_links()[l], &hand_pose),
-                        (Some(g), l) => (&hand.fingers()[g].links()[l], &others[g][l]),
-                    }
+            let poses_at = |values: &[f64]| -> Vec<Isometry3> {
+                let frames = finger.frames_at(values);
+                finger
+                    .links()
+                    .iter()
+                    .map(|l| hand_pose * frames[l.joints])
+                    .collect()
+            };
+            let mut held: Vec<f64> = finger.joint_values(open).collect();
+            let mut from = 0usize;
+            let mut s_from = open;
+            let mut first_stop: Option<f64> = None;
+            let width = settings.min_bracket_width.max(0.5 * tol / lipschitz);
+            loop {
+                // The links the moving joints carry (all of them in the first stage).
+                let moving = |i: usize| -> bool {
+                    let l = if i < nl { i } else { mine[i - nl].0 };
+                    finger.links()[l].joints > from
                 };
-                order.clear();
-                order.extend((0..nl + mine.len()).filter(|&i| moving(i)).map(|i| {
-                    let b = memo.bound(i, s);
-                    let b = if i < nl {
-                        b.max(
-                            ball_bound(object_radius, finger.link_reach(i), &poses[i]) / speeds[i],
-                        )
-                    } else {
-                        b
+                let held_now = held.clone();
+                let mut f = |s: f64| {
+                    let poses = poses_at(&at(&held_now, from, s));
+                    let other = |o: (Option<usize>, usize)| -> (&Link, &Isometry3) {
+                        match o {
+                            (None, l) => (&hand.palm_links()[l], &hand_pose),
+                            (Some(g), l) => (&hand.fingers()[g].links()[l], &others[g][l]),
+                        }
                     };
-                    (b, i)
-                }));
-                least(&mut order, |i| {
-                    evaluations += 1;
-                    let d = if i < nl {
-                        let d =
-                            link_clearance(object, &finger.links()[i], &poses[i], tol, &distance);
-                        least_object = least_object.min(d);
+                    order.clear();
+                    order.extend((0..nl + mine.len()).filter(|&i| moving(i)).map(|i| {
+                        let b = memo.bound(i, s);
+                        let b = if i < nl {
+                            b.max(
+                                ball_bound(object_radius, finger.link_reach(i), &poses[i])
+                                    / speeds[i],
+                            )
+                        } else {
+                            b
+                        };
+                        (b, i)
+                    }));
+                    least(&mut order, |i| {
+                        evaluations += 1;
+                        let d = if i < nl {
+                            let d = link_clearance(
+                                object,
+                                &finger.links()[i],
+                                &poses[i],
+                                tol,
+                                &distance,
+                            );
+                            least_object = least_object.min(d);
+                            d
+                        } else {
+                            let (l, o) = mine[i - nl];
+                            let (b, pb) = other(o);
+                            links_pair_distance(
+                                &finger.links()[l],
+                                &poses[l],
+                                b,
+                                pb,
+                                reaches[i - nl],
+                                Some(tol),
+                            )
+                        };
+                        let d = d / speeds[i];
+                        memo.set(i, s, d);
                         d
-                    } else {
-                        let (l, o) = mine[i - nl];
-                        let (b, pb) = other(o);
-                        links_pair_distance(
-                            &finger.links()[l],
-                            &poses[l],
-                            b,
-                            pb,
-                            reaches[i - nl],
-                            Some(tol),
-                        )
-                    };
-                    let d = d / speeds[i];
-                    memo.set(i, s, d);
-                    d
-                })
-            };
-            let touch = first_touch(
-                &mut f,
-                s_from,
-                closed,
-                1.0,
-                settings.initial_intervals,
-                width,
-            );
-            let s = touch.unwrap_or(closed);
-            first_stop.get_or_insert(s);
-            held = at(&held, from, s);
-            let Some(s) = touch else { break };
-            if settings.distal == Distal::Stop {
-                break;
-            }
-            // Distal joints close on: past the most distal link that touches now.
-            let poses = poses_at(&held);
-            let touching = finger
-                .links()
-                .iter()
-                .zip(&poses)
-                .filter(|(l, p)| {
-                    l.joints > from && link_contact(object, l, p, &distance).contact.dist <= tol
-                })
-                .map(|(l, _)| l.joints)
-                .max();
-            evaluations += nl as u64;
-            match touching {
-                Some(k) if k < n_joints => {
-                    from = k;
-                    s_from = s;
-                    // The held joints changed: the bounds of the last stage do not hold.
-                    memo = Memo::new(vec![1.0; memo.len()]);
+                    })
+                };
+                let touch = first_touch(
+                    &mut f,
+                    s_from,
+                    closed,
+                    1.0,
+                    settings.initial_intervals,
+                    width,
+                );
+                let s = touch.unwrap_or(closed);
+                first_stop.get_or_insert(s);
+                held = at(&held, from, s);
+                let Some(s) = touch else { break };
+                if settings.distal == Distal::Stop {
+                    break;
                 }
-                // Stopped on the hand (no link on the object), or the distal link touches.
-                _ => break,
+                // Distal joints close on: past the most distal link that touches now.
+                let poses = poses_at(&held);
+                let touching = finger
+                    .links()
+                    .iter()
+                    .zip(&poses)
+                    .filter(|(l, p)| {
+                        l.joints > from && link_contact(object, l, p, &distance).contact.dist <= tol
+                    })
+                    .map(|(l, _)| l.joints)
+                    .max();
+                evaluations += nl as u64;
+                match touching {
+                    Some(k) if k < n_joints => {
+                        from = k;
+                        s_from = s;
+                        // The held joints changed: the bounds of the last stage do not hold.
+                        memo = Memo::new(vec![1.0; memo.len()]);
+                    }
+                    // Stopped on the hand (no link on the object), or the distal link touches.
+                    _ => break,
+                }
+            }
+            min_rho[fi] = least_object;
+            let poses = poses_at(&held);
+            for (li, (link, pose)) in finger.links().iter().zip(&poses).enumerate() {
+                let oc = link_contact(object, link, pose, &distance);
+                evaluations += 1;
+                if oc.contact.dist <= tol {
+                    touched[fi] = true;
+                    contacts.push(FingerContact {
+                        finger: fi,
+                        s: first_stop.unwrap_or(closed),
+                        joints: held.clone(),
+                        position: oc.contact.point2,
+                        inward_normal: -oc.contact.normal,
+                        part: oc.part,
+                        residual: oc.contact.dist,
+                        link: Some(li),
+                    });
+                }
+            }
+            configuration.push(first_stop.unwrap_or(closed));
+            joint_values.push(held);
+            current[fi] = poses;
+        }
+        if last {
+            break;
+        }
+        let before = watched.len();
+        let found: Vec<LinkPair> =
+            colliding_pairs(hand, pairs, &current, &hand_pose, tol).collect();
+        for p in found {
+            if !watched.contains(&p) {
+                watched.push(p);
             }
         }
-        min_rho[fi] = least_object;
-        let poses = poses_at(&held);
-        for (li, (link, pose)) in finger.links().iter().zip(&poses).enumerate() {
-            let oc = link_contact(object, link, pose, &distance);
-            evaluations += 1;
-            if oc.contact.dist <= tol {
-                touched[fi] = true;
-                contacts.push(FingerContact {
-                    finger: fi,
-                    s: first_stop.unwrap_or(closed),
-                    joints: held.clone(),
-                    position: oc.contact.point2,
-                    inward_normal: -oc.contact.normal,
-                    part: oc.part,
-                    residual: oc.contact.dist,
-                    link: Some(li),
-                });
-            }
+        if watched.len() == before {
+            break; // no (new) collision
         }
-        configuration.push(first_stop.unwrap_or(closed));
-        joint_values.push(held);
-        current[fi] = poses;
     }
 
     // The palm: a contact where its geometry touches.
