@@ -1,25 +1,34 @@
-//! Whole-hand closing ([`super::Closing::FirstContact`]): the open hand approaches to contact, each
-//! finger closes until any of its links first touches the object, and a grasp is kept only
-//! if no two parts of the hand intersect.
+//! Whole-hand closing ([`super::Closing::FirstContact`]): the open hand approaches to
+//! contact, each finger closes until any of its links first touches the object (or the palm,
+//! or another finger's links), and a grasp is kept only if no two parts of the hand
+//! intersect.
 //!
 //! # Certified first contact
 //!
-//! Along a finger's closing motion, the finger's distance to the object is
-//! f(s) = min over its links ℓ of ρ(ℓ(s), O). Every point of link ℓ moves with speed at most
-//! Λ_ℓ ([`Finger::link_speed_bound`]) per unit of s, and ρ is 1-Lipschitz in every point's
-//! position, so f is Λ-Lipschitz with Λ = max Λ_ℓ. [`first_touch`] finds the smallest s with
-//! f(s) ≤ 0: intervals are visited left to right, an interval [a, b] with f(a), f(b) > 0 and
-//! f(a) + f(b) > Λ (b − a) holds no touch, others are bisected; an interval whose right end
-//! touches is narrowed (by bisection, or by the free step f(a)/Λ when it is longer) until it
-//! is narrower than [`FeasibleSettings::min_bracket_width`], and its right end is the
-//! contact. No earlier touch is missed, however briefly a link would graze the object: a
-//! touch narrower than the bracket width is the one exception, and it is a touch at most
-//! Λ · width / 2 deep. The approach is the same search along the approach axis (every point
+//! Every point of a finger's link ℓ moves with speed at most Λ_ℓ
+//! ([`Finger::link_speed_bound`]) per unit of the closing variable s, and ρ is 1-Lipschitz in
+//! every point's position, so ρ_ℓ(s) / Λ_ℓ is 1-Lipschitz in s, and so is their least over
+//! the finger's links (and the pairs of its links with others that are watched), f(s).
+//! [`first_touch`] finds the smallest s with f(s) ≤ 0: intervals are visited left to right,
+//! an interval [a, b] with f(a), f(b) > 0 and f(a) + f(b) > b − a holds no touch, others are
+//! bisected; an interval whose right end touches is narrowed (by bisection, or by the free
+//! step f(a) when it is longer) until it is narrower than the bracket width, and its right
+//! end is the stop. A touch is a distance within the contact tolerance: the search asks GJK
+//! alone for a lower bound of each distance where it is larger than that, and takes a
+//! closer pair as touching ([`Object::shape_clearance`], `separation_lower_bound`); values
+//! that are lower bounds only make the intervals shorter, never a touch missed. The bracket
+//! width is half the tolerance over max Λ_ℓ, so a link that touched is never deeper than
+//! half the tolerance. The approach is the same search along the approach axis (every point
 //! of the rigid hand moves with speed 1 per unit of length).
+//!
+//! The fingers close in turn, ignoring each other; if two fingers' links then intersect,
+//! they close again watching those pairs too (up to [`MAX_PASSES`] passes, the last watching
+//! every pair). With [`Distal::Continue`], a finger's joints distal to the most distal link
+//! that touched close on, the others held, to a first touch again.
 //!
 //! Since each finger stops at its first touch, and the hand at the first touch of the
 //! approach, no link and no palm geometry penetrates the object by more than the bracket
-//! allows; the grasp's clearances ([`FeasibleGrasp::clearances`]) record each link's
+//! allows; the grasp's clearances ([`FeasibleGrasp::clearances`]) record each link's exact
 //! distance, and the tests recompute them from the reported joint values.
 
 use super::{
@@ -445,7 +454,7 @@ fn colliding_pairs<'a>(
 }
 
 /// The passes of the fingers' closing at most (see `search_placement`).
-const MAX_PASSES: usize = 4;
+pub const MAX_PASSES: usize = 4;
 
 /// One placement under whole-hand closing: at most one grasp.
 pub(super) fn search_placement(
@@ -549,9 +558,9 @@ pub(super) fn search_placement(
     // fingers' links then intersect, they close again, each stopping also at its first touch
     // of those links of the others (where they are: open, or closed before it), as fingers
     // block each other; the pairs to watch grow with every pass that ends in a collision,
-    // and the last pass watches them all. (Watching every pair from the start costs four
-    // times the distances on the Allegro hand, whose neighbouring fingers move a millimetre
-    // apart.)
+    // and the last pass watches them all. (Watching every pair from the start costs five
+    // times the distance queries on the Allegro hand, whose neighbouring fingers move a
+    // millimetre apart.)
     let mut watched: Vec<LinkPair> = Vec::new();
     let mut current: Vec<Vec<Isometry3>> = Vec::new();
     let mut min_rho = Vec::new();
