@@ -193,32 +193,35 @@ pub fn check_report(problem: &Problem, report: &Report, placements: usize) -> Re
                     }
                 }
             }
-        } else if g.contacts.len() != contacts_expected {
-            return Err(report_err(
-                field("contacts"),
-                format!(
-                    "{} contacts, the scene's grasps have {contacts_expected} (one per finger{})",
-                    g.contacts.len(),
-                    if problem.contact.palm {
-                        " and the palm"
-                    } else {
-                        ""
-                    }
-                ),
-            ));
-        }
-        // (Whole-hand contacts were named above; a name list as long as theirs.)
-        let names = fingers
-            .iter()
-            .map(|f| f.name())
-            .chain(std::iter::repeat("palm"));
-        for (ci, (c, name)) in g.contacts.iter().zip(names).enumerate() {
-            if c.by != name && !whole_hand {
+        } else {
+            if g.contacts.len() != contacts_expected {
                 return Err(report_err(
-                    field(&format!("contacts[{ci}].by")),
-                    format!("`{}`, expected `{name}`", c.by),
+                    field("contacts"),
+                    format!(
+                        "{} contacts, the scene's grasps have {contacts_expected} (one per finger{})",
+                        g.contacts.len(),
+                        if problem.contact.palm {
+                            " and the palm"
+                        } else {
+                            ""
+                        }
+                    ),
                 ));
             }
+            let names = fingers
+                .iter()
+                .map(|f| f.name())
+                .chain(std::iter::once("palm"));
+            for (ci, (c, name)) in g.contacts.iter().zip(names).enumerate() {
+                if c.by != name {
+                    return Err(report_err(
+                        field(&format!("contacts[{ci}].by")),
+                        format!("`{}`, expected `{name}`", c.by),
+                    ));
+                }
+            }
+        }
+        for (ci, c) in g.contacts.iter().enumerate() {
             let tangents = c.tangents.map_or(Vec::new(), |[o, t]| [o, t].concat());
             if !(in_range(&c.position) && in_range(&tangents)) {
                 return Err(report_err(

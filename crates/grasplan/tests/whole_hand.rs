@@ -24,11 +24,12 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// One finger: a hinge about y at the origin, a box link 4 × 4 × 60 mm along +z.
-fn hinge_finger() -> Finger {
+/// One finger: a hinge about y at the origin, turned by `turn` about z, a box link
+/// 4 × 4 × 60 mm along +z.
+fn hinge_finger(name: &str, turn: f64) -> Finger {
     let joint = Joint {
         kind: JointKind::Revolute,
-        origin: Isometry3::identity(),
+        origin: Isometry3::rotation(Vector3::z() * turn),
         axis: Vector3::y_axis(),
         lower: 0.0,
         upper: std::f64::consts::FRAC_PI_2,
@@ -40,39 +41,39 @@ fn hinge_finger() -> Finger {
         pose: Isometry3::translation(0.0, 0.0, z),
     };
     let tip = piece(30.0, 30.0);
-    Finger::new("f", vec![joint], tip, Vector3::x())
+    Finger::new(name, vec![joint], tip, Vector3::x())
         .unwrap()
-        .with_links(
-            vec![Link {
-                name: "link".into(),
-                joints: 1,
-                parent: Some("palm".into()),
-                shapes: vec![piece(30.0, 30.0)],
-            }],
-            Some(0),
-        )
+        .with_links(vec![Link {
+            name: format!("{name} link"),
+            joints: 1,
+            parent: Some("palm".into()),
+            shapes: vec![piece(30.0, 30.0)],
+        }])
         .unwrap()
 }
 
-/// The link sweeps toward the plane x = c of a wall; its far corner (2, ·, 60) reaches the
-/// plane first, at 2 cos β + 60 sin β = c: β* = asin(c / √(2² + 60²)) − atan2(2, 60).
-#[test]
-fn a_hinged_link_stops_where_its_corner_first_meets_a_wall() {
-    let c = 30.0;
-    let wall = Object::new(vec![Part::new(
-        "wall",
-        Arc::new(Cuboid::new(Vector3::new(10.0, 50.0, 100.0)).unwrap()),
-        Isometry3::translation(c + 10.0, 0.0, 0.0),
-        0.0,
-    )
-    .unwrap()])
-    .unwrap();
+/// Walls with faces at x = ±c, and two hinged fingers sweeping toward them (the second
+/// turned by π), placed as is.
+fn walls_and_fingers(c: f64) -> (Object, HandModel, Placement) {
+    let wall = |x: f64| {
+        Part::new(
+            "wall",
+            Arc::new(Cuboid::new(Vector3::new(10.0, 50.0, 100.0)).unwrap()),
+            Isometry3::translation(x, 0.0, 0.0),
+            0.0,
+        )
+        .unwrap()
+    };
+    let object = Object::new(vec![wall(c + 10.0), wall(-c - 10.0)]).unwrap();
     let hand = HandModel::new(
-        "hinge",
+        "hinges",
         Palm {
             point: Point3::origin(),
         },
-        vec![hinge_finger()],
+        vec![
+            hinge_finger("f1", 0.0),
+            hinge_finger("f2", std::f64::consts::PI),
+        ],
         Coupling::Independent,
     )
     .unwrap();
@@ -84,11 +85,23 @@ fn a_hinged_link_stops_where_its_corner_first_meets_a_wall() {
         palm_tangents: (Vector3::y(), Vector3::z()),
         object_from_hand: Isometry3::identity(),
     };
+    (object, hand, placement)
+}
+
+/// Each link sweeps toward its wall; its far corner (2, ·, 60) reaches the plane first, at
+/// 2 cos β + 60 sin β = c: β* = asin(c / √(2² + 60²)) − atan2(2, 60). The search stops each
+/// finger there (to where the corner is within the contact tolerance of the wall), and its
+/// root finder alone to 1e-9 rad. A placement where the open fingers pass into the walls is
+/// counted and dropped; one where they only touch them is a grasp at the open pose.
+#[test]
+fn a_hinged_link_stops_where_its_corner_first_meets_a_wall() {
     let settings = FeasibleSettings {
         closing: Closing::FirstContact,
         approach: Approach::AsPlaced,
         ..Default::default()
     };
+    let c = 30.0;
+    let (wall, hand, placement) = walls_and_fingers(c);
     let r = search(
         &wall,
         &hand,
@@ -98,11 +111,22 @@ fn a_hinged_link_stops_where_its_corner_first_meets_a_wall() {
         &|_| {},
     )
     .unwrap();
-    // One finger touching: fewer than two contacts, so no grasp, counted.
-    assert!(r.grasps.is_empty());
-    assert_eq!(r.stats.rejected.too_few_contacts, 1);
     let expected = (c / (4.0f64 + 3600.0).sqrt()).asin() - 2.0f64.atan2(60.0);
-    // The search itself, through its public root finder on the same distance.
+    assert_eq!(r.grasps.len(), 1);
+    let g = &r.grasps[0];
+    assert_eq!(g.fingers.len(), 2);
+    let tol = settings.contact_tolerance * hand.outer_radius();
+    for (f, s) in g.configuration.iter().enumerate() {
+        // The corner's speed toward the wall is 60 cos β* − 2 sin β* ≈ 51 mm/rad.
+        assert!(
+            *s <= expected && expected - s < tol / 40.0,
+            "finger {f}: {s} vs {expected}"
+        );
+    }
+    for c in &g.clearances {
+        assert!(c.distance > -tol && c.distance <= tol, "{c:?}");
+    }
+    // The search's root finder on one finger's distance, to 1e-9.
     let finger = &hand.fingers()[0];
     let rho = |s: f64| {
         let pose = finger.frames(s)[1];
@@ -126,6 +150,32 @@ fn a_hinged_link_stops_where_its_corner_first_meets_a_wall() {
     )
     .unwrap();
     assert!((s - expected).abs() < 1e-9, "{s} vs {expected}");
+    // Open fingers 1 mm into the walls: dropped and counted. Touching them: a grasp, open.
+    let (wall, hand, placement) = walls_and_fingers(1.0);
+    let r = search(
+        &wall,
+        &hand,
+        vec![placement],
+        &["p".into()],
+        &settings,
+        &|_| {},
+    )
+    .unwrap();
+    assert!(r.grasps.is_empty());
+    assert_eq!(r.stats.rejected.open_hand_intersecting, 1);
+    let (wall, hand, placement) = walls_and_fingers(2.0);
+    let r = search(
+        &wall,
+        &hand,
+        vec![placement],
+        &["p".into()],
+        &settings,
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(r.stats.rejected.open_hand_intersecting, 0);
+    assert_eq!(r.grasps.len(), 1);
+    assert_eq!(r.grasps[0].configuration, vec![0.0, 0.0]);
 }
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll), written out.

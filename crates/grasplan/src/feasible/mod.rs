@@ -758,11 +758,9 @@ pub fn search_observed(
         }
     }
     let closing = settings.closing_for(hand);
-    let pairs = match closing {
-        Closing::FirstContact => {
-            whole_hand::checked_pairs(hand, settings.contact_tolerance * hand.outer_radius())
-        }
-        _ => Vec::new(),
+    let whole = match closing {
+        Closing::FirstContact => Some(whole_hand::Context::new(hand, settings)?),
+        _ => None,
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let outcomes: Vec<PlacementOutcome> = placements
@@ -776,9 +774,14 @@ pub fn search_observed(
                 Closing::Auto | Closing::AllRoots => {
                     search_placement(object, hand, pl, i, settings)
                 }
-                Closing::FirstContact => {
-                    whole_hand::search_placement(object, hand, pl, i, settings, &pairs)
-                }
+                Closing::FirstContact => whole_hand::search_placement(
+                    object,
+                    hand,
+                    pl,
+                    i,
+                    settings,
+                    whole.as_ref().expect("made for first-contact closing"),
+                ),
             };
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n);

@@ -213,25 +213,18 @@ fn link_contact(
     best.expect("a link has geometry (checked when the hand is built)")
 }
 
-/// Lower bounds on the distances of moving things from their last evaluation at x₀:
-/// ρ(x) ≥ ρ(x₀) − Λ |x − x₀| (Λ the thing's speed bound).
+/// Lower bounds on 1-Lipschitz distances (each already divided by its speed bound) from
+/// their last evaluation at x₀: f(x) ≥ f(x₀) − |x − x₀|.
 struct Memo {
     at: Vec<f64>,
     value: Vec<f64>,
-    speed: Vec<f64>,
 }
 
 impl Memo {
-    fn len(&self) -> usize {
-        self.at.len()
-    }
-
-    fn new(speed: Vec<f64>) -> Self {
-        let n = speed.len();
+    fn new(n: usize) -> Self {
         Memo {
             at: vec![f64::NAN; n],
             value: vec![f64::NEG_INFINITY; n],
-            speed,
         }
     }
 
@@ -239,7 +232,7 @@ impl Memo {
         if self.at[i].is_nan() {
             f64::NEG_INFINITY
         } else {
-            self.value[i] - self.speed[i] * (x - self.at[i]).abs()
+            self.value[i] - (x - self.at[i]).abs()
         }
     }
 
@@ -453,6 +446,41 @@ fn colliding_pairs<'a>(
     })
 }
 
+/// What whole-hand closing computes once per search, not per placement: the hand's outer
+/// radius, the contact tolerance in length, and the pairs of links checked for collision.
+pub(super) struct Context {
+    radius: f64,
+    tol: f64,
+    pairs: Vec<LinkPair>,
+}
+
+impl Context {
+    /// # Errors
+    /// A finger without link geometry.
+    pub(super) fn new(
+        hand: &HandModel,
+        settings: &FeasibleSettings,
+    ) -> Result<Self, FeasibleError> {
+        if let Some(finger) = hand.fingers().iter().find(|f| f.links().is_empty()) {
+            return Err(FeasibleError::BadSetting {
+                name: "closing",
+                reason: format!(
+                    "first-contact closing needs every finger's link geometry; finger `{}` has \
+                     none (a fingertip-only hand closes with `all-roots`)",
+                    finger.name()
+                ),
+            });
+        }
+        let radius = hand.outer_radius().max(f64::MIN_POSITIVE);
+        let tol = settings.contact_tolerance * radius;
+        Ok(Context {
+            radius,
+            tol,
+            pairs: checked_pairs(hand, tol),
+        })
+    }
+}
+
 /// The passes of the fingers' closing at most (see `search_placement`).
 pub const MAX_PASSES: usize = 4;
 
@@ -463,36 +491,25 @@ pub(super) fn search_placement(
     placement: &Placement,
     index: usize,
     settings: &FeasibleSettings,
-    pairs: &[LinkPair],
+    context: &Context,
 ) -> Result<PlacementOutcome, FeasibleError> {
+    let Context { radius, tol, .. } = *context;
+    let pairs = &context.pairs[..];
     let distance = DistanceSettings::default();
     let nf = hand.fingers().len();
     let mut evaluations = 0u64;
     let mut rejected = Rejections::default();
-    let radius = hand.outer_radius().max(f64::MIN_POSITIVE);
-    let tol = settings.contact_tolerance * radius;
     let mut order = Vec::new();
-    let empty = |evaluations, rejected| PlacementOutcome {
+    // A placement left out before the fingers close, with the least distance the open hand
+    // had (negative where it intersects: the hand does reach the object).
+    let empty = |evaluations, rejected, least: f64| PlacementOutcome {
         grasps: Vec::new(),
-        min_rho: vec![f64::INFINITY; nf],
+        min_rho: vec![least; nf],
         touched: vec![false; nf],
         all_touch: false,
         evaluations,
         rejected,
     };
-    for finger in hand.fingers() {
-        if finger.links().is_empty() {
-            return Err(FeasibleError::BadSetting {
-                name: "closing",
-                reason: format!(
-                    "first-contact closing needs every finger's link geometry; finger `{}` has \
-                     none (a fingertip-only hand closes with `all-roots`)",
-                    finger.name()
-                ),
-            });
-        }
-    }
-
     // The open hand's links in the hand frame: the palm's, then every finger's.
     let object_radius = object.bounding_radius();
     let mut open_links: Vec<(&Link, Isometry3)> = hand
@@ -510,7 +527,7 @@ pub(super) fn search_placement(
     let axis = start.rotation * Vector3::z();
     let shifted = |t: f64| Translation3::from(axis * t) * start;
     let open_reach: Vec<f64> = open_links.iter().map(|(l, _)| l.reach()).collect();
-    let mut memo = Memo::new(vec![1.0; open_links.len()]);
+    let mut memo = Memo::new(open_links.len());
     let mut open_distance = |t: f64, memo: &mut Memo, evaluations: &mut u64| {
         let pose = shifted(t);
         let poses: Vec<Isometry3> = open_links.iter().map(|(_, p)| pose * p).collect();
@@ -531,10 +548,20 @@ pub(super) fn search_placement(
     };
     let hand_pose = match settings.approach {
         Approach::AsPlaced => {
-            let d = open_distance(0.0, &mut memo, &mut evaluations);
+            // Exact distances: the search's bounds take a touch within the tolerance as −∞,
+            // and a touching open hand does not intersect the object.
+            let d = open_links
+                .iter()
+                .map(|(l, p)| {
+                    link_contact(object, l, &(start * p), &distance)
+                        .contact
+                        .dist
+                })
+                .fold(f64::INFINITY, f64::min);
+            evaluations += open_links.len() as u64;
             if d.is_nan() || d < -tol {
                 rejected.open_hand_intersecting = 1;
-                return Ok(empty(evaluations, rejected));
+                return Ok(empty(evaluations, rejected, d));
             }
             start
         }
@@ -548,7 +575,7 @@ pub(super) fn search_placement(
                 Some(t) => shifted(t - settings.standoff),
                 None => {
                     rejected.approach_missed = 1;
-                    return Ok(empty(evaluations, rejected));
+                    return Ok(empty(evaluations, rejected, f64::INFINITY));
                 }
             }
         }
@@ -612,7 +639,7 @@ pub(super) fn search_placement(
             // 1-Lipschitz in s (a link near the palm, slow, does not shorten the steps of the
             // fast fingertip's). The sign is the distance's.
             let speeds: Vec<f64> = speeds.iter().map(|v| v.max(1e-12 * lipschitz)).collect();
-            let mut memo = Memo::new(vec![1.0; speeds.len()]);
+            let mut memo = Memo::new(speeds.len());
             let (open, closed) = (finger.open_s(), finger.s_range().1);
             let others = &current;
             let mut least_object = f64::INFINITY;
@@ -634,7 +661,7 @@ pub(super) fn search_placement(
                     .collect()
             };
             let poses_at = |values: &[f64]| -> Vec<Isometry3> {
-                let frames = finger.frames_at(values);
+                let frames = finger.frames_at(values.iter().copied());
                 finger
                     .links()
                     .iter()
@@ -735,7 +762,7 @@ pub(super) fn search_placement(
                         from = k;
                         s_from = s;
                         // The held joints changed: the bounds of the last stage do not hold.
-                        memo = Memo::new(vec![1.0; memo.len()]);
+                        memo = Memo::new(speeds.len());
                     }
                     // Stopped on the hand (no link on the object), or the distal link touches.
                     _ => break,

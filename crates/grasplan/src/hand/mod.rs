@@ -248,6 +248,17 @@ impl Link {
     }
 }
 
+/// How far joint `k` can carry what lies beyond it from its parent's frame: its origin's
+/// offset, plus a prismatic joint's longest travel.
+fn joint_extent(k: &Joint) -> f64 {
+    k.origin.translation.vector.norm()
+        + if k.kind == JointKind::Prismatic {
+            k.lower.abs().max(k.upper.abs())
+        } else {
+            0.0
+        }
+}
+
 /// The speed bound of the points within `reach` of the frame after `joints` (base first):
 /// joint j moves such a point with speed ≤ |ratio_j| · arm_j, where arm_j bounds the distance
 /// from joint j's axis to the point (revolute) or is 1 (prismatic).
@@ -257,17 +268,7 @@ fn chain_speed_bound(joints: &[Joint], reach: f64) -> f64 {
         let arm = match joint.kind {
             JointKind::Prismatic => 1.0,
             JointKind::Revolute => {
-                let downstream: f64 = joints[j + 1..]
-                    .iter()
-                    .map(|k| {
-                        k.origin.translation.vector.norm()
-                            + if k.kind == JointKind::Prismatic {
-                                k.lower.abs().max(k.upper.abs())
-                            } else {
-                                0.0
-                            }
-                    })
-                    .sum();
+                let downstream: f64 = joints[j + 1..].iter().map(joint_extent).sum();
                 downstream + reach
             }
         };
@@ -300,8 +301,6 @@ pub struct Finger {
     link_speed: Vec<f64>,
     /// For each link, [`Link::reach`].
     link_reach: Vec<f64>,
-    /// The link that carries the fingertip, if the finger has links.
-    tip_link: Option<usize>,
     /// The joints' names (the robot file's; `joint j` otherwise).
     joint_names: Vec<String>,
 }
@@ -413,7 +412,6 @@ impl Finger {
             links: Vec::new(),
             link_speed: Vec::new(),
             link_reach: Vec::new(),
-            tip_link: None,
             joint_names,
         })
     }
@@ -428,31 +426,13 @@ impl Finger {
         &self.joints
     }
 
-    /// The finger with the collision geometry of its links (whole-hand closing); `tip_link`
-    /// is the link that carries the fingertip.
+    /// The finger with the collision geometry of its links (whole-hand closing).
     ///
     /// # Errors
-    /// A link riding on more joints than the chain has, with no or degenerate geometry, or a
-    /// `tip_link` out of range.
-    pub fn with_links(
-        mut self,
-        links: Vec<Link>,
-        tip_link: Option<usize>,
-    ) -> Result<Self, HandError> {
+    /// A link riding on more joints than the chain has, or with no or degenerate geometry.
+    pub fn with_links(mut self, links: Vec<Link>) -> Result<Self, HandError> {
         for link in &links {
             link.check(&self.name, self.joints.len())?;
-        }
-        if let Some(t) = tip_link {
-            if t >= links.len() {
-                return Err(HandError::BadLink {
-                    finger: self.name.clone(),
-                    link: format!("#{t}"),
-                    reason: format!(
-                        "the fingertip's link is out of range ({} links)",
-                        links.len()
-                    ),
-                });
-            }
         }
         self.link_speed = links
             .iter()
@@ -460,7 +440,6 @@ impl Finger {
             .collect();
         self.link_reach = links.iter().map(Link::reach).collect();
         self.links = links;
-        self.tip_link = tip_link;
         Ok(self)
     }
 
@@ -499,11 +478,6 @@ impl Finger {
         self.link_reach[i]
     }
 
-    /// The link that carries the fingertip.
-    pub fn tip_link(&self) -> Option<usize> {
-        self.tip_link
-    }
-
     /// The joints' names.
     pub fn joint_names(&self) -> &[String] {
         &self.joint_names
@@ -518,23 +492,16 @@ impl Finger {
     /// `hand_from_frame` after each number of joints at closing variable `s`: element k is
     /// the frame after the first k joints (element 0 the hand frame).
     pub fn frames(&self, s: f64) -> Vec<Isometry3> {
-        let mut out = Vec::with_capacity(self.joints.len() + 1);
-        let mut acc = Isometry3::identity();
-        out.push(acc);
-        for j in &self.joints {
-            acc *= j.transform(j.offset + j.ratio * s);
-            out.push(acc);
-        }
-        out
+        self.frames_at(self.joint_values(s))
     }
 
     /// `hand_from_frame` after each number of joints at the given joint values (one per
     /// joint, base first): as [`Finger::frames`], for values off the closing motion.
-    pub fn frames_at(&self, values: &[f64]) -> Vec<Isometry3> {
+    pub fn frames_at(&self, values: impl IntoIterator<Item = f64>) -> Vec<Isometry3> {
         let mut out = Vec::with_capacity(self.joints.len() + 1);
         let mut acc = Isometry3::identity();
         out.push(acc);
-        for (j, &q) in self.joints.iter().zip(values) {
+        for (j, q) in self.joints.iter().zip(values) {
             acc *= j.transform(q);
             out.push(acc);
         }
@@ -544,19 +511,8 @@ impl Finger {
     /// A bound on the distance of every point of every link (and the fingertip) from the
     /// hand frame's origin, at any value of the closing variable.
     pub fn outer_radius(&self) -> f64 {
-        let chain: f64 = self
-            .joints
-            .iter()
-            .map(|k| {
-                k.origin.translation.vector.norm()
-                    + if k.kind == JointKind::Prismatic {
-                        k.lower.abs().max(k.upper.abs())
-                    } else {
-                        0.0
-                    }
-            })
-            .sum();
-        let reach = self.links.iter().map(Link::reach).fold(
+        let chain: f64 = self.joints.iter().map(joint_extent).sum();
+        let reach = self.link_reach.iter().copied().fold(
             self.tip.reference_point().coords.norm() + self.tip.bounding_radius(),
             f64::max,
         );
@@ -696,9 +652,9 @@ impl HandModel {
     /// A bound on the distance of every point of the hand from the hand frame's origin, at
     /// any joint values.
     pub fn outer_radius(&self) -> f64 {
-        self.palm_links
+        self.palm_reach
             .iter()
-            .map(Link::reach)
+            .copied()
             .chain(self.fingers.iter().map(Finger::outer_radius))
             .fold(self.palm.point.coords.norm(), f64::max)
     }

@@ -301,7 +301,7 @@ pub fn refined_report(
         critical: critical(task, r.critical_index),
         placement: placement_map(problem, &r.placement),
         hand_pose: PoseReport::from_isometry(&r.grasp.hand_pose),
-        joints: grasp_joints(&r.grasp),
+        joints: r.grasp.joint_values.clone(),
         contacts: contact_reports(problem, &r.grasp),
         start: r.start,
         starts: r
@@ -707,21 +707,16 @@ pub fn grasp_report(
         placement_index: g.placement,
         hand_pose: PoseReport::from_isometry(&g.hand_pose),
         same_pose_as_placement: search.duplicate_of[g.placement],
-        joints: grasp_joints(g),
+        joints: g.joint_values.clone(),
         contacts: contact_reports(problem, g),
         joint_values: joint_values(problem, g),
         clearances: clearance_reports(problem, g),
     }
 }
 
-/// Every finger's joint values in a grasp, base first.
-pub fn grasp_joints(g: &FeasibleGrasp) -> Vec<Vec<f64>> {
-    g.joint_values.clone()
-}
-
 /// First-contact closing: the joint values by name (empty under the paper's rule).
 pub fn joint_values(problem: &Problem, g: &FeasibleGrasp) -> BTreeMap<String, f64> {
-    if g.clearances.is_empty() {
+    if problem.feasible.closing_for(&problem.hand) != crate::feasible::Closing::FirstContact {
         return BTreeMap::new();
     }
     let mut out = BTreeMap::new();

@@ -184,16 +184,13 @@ impl LinearSolver {
         let solver = SigmaSolver::new(&problem, SimplexSettings::default()).map_err(lp_error)?;
         Ok(LinearSolver { solver, problem })
     }
-    fn convert(&self, out: SigmaOutcome, b: &Wrench) -> Result<SigmaMin, QualityError> {
-        convert_outcome(&self.problem, out, b)
-    }
     fn cold(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
         let out = self.solver.solve_cold(b).map_err(lp_error)?;
-        self.convert(out, b)
+        convert_outcome(&self.problem, out, b)
     }
     fn warm(&mut self, b: &Wrench) -> Result<SigmaMin, QualityError> {
         let out = self.solver.solve_warm(b).map_err(lp_error)?;
-        self.convert(out, b)
+        convert_outcome(&self.problem, out, b)
     }
 }
 
@@ -205,26 +202,19 @@ fn convert_outcome(
     out: SigmaOutcome,
     b: &Wrench,
 ) -> Result<SigmaMin, QualityError> {
-    {
-        match out {
-            SigmaOutcome::Optimal { sigma } => Ok(SigmaMin::Equilibrated { sigma }),
-            SigmaOutcome::Infeasible => Ok(SigmaMin::CannotEquilibrate),
-            SigmaOutcome::IterationLimit => {
-                let r = crate::lp::reference::sigma_min_clarabel(problem, b);
-                match r.status {
-                    crate::lp::reference::ReferenceStatus::Optimal => {
-                        Ok(SigmaMin::Equilibrated { sigma: r.sigma })
-                    }
-                    crate::lp::reference::ReferenceStatus::Infeasible => {
-                        Ok(SigmaMin::CannotEquilibrate)
-                    }
-                    crate::lp::reference::ReferenceStatus::Inaccurate => {
-                        Err(QualityError::Lp(format!(
-                            "iteration limit reached, and the interior-point solver ended {:?}",
-                            r.raw_status
-                        )))
-                    }
-                }
+    use crate::lp::reference::{sigma_min_clarabel, ReferenceStatus};
+    match out {
+        SigmaOutcome::Optimal { sigma } => Ok(SigmaMin::Equilibrated { sigma }),
+        SigmaOutcome::Infeasible => Ok(SigmaMin::CannotEquilibrate),
+        SigmaOutcome::IterationLimit => {
+            let r = sigma_min_clarabel(problem, b);
+            match r.status {
+                ReferenceStatus::Optimal => Ok(SigmaMin::Equilibrated { sigma: r.sigma }),
+                ReferenceStatus::Infeasible => Ok(SigmaMin::CannotEquilibrate),
+                ReferenceStatus::Inaccurate => Err(QualityError::Lp(format!(
+                    "iteration limit reached, and the interior-point solver ended {:?}",
+                    r.raw_status
+                ))),
             }
         }
     }

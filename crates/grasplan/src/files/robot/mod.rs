@@ -528,9 +528,8 @@ fn build(path: &Path, file: ManifestFile, unit: LengthUnit) -> Result<RobotHand,
         if file.geometry == GeometryFile::Fingertips {
             links.clear();
         }
-        let tip_link = links.iter().position(|l| l.name == f.distal);
         let finger = Finger::new(f.name.clone(), joints, tip, Vector3::from(f.direction))
-            .and_then(|f| f.with_links(links, tip_link))
+            .and_then(|f| f.with_links(links))
             .and_then(|f| f.with_joint_names(names.clone()))
             .map_err(|e| field(format!("finger[{fi}]"), e.to_string()))?;
         fingers.push(finger);
